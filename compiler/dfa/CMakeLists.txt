@@ -1,0 +1,1 @@
+rsc_stage_library(rsc_dfa rsc_lang)

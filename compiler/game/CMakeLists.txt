@@ -1,0 +1,1 @@
+rsc_stage_library(rsc_game rsc_motion rsc_dfa)

@@ -1,0 +1,1 @@
+rsc_stage_library(rsc_motion rsc_world rsc_ompl)

@@ -1,0 +1,1 @@
+rsc_stage_library(rsc_lang yaml-cpp)

@@ -1,0 +1,10 @@
+# rsc_runtime: the strategy-table loader and executive. C++ standard library only.
+file(GLOB RSC_RUNTIME_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(RSC_RUNTIME_SRC)
+  add_library(rsc_runtime STATIC ${RSC_RUNTIME_SRC})
+  target_include_directories(rsc_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  rsc_warnings(rsc_runtime)
+else()
+  add_library(rsc_runtime INTERFACE)
+  target_include_directories(rsc_runtime INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+endif()
