@@ -1,1 +1,1 @@
-rsc_stage_library(rsc_lang yaml-cpp)
+rsc_stage_library(rsc_lang yaml-cpp urdfdom::urdfdom_model)

@@ -73,10 +73,16 @@ struct ElseRegion {
   SrcLoc loc;
 };
 
+/// An object's frame is the centre of its bottom face (the point touching the support),
+/// z up: location poses are points on support surfaces. Its shape (and the reference of
+/// every grasp frame) sits at `shape_pose` in that frame: by default (0, 0, half height)
+/// for primitives (box: size z / 2; cylinder: length / 2; capsule: length / 2 + radius;
+/// sphere: radius), identity for meshes unless given.
 struct Object {
   std::string name;
   std::vector<std::string> classes;  ///< sorted, unique
   Shape shape;
+  Pose shape_pose;
   /// Index into Scene::locations, or -1 when the object starts in Else at `else_pose`.
   int initial = -1;
   std::optional<Pose> else_pose;
@@ -85,7 +91,7 @@ struct Object {
 
 struct Grasp {
   std::string name;
-  Pose frame;                          ///< TCP pose relative to the object's frame when grasped
+  Pose frame;                          ///< TCP pose relative to the object's shape centre (Object::shape_pose) when grasped
   std::array<double, 3> approach{0, 0, 1};  ///< unit direction of the approach, in the TCP frame
   double distance = 0.1;               ///< m, pre-grasp = grasp frame moved back by this along -approach
   std::vector<std::string> classes;    ///< classes/names it applies to; empty = every object
