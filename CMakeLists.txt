@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Reuse identical compilations across build directories when ccache is installed.
+find_program(RSC_CCACHE ccache)
+if(RSC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RSC_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${RSC_CCACHE})
+endif()
+
 option(RSC_WERROR "Treat warnings as errors" OFF)
 option(RSC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(RSC_FUZZ "Build libFuzzer targets (needs clang)" OFF)
@@ -16,7 +23,11 @@ option(RSC_BUILD_TESTS "Build tests" ON)
 option(RSC_BUILD_BENCH "Build benchmarks" ON)
 option(RSC_RUNTIME_ONLY "Build only the standard-library runtime" OFF)
 
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(RSC_WARNINGS -Wall -Wextra -Wpedantic -Werror=switch -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND RSC_WARNINGS -Wno-restrict)
+endif()
 if(RSC_WERROR)
   list(APPEND RSC_WARNINGS -Werror)
 endif()

@@ -76,6 +76,12 @@ class FormulaManager {
   /// Number of distinct nodes interned so far.
   [[nodiscard]] std::size_t size() const;
 
+  /// The handle of a node interned by some manager (for stages walking FormulaNode).
+  [[nodiscard]] static Formula wrap(const FormulaNode* n) { return Formula(n); }
+
+  /// Formulas nested deeper than this are refused by the parser.
+  static constexpr std::uint32_t kMaxDepth = 1000;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

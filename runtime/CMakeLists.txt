@@ -1,10 +1,56 @@
-# rsc_runtime: the strategy-table loader and executive. C++ standard library only.
-file(GLOB RSC_RUNTIME_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(RSC_RUNTIME_SRC)
-  add_library(rsc_runtime STATIC ${RSC_RUNTIME_SRC})
-  target_include_directories(rsc_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# rsc_runtime: the strategy-table loader, γ, the executive and the C API.
+# C++ standard library only (it is embedded in robot controllers). Works as part of the root
+# build (add_subdirectory(runtime)) and standalone (cmake -S runtime -B build-runtime).
+cmake_minimum_required(VERSION 3.20)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(rsc_runtime VERSION 0.1.0 LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(RSC_RUNTIME_VERSION ${PROJECT_VERSION})
+else()
+  set(RSC_RUNTIME_VERSION ${PROJECT_VERSION})
+endif()
+if(NOT RSC_RUNTIME_VERSION)
+  set(RSC_RUNTIME_VERSION 0.1.0)
+endif()
+
+add_library(rsc_runtime STATIC
+  src/table_io.cpp
+  src/describe.cpp
+  src/executive.cpp
+  src/c_api.cpp)
+add_library(rsc::rsc_runtime ALIAS rsc_runtime)
+target_include_directories(rsc_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(rsc_runtime PUBLIC cxx_std_20)
+set_target_properties(rsc_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(COMMAND rsc_warnings)
   rsc_warnings(rsc_runtime)
 else()
-  add_library(rsc_runtime INTERFACE)
-  target_include_directories(rsc_runtime INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_compile_options(rsc_runtime PRIVATE -Wall -Wextra -Wpedantic -Werror=switch)
 endif()
+
+# ---- install: headers, library, CMake package `rsc` with target rsc::rsc_runtime
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(RSC_RUNTIME_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rsc)
+install(TARGETS rsc_runtime EXPORT rscTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT rsc_runtime
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT rsc_runtime
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/rsc_runtime.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT rsc_runtime)
+install(FILES include/rsc/strategy_table.hpp include/rsc/executive.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rsc COMPONENT rsc_runtime)
+install(EXPORT rscTargets NAMESPACE rsc:: DESTINATION ${RSC_RUNTIME_CMAKE_DIR} COMPONENT rsc_runtime)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/rscConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/rscConfig.cmake INSTALL_DESTINATION ${RSC_RUNTIME_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rscConfigVersion.cmake
+  VERSION ${RSC_RUNTIME_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rscConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/rscConfigVersion.cmake
+  DESTINATION ${RSC_RUNTIME_CMAKE_DIR} COMPONENT rsc_runtime)

@@ -3,7 +3,7 @@
 # packages already present are left alone; apt is only called when something is missing.
 set -euo pipefail
 PKGS=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev libassimp-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libfcl-dev libccd-dev libeigen3-dev libgraphviz-dev graphviz

@@ -1,4 +1,6 @@
-add_executable(rsc rsc.cpp)
+file(GLOB RSC_TOOL_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(rsc ${RSC_TOOL_SRC})
 target_link_libraries(rsc PRIVATE rsc_compiler CLI11::CLI11)
+target_include_directories(rsc PRIVATE ${PROJECT_SOURCE_DIR})
 rsc_warnings(rsc)
 install(TARGETS rsc RUNTIME DESTINATION bin)

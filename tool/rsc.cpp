@@ -1,1 +1,329 @@
-int main() { return 0; }
+// rsc: the command-line driver. The only place that prints and chooses exit codes
+// (docs/exit-codes.md); everything else returns results and diagnostics.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "compiler/dfa/dfa.hpp"
+#include "compiler/dfa/dfa_emit.hpp"
+#include "compiler/driver/pipeline.hpp"
+#include "compiler/emit/output.hpp"
+#include "compiler/emit/render.hpp"
+#include "compiler/world/world.hpp"
+#include "lang/scene.hpp"
+#include "lang/summary.hpp"
+#include "rsc/strategy_table.hpp"
+#include "tool/commands.hpp"
+#include "tool/progress.hpp"
+
+namespace {
+
+using namespace rsc;
+
+enum Exit : int {
+  kOk = 0,
+  kInput = 1,
+  kUsage = 2,
+  kNotWinning = 3,
+  kResource = 4,
+  kOutput = 5,
+  kBadTable = 6,
+  kViolations = 7,
+  kInternal = 70,
+};
+
+void print_diags(Diagnostics& diags, const SourceMap& sources) {
+  diags.sort();
+  std::string text = diags.render(sources);
+  if (!text.empty()) std::fputs(text.c_str(), stderr);
+  std::size_t errors = diags.error_count();
+  if (errors > 0) std::fprintf(stderr, "%zu error%s\n", errors, errors == 1 ? "" : "s");
+}
+
+int cmd_check(const std::string& path) {
+  Diagnostics diags;
+  SourceMap sources;
+  FormulaManager fm;
+  std::optional<Scene> scene = load_scene(path, fm, diags, sources);
+  if (!scene) {
+    print_diags(diags, sources);
+    return kInput;
+  }
+  WorldOptions wopts;
+  wopts.compute_grasps = false;
+  std::unique_ptr<World> world = World::build(*scene, diags, wopts);
+  print_diags(diags, sources);
+  if (!world) return kInput;
+  std::cout << describe_scene(*scene) << describe_world(*world);
+  std::cout << "ok: " << path << " is a valid scene\n";
+  return kOk;
+}
+
+struct DfaArgs {
+  std::string formula;
+  std::string file;
+  std::string scene;
+  std::string format = "text";
+  std::string output;
+  std::string accepts;
+  bool accepts_given = false;
+};
+
+int cmd_dfa(const DfaArgs& a) {
+  Diagnostics diags;
+  SourceMap sources;
+  FormulaManager fm;
+  Formula f;
+  std::string title = "formula";
+  int sources_given = (!a.formula.empty()) + (!a.file.empty()) + (!a.scene.empty());
+  if (sources_given != 1) {
+    std::fprintf(stderr, "rsc dfa: give exactly one of FORMULA, --file F or --scene S\n");
+    return kUsage;
+  }
+  if (!a.scene.empty()) {
+    std::optional<Scene> scene = load_scene(a.scene, fm, diags, sources);
+    if (!scene) {
+      print_diags(diags, sources);
+      return kInput;
+    }
+    f = scene->task.formula;
+    title = scene->name + " task";
+  } else {
+    std::string text = a.formula, name = "<formula>";
+    if (!a.file.empty()) {
+      if (!read_file(a.file, text)) {
+        std::fprintf(stderr, "%s: error: cannot read the file\n", a.file.c_str());
+        return kInput;
+      }
+      name = a.file;
+      title = std::filesystem::path(a.file).stem().string();
+    }
+    sources.add(name, text);
+    ParseResult pr = parse_ltlf(text, fm, diags, {name, 1, 1});
+    if (pr.formula.is_null() || diags.has_errors()) {
+      print_diags(diags, sources);
+      return kInput;
+    }
+    f = pr.formula;
+  }
+  Dfa dfa = build_dfa(f, fm, diags);
+  print_diags(diags, sources);
+  if (dfa.num_states == 0) return kResource;
+
+  if (a.accepts_given) {
+    std::string err;
+    auto trace = parse_trace(a.accepts, dfa, &err);
+    if (!trace) {
+      std::fprintf(stderr, "<trace>: error: %s\n", err.c_str());
+      return kInput;
+    }
+    bool ok = dfa.accepts(*trace);
+    std::cout << (ok ? "accepted" : "rejected") << "\n";
+    return ok ? kOk : kInput;
+  }
+
+  std::string out;
+  if (a.format == "text") {
+    out = "formula: " + to_string(f) + "\nstates: " + std::to_string(dfa.num_states) + " (including the rejecting sink" +
+          (dfa.sink() < 0 ? ": none" : "") + ")\naccepting: " + std::to_string(dfa.accepting_count()) + "\natoms: ";
+    for (std::size_t i = 0; i < dfa.atoms.size(); ++i) out += (i ? ", " : "") + dfa.atoms[i];
+    out += (dfa.atoms.empty() ? "(none)\n" : "\n");
+  } else if (a.format == "json") {
+    out = dfa_to_json(dfa);
+  } else if (a.format == "dot" || a.format == "svg") {
+    out = dfa_to_dot(dfa, title);
+    if (a.format == "svg") {
+      std::string err;
+      auto svg = render_svg(out, &err);
+      if (!svg) {
+        std::fprintf(stderr, "rsc dfa: %s\n", err.c_str());
+        return kInternal;
+      }
+      out = std::move(*svg);
+    }
+  } else {
+    std::fprintf(stderr, "rsc dfa: unknown format `%s` (use text, json, dot or svg)\n", a.format.c_str());
+    return kUsage;
+  }
+  if (a.output.empty()) {
+    std::cout << out;
+    return kOk;
+  }
+  std::filesystem::path p(a.output);
+  OutputSet set(p.has_parent_path() ? p.parent_path().string() : ".");
+  set.add(p.filename().string(), out);
+  Diagnostics wd;
+  if (!set.commit(wd)) {
+    print_diags(wd, sources);
+    return kOutput;
+  }
+  return kOk;
+}
+
+struct CompileArgs {
+  std::string scene;
+  std::string out;
+  std::string stop_after;
+  std::string algorithm;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> milestones;
+  std::optional<int> k;
+  std::optional<double> budget;
+  int threads = -1;
+  bool allow_losing = false;
+  bool no_svg = false;
+  bool no_abstraction_json = false;
+  bool force_abstraction_json = false;
+  std::uint64_t max_states = 400'000'000;
+  bool density = false;
+  bool quiet = false;
+};
+
+int cmd_compile(const CompileArgs& a) {
+  CompileOptions o;
+  o.out_dir = a.out.empty() ? "out/" + safe_stem(std::filesystem::path(a.scene).stem().string()) : a.out;
+  if (a.stop_after.empty()) o.stop_after = StopAfter::All;
+  else if (a.stop_after == "costmap") o.stop_after = StopAfter::Costmap;
+  else {
+    std::fprintf(stderr, "rsc compile: --stop-after takes `costmap`\n");
+    return kUsage;
+  }
+  if (!a.algorithm.empty()) o.algorithm = a.algorithm;
+  o.seed = a.seed;
+  o.milestones = a.milestones;
+  o.human_moves = a.k;
+  o.budget = a.budget;
+  o.threads = a.threads;
+  o.allow_losing = a.allow_losing;
+  o.svg = !a.no_svg;
+  o.abstraction_json = !a.no_abstraction_json;
+  o.force_abstraction_json = a.force_abstraction_json;
+  o.max_game_nodes = a.max_states;
+  o.density_check = a.density;
+  tool::Progress progress(!a.quiet);
+  o.progress = [&](std::string_view stage, std::size_t done, std::size_t total) { progress.update(stage, done, total); };
+
+  Diagnostics diags;
+  SourceMap sources;
+  CompileResult r = compile_scene(a.scene, o, diags, sources);
+  progress.finish();
+  print_diags(diags, sources);
+  if (!a.quiet && !r.stages.empty()) {
+    for (const StageFigure& s : r.stages) std::fprintf(stdout, "  %-10s %8.3f s  %s\n", s.stage.c_str(), s.seconds, s.sizes.c_str());
+  }
+  switch (r.status) {
+    case CompileResult::Status::Ok:
+      std::cout << r.summary;
+      for (const std::string& w : r.written) std::cout << "  wrote " << w << "\n";
+      return kOk;
+    case CompileResult::Status::NotWinning:
+      std::cout << r.summary;
+      if (!r.why.empty()) std::cout << r.why;
+      for (const std::string& w : r.written) std::cout << "  wrote " << w << " (marked not winning)\n";
+      if (r.written.empty()) std::cout << "no outputs written (use --allow-losing to write the table anyway)\n";
+      return kNotWinning;
+    case CompileResult::Status::InputError: return kInput;
+    case CompileResult::Status::ResourceLimit: return kResource;
+    case CompileResult::Status::OutputError: return kOutput;
+  }
+  return kInternal;
+}
+
+int cmd_show(const std::string& path) {
+  rt::LoadResult lr = rt::load_table_file(path);
+  if (!lr.ok()) {
+    std::fprintf(stderr, "%s: error: strategy table refused (%s): %s\n", path.c_str(), rt::to_string(lr.error),
+                 lr.message.c_str());
+    std::fprintf(stderr, "  hint: recompile the scene with `rsc compile`; never run a table the loader refused\n");
+    return kBadTable;
+  }
+  std::cout << rt::describe_table(lr.table);
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rsc: compiles pick-and-place scenes and LTLf tasks into reactive strategies that finish the task\n"
+               "within a budget against at most k human interferences (He et al., RA-L 2019)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "rsc 0.1.0");
+
+  std::string check_path;
+  auto* check = app.add_subcommand("check", "Validate a scene; print what it declares or every error in it");
+  check->add_option("scene", check_path, "The .rscene file")->required();
+
+  DfaArgs dfa;
+  auto* dfa_cmd = app.add_subcommand("dfa", "Translate an LTLf formula to its minimal DFA");
+  dfa_cmd->add_option("formula", dfa.formula, "The formula, e.g. 'F a & G(b -> X c)'");
+  dfa_cmd->add_option("--file", dfa.file, "Read the formula from a file");
+  dfa_cmd->add_option("--scene", dfa.scene, "Use the task of a scene");
+  dfa_cmd->add_option("--format", dfa.format, "text (summary), json (rsc-dfa/1), dot or svg")
+      ->check(CLI::IsMember({"text", "json", "dot", "svg"}));
+  dfa_cmd->add_option("-o,--output", dfa.output, "Write to this file instead of standard output");
+  auto* acc = dfa_cmd->add_option("--accepts", dfa.accepts,
+                                  "Is this trace accepted? Steps separated by ';', true atoms by ',': 'a,b;b;;c'");
+
+  CompileArgs ca;
+  auto* comp = app.add_subcommand("compile", "Compile a scene into a strategy table, JSON, DOT/SVG diagrams and a report");
+  comp->add_option("scene", ca.scene, "The .rscene file")->required();
+  comp->add_option("-o,--output", ca.out, "Output directory (default out/NAME)");
+  comp->add_option("--stop-after", ca.stop_after, "Stop after a stage: costmap")->check(CLI::IsMember({"costmap"}));
+  comp->add_option("--algorithm", ca.algorithm, "Override planner.algorithm: recursive | start-goal")
+      ->check(CLI::IsMember({"recursive", "start-goal"}));
+  comp->add_option("--seed", ca.seed, "Override planner.seed");
+  comp->add_option("--milestones", ca.milestones, "Override planner.milestones")->check(CLI::Range(10, 1000000));
+  comp->add_option("-k,--human-moves", ca.k, "Override task.human_moves")->check(CLI::Range(0, 1000));
+  comp->add_option("-E,--budget", ca.budget, "Override task.budget")->check(CLI::PositiveNumber);
+  comp->add_option("-j,--threads", ca.threads, "Worker threads (0 = all cores; results do not depend on it)")
+      ->check(CLI::Range(0, 256));
+  comp->add_flag("--allow-losing", ca.allow_losing, "Write the table even when no winning strategy exists (marked)");
+  comp->add_flag("--no-svg", ca.no_svg, "Do not render SVGs");
+  comp->add_flag("--no-abstraction-json", ca.no_abstraction_json, "Do not write NAME.abstraction.json");
+  comp->add_flag("--force-abstraction-json", ca.force_abstraction_json, "Write NAME.abstraction.json however large");
+  comp->add_option("--max-states", ca.max_states, "Refuse games estimated above this many nodes")
+      ->check(CLI::PositiveNumber);
+  comp->add_flag("--density-check", ca.density, "Rebuild the costmap with 2x milestones and report how costs change");
+  comp->add_flag("-q,--quiet", ca.quiet, "No progress or stage figures");
+
+  std::string show_path;
+  auto* show = app.add_subcommand("show", "Print the header of a strategy table, checked by the runtime's loader");
+  show->add_option("table", show_path, "The .rstrat file")->required();
+
+  tool::ExplainArgs ex;
+  auto* explain = app.add_subcommand("explain", "What the robot does from the start and how it answers each human move");
+  explain->add_option("input", ex.input, "A .rstrat table or a .rscene scene")->required();
+  explain->add_option("--depth", ex.depth, "Robot actions along every branch")->check(CLI::Range(0, 50));
+
+  tool::SimulateArgs sim;
+  auto* simulate = app.add_subcommand("simulate", "Play a strategy in closed loop against a human model");
+  tool::add_simulate_options(*simulate, sim);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? kOk : kUsage;
+  }
+  try {
+    if (*check) return cmd_check(check_path);
+    if (*dfa_cmd) {
+      dfa.accepts_given = acc->count() > 0;
+      return cmd_dfa(dfa);
+    }
+    if (*comp) return cmd_compile(ca);
+    if (*show) return cmd_show(show_path);
+    if (*explain) return tool::cmd_explain(ex);
+    if (*simulate) return tool::cmd_simulate(sim);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rsc: internal error: %s\n", e.what());
+    return kInternal;
+  }
+  return kUsage;
+}

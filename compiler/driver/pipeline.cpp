@@ -1,0 +1,304 @@
+#include "compiler/driver/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "compiler/dfa/dfa.hpp"
+#include "compiler/dfa/dfa_emit.hpp"
+#include "compiler/emit/output.hpp"
+#include "compiler/emit/render.hpp"
+#include "compiler/emit/table.hpp"
+#include "compiler/game/abstraction.hpp"
+#include "compiler/game/game.hpp"
+#include "compiler/game/game_emit.hpp"
+#include "compiler/motion/motion.hpp"
+#include "compiler/world/world.hpp"
+#include "lang/scene.hpp"
+#include "rsc/strategy_table.hpp"
+
+namespace rsc {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(double v, int prec = 3) {
+  if (std::isinf(v)) return "inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+
+const char* algorithm_name(PlannerSpec::Algorithm a) {
+  switch (a) {
+    case PlannerSpec::Algorithm::StartGoal: return "start-goal";
+    case PlannerSpec::Algorithm::Recursive: return "recursive";
+  }
+  return "recursive";
+}
+
+const char* metric_name(CostSpec::Metric m) {
+  switch (m) {
+    case CostSpec::Metric::L2: return "l2";
+    case CostSpec::Metric::L1: return "l1";
+    case CostSpec::Metric::Max: return "max";
+  }
+  return "l2";
+}
+
+// Every parameter that influenced the result (STYLE.md 7), echoed into the report and the
+// strategy table's header.
+std::vector<std::pair<std::string, std::string>> parameters_of(const Scene& s, int threads) {
+  std::vector<std::pair<std::string, std::string>> p;
+  p.emplace_back("algorithm", algorithm_name(s.planner.algorithm));
+  p.emplace_back("seed", std::to_string(s.planner.seed));
+  p.emplace_back("milestones", std::to_string(s.planner.milestones));
+  p.emplace_back("neighbors", std::to_string(s.planner.neighbors));
+  p.emplace_back("resolution", fmt(s.planner.resolution, 6));
+  p.emplace_back("else_samples", std::to_string(s.else_region ? s.else_region->samples : 0));
+  p.emplace_back("cost.grasp", fmt(s.costs.grasp, 6));
+  p.emplace_back("cost.place", fmt(s.costs.place, 6));
+  p.emplace_back("cost.per_radian", fmt(s.costs.per_radian, 6));
+  p.emplace_back("cost.metric", metric_name(s.costs.metric));
+  p.emplace_back("budget", fmt(s.task.budget, 6));
+  p.emplace_back("human_moves", std::to_string(s.task.human_moves));
+  (void)threads;  // results are identical for any thread count, so it is not echoed
+  return p;
+}
+
+bool add_svg(OutputSet& out, const std::string& name, const std::string& dot, Diagnostics& diags) {
+  std::string err;
+  auto svg = render_svg(dot, &err);
+  if (!svg) {
+    diags.warning({name, 0, 0}, "could not render SVG: " + err);
+    return false;
+  }
+  out.add(name, std::move(*svg));
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,
+                                            Diagnostics& diags, SourceMap& sources) {
+  auto c = std::make_unique<Compiled>();
+  auto stage = [&](const std::string& name, Clock::time_point t0, std::string sizes) {
+    c->stages.push_back({name, since(t0), std::move(sizes)});
+  };
+  auto fail = [&](CompileResult::Status st) {
+    c->status = st;
+    return std::move(c);
+  };
+
+  // --- scene
+  auto t0 = Clock::now();
+  c->scene = load_scene(path, c->fm, diags, sources);
+  if (!c->scene) return fail(CompileResult::Status::InputError);
+  Scene& scene = *c->scene;
+  if (opts.algorithm) {
+    if (*opts.algorithm == "recursive") scene.planner.algorithm = PlannerSpec::Algorithm::Recursive;
+    else if (*opts.algorithm == "start-goal") scene.planner.algorithm = PlannerSpec::Algorithm::StartGoal;
+    else {
+      diags.error({"--algorithm", 0, 0}, "unknown algorithm `" + *opts.algorithm + "`", "use recursive or start-goal");
+      return fail(CompileResult::Status::InputError);
+    }
+  }
+  if (opts.seed) scene.planner.seed = *opts.seed;
+  if (opts.milestones) scene.planner.milestones = *opts.milestones;
+  if (opts.human_moves) scene.task.human_moves = *opts.human_moves;
+  if (opts.budget) scene.task.budget = *opts.budget;
+  const int threads = opts.threads >= 0 ? opts.threads : scene.planner.threads;
+  stage("scene", t0, std::to_string(scene.objects.size()) + " objects, " + std::to_string(scene.locations.size()) +
+                         " locations, " + std::to_string(scene.grasps.size()) + " grasps");
+
+  // --- DFA (cheap; first, so a bad task fails before motion planning)
+  t0 = Clock::now();
+  c->dfa = build_dfa(scene.task.formula, c->fm, diags);
+  if (c->dfa.num_states == 0) return fail(CompileResult::Status::ResourceLimit);
+  stage("dfa", t0, std::to_string(c->dfa.num_states) + " states, " + std::to_string(c->dfa.accepting_count()) +
+                       " accepting, " + std::to_string(c->dfa.atoms.size()) + " atoms");
+
+  // --- world
+  t0 = Clock::now();
+  if (opts.progress) opts.progress("world", 0, 1);
+  c->world = World::build(scene, diags);
+  if (!c->world) return fail(CompileResult::Status::InputError);
+  if (opts.progress) opts.progress("world", 1, 1);
+  const World& world = *c->world;
+  stage("world", t0, std::to_string(world.dof()) + " joints, " + std::to_string(world.num_positions()) +
+                         " positions (" + std::to_string(world.num_positions() - world.num_locations()) +
+                         " Else samples), " + std::to_string(world.shapes().size()) + " object shapes");
+
+  // --- costmap
+  t0 = Clock::now();
+  CostmapOptions copts;
+  copts.threads = threads;
+  copts.progress = opts.progress;
+  copts.stats = &c->costmap_stats;
+  c->costmap = build_costmap(scene, world, diags, copts);
+  if (!c->costmap) return fail(CompileResult::Status::InputError);
+  std::size_t milestones = 0, edges = 0, checks = 0, rules = 0;
+  for (const RoadmapInfo& r : c->costmap->roadmaps) {
+    milestones += r.milestones;
+    edges += r.edges;
+    checks += r.collision_checks;
+  }
+  for (const auto& rs : c->costmap->rules) rules += rs.size();
+  stage("costmap", t0, std::to_string(c->costmap->roadmaps.size()) + " roadmaps, " + std::to_string(milestones) +
+                           " milestones, " + std::to_string(edges) + " edges, " + std::to_string(checks) +
+                           " collision checks, " + std::to_string(rules) + " rules, " +
+                           std::to_string(c->costmap->paths.size()) + " witness paths");
+  if (opts.stop_after != StopAfter::All) {
+    c->status = CompileResult::Status::Ok;
+    return c;
+  }
+
+  // --- abstraction and game
+  t0 = Clock::now();
+  c->abstraction = std::make_unique<Abstraction>(scene, *c->costmap, c->dfa, diags);
+  if (!c->abstraction->ok()) return fail(CompileResult::Status::InputError);
+  GameOptions gopts = GameOptions::from_scene(scene);
+  gopts.max_game_nodes = opts.max_game_nodes;
+  if (opts.progress) opts.progress("game", 0, 1);
+  c->solution = solve_game(*c->abstraction, gopts, diags);
+  if (!c->solution) return fail(CompileResult::Status::ResourceLimit);
+  if (opts.progress) opts.progress("game", 1, 1);
+  const GameStats& gs = c->solution->stats;
+  stage("game", t0, std::to_string(gs.states) + " abstract states, " + std::to_string(gs.product) +
+                        " (state, q) pairs, " + std::to_string(gs.game_nodes) + " game nodes, " +
+                        std::to_string(gs.robot_edges) + " robot + " + std::to_string(gs.human_edges) +
+                        " human edges, " + std::to_string(c->solution->rows.size()) + " strategy rows");
+  c->status = c->solution->winning ? CompileResult::Status::Ok : CompileResult::Status::NotWinning;
+  return c;
+}
+
+CompileResult compile_scene(const std::string& path, const CompileOptions& opts, Diagnostics& diags,
+                            SourceMap& sources) {
+  CompileResult res;
+  auto t_all = Clock::now();
+  std::unique_ptr<Compiled> c = compile_in_memory(path, opts, diags, sources);
+  res.stages = c->stages;
+  if (!c->costmap) {
+    res.status = c->status;
+    return res;
+  }
+  const Scene& scene = *c->scene;
+  const Costmap& costmap = *c->costmap;
+  const int threads = opts.threads >= 0 ? opts.threads : scene.planner.threads;
+  const std::string stem = safe_stem(scene.name);
+  OutputSet out(opts.out_dir);
+
+  out.add(stem + ".costmap.json", costmap_to_json(costmap, scene));
+  std::string cm_dot = costmap_to_dot(costmap, scene);
+  if (opts.svg) add_svg(out, stem + ".costmap.svg", cm_dot, diags);
+  out.add(stem + ".costmap.dot", std::move(cm_dot));
+  std::string costmap_text = costmap_report(costmap, scene, &c->costmap_stats);
+  std::string density_text;
+  if (opts.density_check) {
+    auto t1 = Clock::now();
+    CostmapOptions dopts;
+    dopts.threads = threads;
+    dopts.progress = opts.progress;
+    auto dc = costmap_density_check(scene, *c->world, costmap, diags, dopts);
+    if (dc) {
+      density_text = "density check (2x milestones): " + std::to_string(dc->compared) + " costs compared, mean change " +
+                     fmt(100 * dc->mean_rel_change, 2) + "%, max " + fmt(100 * dc->max_rel_change, 2) + "%, " +
+                     std::to_string(dc->only_dense) + " found only with 2x, " + std::to_string(dc->only_base) +
+                     " lost with 2x\n";
+    }
+    res.stages.push_back({"density", since(t1), "2x milestones"});
+  }
+
+  auto write_report = [&](const std::string& outcome) {
+    std::ostringstream r;
+    r << "rsc compile report\n";
+    r << "scene: " << scene.name << "\n";
+    r << "parameters:\n";
+    for (const auto& [k, v] : parameters_of(scene, threads)) r << "  " << k << " = " << v << "\n";
+    r << "stages:\n";
+    for (const StageFigure& s : res.stages) {
+      char line[96];
+      std::snprintf(line, sizeof line, "  %-12s %9.3f s  ", s.stage.c_str(), s.seconds);
+      r << line << s.sizes << "\n";
+    }
+    r << "costmap:\n" << costmap_text;
+    if (!density_text.empty()) r << density_text;
+    r << "result: " << outcome << "\n";
+    res.report = r.str();
+    out.add(stem + ".report.txt", res.report);
+  };
+
+  if (opts.stop_after != StopAfter::All) {
+    write_report("stopped after the costmap stage");
+    res.status = out.commit(diags) ? CompileResult::Status::Ok : CompileResult::Status::OutputError;
+    res.written = out.paths();
+    res.summary = costmap_text;
+    return res;
+  }
+  if (!c->solution) {
+    res.status = c->status;
+    return res;
+  }
+  const GameSolution& sol = *c->solution;
+  res.value = sol.value;
+  res.winning = sol.winning;
+
+  // --- outputs
+  auto t0 = Clock::now();
+  std::string outcome = std::string(sol.winning ? "WINNING" : "NOT WINNING") + ": E_p = " + fmt(sol.value) +
+                        (sol.winning ? " <= E = " : (std::isinf(sol.value) ? " (the task cannot be guaranteed), E = " : " > E = ")) +
+                        fmt(scene.task.budget) + " with k = " + std::to_string(scene.task.human_moves) + " human moves";
+  if (!sol.winning) res.why = explain_strategy(sol, 0);
+  if (!sol.winning && !opts.allow_losing) {
+    res.status = CompileResult::Status::NotWinning;
+    res.summary = outcome + "\n";
+    return res;
+  }
+  auto table = make_strategy_table(scene, costmap, c->dfa, sol, parameters_of(scene, threads), diags);
+  if (!table) {
+    res.status = CompileResult::Status::InputError;
+    return res;
+  }
+  out.add(stem + ".rstrat", rt::write_table(*table));
+  out.add(stem + ".strategy.json", strategy_to_json(sol));
+  if (opts.abstraction_json) {
+    Diagnostics adiags;
+    auto aj = abstraction_to_json(*c->abstraction, adiags, opts.max_abstraction_json_states, opts.force_abstraction_json);
+    if (aj) {
+      out.add(stem + ".abstraction.json", std::move(*aj));
+    } else {
+      for (Diagnostic d : adiags.items()) {
+        d.severity = Severity::Warning;
+        diags.add(std::move(d));
+      }
+    }
+  }
+  out.add(stem + ".dfa.json", dfa_to_json(c->dfa));
+  std::string dfa_dot = dfa_to_dot(c->dfa, scene.name + " task");
+  std::string strat_dot = strategy_to_dot(sol);
+  if (opts.svg) {
+    add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
+    add_svg(out, stem + ".strategy.svg", strat_dot, diags);
+  }
+  out.add(stem + ".dfa.dot", std::move(dfa_dot));
+  out.add(stem + ".strategy.dot", std::move(strat_dot));
+  res.stages.push_back({"emit", since(t0), std::to_string(table->rows.size()) + " table rows, " +
+                                                std::to_string(table->paths.size()) + " witness paths"});
+  res.stages.push_back({"total", since(t_all), ""});
+  write_report(outcome);
+  if (!out.commit(diags)) {
+    res.status = CompileResult::Status::OutputError;
+    return res;
+  }
+  res.written = out.paths();
+  res.summary = outcome + "\n";
+  res.status = sol.winning ? CompileResult::Status::Ok : CompileResult::Status::NotWinning;
+  return res;
+}
+
+}  // namespace rsc

@@ -1,0 +1,90 @@
+// The pipeline of DESIGN.md, composed in one place (STYLE.md 6):
+//   scene -> world -> costmap -> DFA -> abstraction -> game -> outputs.
+// Never prints and never exits: returns a result with a status the `rsc` tool maps to an
+// exit code, the outputs to write, and a report.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "compiler/dfa/dfa.hpp"
+#include "compiler/game/abstraction.hpp"
+#include "compiler/game/game.hpp"
+#include "compiler/motion/costmap.hpp"
+#include "compiler/motion/motion.hpp"
+#include "compiler/world/world.hpp"
+#include "lang/diag.hpp"
+#include "lang/ltlf.hpp"
+#include "lang/scene.hpp"
+
+namespace rsc {
+
+enum class StopAfter : std::uint8_t { Scene, World, Costmap, Game, All };
+
+struct CompileOptions {
+  std::string out_dir;              ///< where outputs go (created)
+  StopAfter stop_after = StopAfter::All;
+  int threads = -1;                 ///< -1: the scene's planner.threads
+  std::optional<std::string> algorithm;  ///< override planner.algorithm
+  std::optional<std::uint64_t> seed;     ///< override planner.seed
+  std::optional<int> milestones;         ///< override planner.milestones
+  std::optional<int> human_moves;        ///< override task.human_moves (k)
+  std::optional<double> budget;          ///< override task.budget (E)
+  bool allow_losing = false;        ///< write outputs even when no winning strategy exists
+  bool abstraction_json = true;     ///< write NAME.abstraction.json (size-guarded)
+  bool force_abstraction_json = false;
+  std::uint64_t max_abstraction_json_states = 100'000;
+  std::uint64_t max_game_nodes = 400'000'000;
+  bool svg = true;                  ///< render SVGs next to the DOT files
+  bool density_check = false;       ///< rebuild the costmap with 2x milestones, report change
+  /// Progress of long stages (stage name, done, total); called from the calling thread.
+  std::function<void(std::string_view, std::size_t, std::size_t)> progress;
+};
+
+struct StageFigure {
+  std::string stage;
+  double seconds = 0;
+  std::string sizes;  ///< e.g. "5 roadmaps, 10000 milestones"
+};
+
+struct CompileResult {
+  enum class Status : std::uint8_t { Ok, InputError, NotWinning, ResourceLimit, OutputError };
+  Status status = Status::InputError;
+  std::vector<StageFigure> stages;
+  std::string report;          ///< NAME.report.txt: sizes, times, E_p vs E, parameters
+  std::string summary;         ///< a few lines for the terminal
+  std::string why;             ///< when not winning: reason and spoiling play
+  std::vector<std::string> written;  ///< paths of the files written
+  double value = 0;
+  bool winning = false;
+};
+
+/// Everything the pipeline computed, in memory (for `rsc explain`, `rsc simulate`, tests).
+/// Members are filled stage by stage; a failed stage leaves the later ones empty.
+struct Compiled {
+  FormulaManager fm;
+  std::optional<Scene> scene;
+  Dfa dfa;
+  std::unique_ptr<World> world;
+  std::optional<Costmap> costmap;
+  CostmapStats costmap_stats;
+  std::unique_ptr<Abstraction> abstraction;
+  std::optional<GameSolution> solution;
+  std::vector<StageFigure> stages;
+  CompileResult::Status status = CompileResult::Status::InputError;
+};
+
+/// Runs the stages up to opts.stop_after without writing anything.
+std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,
+                                            Diagnostics& diags, SourceMap& sources);
+
+/// Runs the pipeline on the scene at `path`. Diagnostics (errors and warnings) go to
+/// `diags`; `sources` receives the scene text for rendering them.
+CompileResult compile_scene(const std::string& path, const CompileOptions& opts, Diagnostics& diags,
+                            SourceMap& sources);
+
+}  // namespace rsc

@@ -1,0 +1,164 @@
+#include "compiler/emit/table.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+namespace rsc {
+
+namespace {
+
+rt::Ee to_rt(const EndEffector& ee) {
+  switch (ee.kind) {
+    case EndEffector::Kind::Home: return rt::Ee::home();
+    case EndEffector::Kind::Else: return rt::Ee::elsewhere();
+    case EndEffector::Kind::Location: return rt::Ee::at_location(static_cast<std::uint32_t>(ee.location));
+    case EndEffector::Kind::At:
+      return rt::Ee::at(static_cast<std::uint32_t>(ee.object), static_cast<std::uint32_t>(ee.grasp));
+  }
+  return rt::Ee::home();
+}
+
+rt::Action to_rt(const RobotAction& a) {
+  auto u = [](int x) { return x < 0 ? 0u : static_cast<std::uint32_t>(x); };
+  switch (a.kind) {
+    case RobotAction::Kind::Transit: return rt::Action::transit(u(a.object), u(a.grasp));
+    case RobotAction::Kind::Grab: return rt::Action::grab(u(a.object), u(a.grasp));
+    case RobotAction::Kind::Transfer: return rt::Action::transfer(u(a.object), u(a.grasp), u(a.location));
+    case RobotAction::Kind::Drop: return rt::Action::drop(u(a.object), u(a.grasp), u(a.location));
+  }
+  return {};
+}
+
+rt::PlaceGeom geom(const Pose& p, double tol, double angle_tol) {
+  rt::PlaceGeom g;
+  g.xyz = p.xyz;
+  g.quat = p.quat;
+  g.tolerance = tol;
+  g.angle_tolerance = angle_tol;
+  return g;
+}
+
+}  // namespace
+
+std::optional<rt::StrategyTable> make_strategy_table(
+    const Scene& scene, const Costmap& costmap, const Dfa& dfa, const GameSolution& sol,
+    const std::vector<std::pair<std::string, std::string>>& parameters, Diagnostics& diags) {
+  const Abstraction& abs = sol.abstraction();
+  rt::StrategyTable t;
+  t.scene = scene.name;
+  t.budget = sol.budget;
+  t.human_moves = static_cast<std::uint32_t>(sol.human_moves);
+  t.algorithm = scene.planner.algorithm == PlannerSpec::Algorithm::Recursive ? "recursive" : "start-goal";
+  t.seed = scene.planner.seed;
+  t.parameters = parameters;
+  t.value = sol.value;
+  t.winning = sol.winning;
+
+  for (const Object& o : scene.objects) {
+    t.objects.push_back(o.name);
+    t.object_classes.push_back(o.classes);
+  }
+  for (const Location& l : scene.locations) t.locations.push_back(l.name);
+  for (const Grasp& g : scene.grasps) t.grasps.push_back(g.name);
+  t.atoms = dfa.atoms;
+
+  for (const std::string& atom : dfa.atoms) {
+    auto it = std::find_if(scene.propositions.begin(), scene.propositions.end(),
+                           [&](const Proposition& p) { return p.atom == atom; });
+    if (it == scene.propositions.end() || it->objects.empty()) {
+      diags.error(scene.task.formula_loc, "the task's atom `" + atom + "` names no object of the scene",
+                  "every at(X, L) / holding(X) must name an object or a class that some object has");
+      return std::nullopt;
+    }
+    rt::Proposition p;
+    p.kind = it->kind == Proposition::Kind::At ? rt::PropKind::At : rt::PropKind::Holding;
+    for (int i : it->objects) p.objects.push_back(static_cast<std::uint32_t>(i));
+    p.location = it->kind == Proposition::Kind::At ? static_cast<std::uint32_t>(it->location) : 0;
+    t.propositions.push_back(std::move(p));
+  }
+
+  t.dfa.num_states = dfa.num_states;
+  t.dfa.initial = dfa.initial;
+  t.dfa.accepting = dfa.accepting;
+  for (const DfaEdge& e : dfa.edges) {
+    rt::DfaEdge re;
+    re.src = e.src;
+    re.dst = e.dst;
+    for (const Cube& c : e.cubes) re.cubes.push_back({c.care, c.value});
+    t.dfa.edges.push_back(std::move(re));
+  }
+
+  // Explicit states: v0 and every row's state, ordered by state code (rows are sorted by
+  // (state, q, h), so row order is preserved).
+  std::map<StateId, std::uint32_t> state_index;
+  state_index[sol.start_state] = 0;
+  for (const StrategyRow& r : sol.rows) state_index[r.state] = 0;
+  std::uint32_t next = 0;
+  for (auto& [id, idx] : state_index) {
+    idx = next++;
+    AbsState s = abs.decode(id);
+    rt::AbstractState rs;
+    for (int loc : s.loc) rs.loc.push_back(static_cast<std::uint32_t>(loc));
+    rs.ee = to_rt(s.ee);
+    t.states.push_back(std::move(rs));
+  }
+  t.initial_state = state_index.at(sol.start_state);
+
+  std::map<std::uint32_t, std::uint32_t> path_index;  // costmap path -> table path
+  auto use_path = [&](std::uint32_t p) {
+    auto [it, fresh] = path_index.try_emplace(p, static_cast<std::uint32_t>(t.paths.size()));
+    if (fresh) {
+      rt::WitnessPath wp;
+      wp.waypoints = costmap.paths.at(p);
+      t.paths.push_back(std::move(wp));
+    }
+    return it->second;
+  };
+  for (const StrategyRow& r : sol.rows) {
+    rt::Row row;
+    row.state = state_index.at(r.state);
+    row.q = r.q;
+    row.h = static_cast<std::uint32_t>(r.h);
+    row.action = to_rt(r.action);
+    row.cost = r.cost;
+    row.value = r.value;
+    std::vector<std::uint32_t> order;
+    if (r.argmax >= 0 && static_cast<std::size_t>(r.argmax) < r.witnesses.size()) order.push_back(static_cast<std::uint32_t>(r.argmax));
+    for (std::uint32_t w = 0; w < r.witnesses.size(); ++w)
+      if (static_cast<int>(w) != r.argmax) order.push_back(w);
+    for (std::uint32_t w : order) {
+      std::uint32_t p = r.witnesses[w].path;
+      if (p == WitnessPair::kNoPath || p >= costmap.paths.size()) continue;
+      std::uint32_t idx = use_path(p);
+      if (std::find(row.paths.begin(), row.paths.end(), idx) == row.paths.end()) row.paths.push_back(idx);
+    }
+    t.rows.push_back(std::move(row));
+  }
+
+  t.dof = costmap.dof;
+  t.home = costmap.home;
+  for (const Location& l : scene.locations) t.location_geom.push_back(geom(l.pose, l.tolerance, l.angle_tolerance));
+  double else_tol = scene.else_region ? scene.else_region->min_separation / 2 : 0.05;
+  for (const Pose& p : costmap.else_poses) t.else_samples.push_back(geom(p, else_tol, std::numeric_limits<double>::infinity()));
+  for (std::uint32_t p = 0; p < costmap.num_positions; ++p)
+    for (std::uint32_t g = 0; g < costmap.num_grasps; ++g) {
+      const auto& cfg = costmap.pregrasp[p * costmap.num_grasps + g];
+      if (!cfg) continue;
+      rt::GraspConfig gc;
+      gc.position = p;
+      gc.grasp = g;
+      gc.q = *cfg;
+      t.grasp_configs.push_back(std::move(gc));
+    }
+
+  auto [err, msg] = rt::validate_table(t);
+  if (err != rt::LoadError::Ok) {
+    diags.error({scene.path, 0, 0}, std::string("internal error: the strategy table fails the runtime's checks (") +
+                                        rt::to_string(err) + "): " + msg);
+    return std::nullopt;
+  }
+  return t;
+}
+
+}  // namespace rsc

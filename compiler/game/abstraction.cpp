@@ -1,0 +1,541 @@
+// Abstraction IR (paper Sec. IV-A/B, Algorithm 1) with GetCost (Algorithms 2/3, Sec. IV-C).
+#include "compiler/game/abstraction.hpp"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <memory>
+
+namespace rsc {
+
+namespace {
+
+constexpr int kMaxObjects = 64;
+constexpr int kMaxLocations = 64;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string strip_spaces(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c != ' ' && c != '\t') out.push_back(c);
+  }
+  return out;
+}
+
+// Saturating arithmetic for the state count.
+std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) return std::numeric_limits<std::uint64_t>::max();
+  return a * b;
+}
+std::uint64_t sat_add(std::uint64_t a, std::uint64_t b) {
+  return a > std::numeric_limits<std::uint64_t>::max() - b ? std::numeric_limits<std::uint64_t>::max() : a + b;
+}
+
+}  // namespace
+
+struct Abstraction::Raw {
+  std::array<int, kMaxObjects> loc{};
+  int ee = 0;
+  int held = -1;        // object in the hand, or -1
+  int held_grasp = -1;
+  std::array<int, kMaxLocations> occ{};  // object at location l, or -1
+  int else_count = 0;
+};
+
+Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa)
+    : Abstraction(scene, costmap, dfa, *std::make_unique<Diagnostics>()) {}
+
+Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa, Diagnostics& diags)
+    : scene_(&scene), costmap_(&costmap), dfa_(&dfa) {
+  n_ = static_cast<int>(scene.objects.size());
+  m_ = static_cast<int>(scene.locations.size());
+  g_ = static_cast<int>(scene.grasps.size());
+  p_ = static_cast<int>(costmap.num_positions);
+  const SrcLoc where{scene.path, 0, 0};
+  bool bad = false;
+  if (n_ > kMaxObjects || m_ > kMaxLocations) {
+    diags.error(where, "abstraction: at most 64 objects and 64 locations are supported (scene has " +
+                           std::to_string(n_) + " objects, " + std::to_string(m_) + " locations)");
+    bad = true;
+  }
+  if (static_cast<int>(costmap.num_locations) != m_ || static_cast<int>(costmap.num_grasps) != g_ || p_ < m_ ||
+      costmap.grasp_ok.size() != static_cast<std::size_t>(n_) * p_ * g_ ||
+      costmap.place_ok.size() != static_cast<std::size_t>(n_) * p_ * g_ ||
+      costmap.rules.size() != costmap.roadmaps.size() * costmap.endpoints() * costmap.endpoints() ||
+      costmap.object_shape.size() != static_cast<std::size_t>(n_) || costmap.roadmaps.empty()) {
+    diags.error(where, "abstraction: the costmap does not match the scene (locations, grasps, objects or table sizes)");
+    bad = true;
+  }
+  if (bad) return;
+  loc_radix_ = static_cast<std::uint64_t>(m_ + 1 + g_);
+  ee_radix_ = static_cast<std::uint64_t>(2 + m_ + n_ * g_);
+  // The largest code must fit in 64 bits.
+  long double span = static_cast<long double>(ee_radix_);
+  for (int i = 0; i < n_; ++i) span *= static_cast<long double>(loc_radix_);
+  if (span > static_cast<long double>(std::numeric_limits<std::uint64_t>::max())) {
+    diags.error(where, "abstraction: the state space (" + std::to_string(n_) + " objects, " + std::to_string(m_) +
+                           " locations, " + std::to_string(g_) + " grasps) does not fit 64-bit state codes",
+                "reduce the number of objects");
+    return;
+  }
+  loc_pow_.assign(n_, 0);
+  for (int i = 0; i < n_; ++i) loc_pow_[i] = i == 0 ? ee_radix_ : loc_pow_[i - 1] * loc_radix_;
+  applies_.assign(static_cast<std::size_t>(n_) * g_, 0);
+  for (int i = 0; i < n_; ++i) {
+    const Object& o = scene.objects[i];
+    for (int g = 0; g < g_; ++g) {
+      const Grasp& gr = scene.grasps[g];
+      bool a = gr.classes.empty();
+      for (const std::string& c : gr.classes) {
+        if (c == o.name || std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) a = true;
+      }
+      applies_[static_cast<std::size_t>(i) * g_ + g] = a ? 1 : 0;
+    }
+  }
+  // Atoms of the DFA, matched by text against the scene's propositions.
+  for (const std::string& atom : dfa.atoms) {
+    AtomDef def;
+    bool found = false;
+    const std::string key = strip_spaces(atom);
+    for (const Proposition& p : scene.propositions) {
+      if (strip_spaces(p.atom) != key) continue;
+      found = true;
+      def.holding = p.kind == Proposition::Kind::Holding;
+      def.location = p.location;
+      for (int o : p.objects) {
+        if (o >= 0 && o < n_) def.objects |= std::uint64_t{1} << o;
+      }
+      break;
+    }
+    if (!found) {
+      unmatched_.push_back(atom);
+      def.location = -2;  // never true
+      diags.warning(scene.task.formula_loc, "task atom `" + atom + "` is not a proposition of the scene; it is always false");
+    }
+    atoms_.push_back(def);
+  }
+  for (int p = 0; p < p_; ++p) {
+    for (int g = 0; g < g_; ++g) {
+      const std::size_t idx = static_cast<std::size_t>(p) * g_ + g;
+      if (costmap.pregrasp.empty() || (idx < costmap.pregrasp.size() && costmap.pregrasp[idx].has_value())) {
+        free_else_starts_.push_back(costmap.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g)));
+      }
+    }
+  }
+  ok_ = true;
+}
+
+bool Abstraction::grasp_applies(int object, int grasp) const {
+  return applies_[static_cast<std::size_t>(object) * g_ + grasp] != 0;
+}
+
+void Abstraction::decode_raw(StateId s, Raw& r) const {
+  r.ee = static_cast<int>(s % ee_radix_);
+  s /= ee_radix_;
+  r.held = -1;
+  r.held_grasp = -1;
+  r.else_count = 0;
+  std::fill(r.occ.begin(), r.occ.begin() + m_, -1);
+  for (int i = 0; i < n_; ++i) {
+    const int v = static_cast<int>(s % loc_radix_);
+    s /= loc_radix_;
+    r.loc[i] = v;
+    if (v < m_) {
+      r.occ[v] = i;
+    } else if (v == m_) {
+      ++r.else_count;
+    } else {
+      r.held = i;
+      r.held_grasp = v - m_ - 1;
+    }
+  }
+}
+
+StateId Abstraction::encode_raw(const Raw& r) const {
+  StateId s = 0;
+  for (int i = n_ - 1; i >= 0; --i) s = s * loc_radix_ + static_cast<StateId>(r.loc[i]);
+  return s * ee_radix_ + static_cast<StateId>(r.ee);
+}
+
+AbsState Abstraction::decode(StateId s) const {
+  Raw r;
+  decode_raw(s, r);
+  AbsState out;
+  out.loc.assign(r.loc.begin(), r.loc.begin() + n_);
+  if (r.ee == 0) {
+    out.ee.kind = EndEffector::Kind::Home;
+  } else if (r.ee == 1) {
+    out.ee.kind = EndEffector::Kind::Else;
+  } else if (r.ee < 2 + m_) {
+    out.ee.kind = EndEffector::Kind::Location;
+    out.ee.location = r.ee - 2;
+  } else {
+    out.ee.kind = EndEffector::Kind::At;
+    out.ee.object = (r.ee - 2 - m_) / g_;
+    out.ee.grasp = (r.ee - 2 - m_) % g_;
+  }
+  return out;
+}
+
+StateId Abstraction::encode(const AbsState& s) const {
+  Raw r;
+  for (int i = 0; i < n_; ++i) r.loc[i] = s.loc[i];
+  switch (s.ee.kind) {
+    case EndEffector::Kind::Home: r.ee = 0; break;
+    case EndEffector::Kind::Else: r.ee = 1; break;
+    case EndEffector::Kind::Location: r.ee = 2 + s.ee.location; break;
+    case EndEffector::Kind::At: r.ee = 2 + m_ + s.ee.object * g_ + s.ee.grasp; break;
+  }
+  return encode_raw(r);
+}
+
+bool Abstraction::valid(const AbsState& s) const {
+  if (static_cast<int>(s.loc.size()) != n_) return false;
+  std::vector<int> seen(m_, 0);
+  int held = 0;
+  for (int v : s.loc) {
+    if (v < 0 || v > m_ + g_) return false;
+    if (v < m_ && seen[v]++ > 0) return false;
+    if (v > m_) ++held;
+  }
+  if (held > 1) return false;
+  switch (s.ee.kind) {
+    case EndEffector::Kind::Home: return held == 0;
+    case EndEffector::Kind::Else: return true;
+    case EndEffector::Kind::Location: return held == 1 && s.ee.location >= 0 && s.ee.location < m_;
+    case EndEffector::Kind::At:
+      return held == 0 && s.ee.object >= 0 && s.ee.object < n_ && s.ee.grasp >= 0 && s.ee.grasp < g_;
+  }
+  return false;
+}
+
+std::uint64_t Abstraction::count_valid_states() const {
+  // placements(k): ways to put k objects on distinct locations or in ELSE.
+  auto placements = [&](int k) {
+    std::uint64_t total = 0;
+    std::uint64_t binom = 1;  // C(k, j)
+    for (int j = 0; j <= k; ++j) {
+      const int at = k - j;  // objects on locations
+      if (at <= m_) {
+        std::uint64_t perm = 1;
+        for (int t = 0; t < at; ++t) perm = sat_mul(perm, static_cast<std::uint64_t>(m_ - t));
+        total = sat_add(total, sat_mul(binom, perm));
+      }
+      binom = binom * static_cast<std::uint64_t>(k - j) / static_cast<std::uint64_t>(j + 1);
+    }
+    return total;
+  };
+  const std::uint64_t empty = sat_mul(placements(n_), static_cast<std::uint64_t>(2 + n_ * g_));
+  const std::uint64_t holding = n_ > 0 ? sat_mul(sat_mul(static_cast<std::uint64_t>(n_ * g_), placements(n_ - 1)),
+                                                 static_cast<std::uint64_t>(m_ + 1))
+                                       : 0;
+  return sat_add(empty, holding);
+}
+
+StateId Abstraction::initial() const {
+  Raw r;
+  for (int i = 0; i < n_; ++i) {
+    const int init = scene_->objects[i].initial;
+    r.loc[i] = (init >= 0 && init < m_) ? init : m_;
+  }
+  r.ee = 0;
+  return encode_raw(r);
+}
+
+bool Abstraction::rule_satisfied(const CostRule& rule, int object, const Raw& raw) const {
+  const int others_else = raw.else_count - ((object >= 0 && raw.loc[object] == m_) ? 1 : 0);
+  for (std::uint32_t c : rule.cond) {
+    if (static_cast<int>(c) < m_) {
+      const int o = raw.occ[c];
+      if (o != -1 && o != object) return false;
+    } else if (others_else > 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+double Abstraction::get_cost(int roadmap, const std::vector<std::uint32_t>& starts,
+                             const std::vector<std::uint32_t>& goals, int object, const Raw& raw,
+                             RobotEdge* edge) const {
+  if (starts.empty() || goals.empty()) return kInf;
+  double worst = 0;
+  for (std::uint32_t s : starts) {
+    for (std::uint32_t g : goals) {
+      WitnessPair w{s, g, 0, WitnessPair::kNoPath};
+      if (s != g) {
+        double best = kInf;
+        for (const CostRule& rule : costmap_->at(static_cast<std::size_t>(roadmap), s, g)) {
+          if (rule.cost < best && rule_satisfied(rule, object, raw)) {
+            best = rule.cost;
+            w.path = rule.path;
+          }
+        }
+        if (best == kInf) return kInf;
+        w.cost = best;
+      }
+      if (edge != nullptr) {
+        edge->witnesses.push_back(w);
+        if (edge->argmax < 0 || w.cost > worst) edge->argmax = static_cast<int>(edge->witnesses.size()) - 1;
+      }
+      worst = std::max(worst, w.cost);
+    }
+  }
+  return worst;
+}
+
+void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool witnesses) const {
+  out.clear();
+  Raw r;
+  decode_raw(s, r);
+  const Costmap& cm = *costmap_;
+  const auto G = static_cast<std::uint32_t>(g_);
+  // Endpoints of pre-grasp g at an object's loc value (every Else sample for ELSE).
+  auto endpoints_at = [&](int loc, int g, std::vector<std::uint32_t>& eps) {
+    eps.clear();
+    if (loc < m_) {
+      eps.push_back(cm.endpoint(static_cast<std::uint32_t>(loc), static_cast<std::uint32_t>(g)));
+    } else if (loc == m_) {
+      for (int p = m_; p < p_; ++p) eps.push_back(cm.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g)));
+    }
+  };
+  std::vector<std::uint32_t> starts;
+  std::vector<std::uint32_t> goals;
+  RobotEdge e;
+  const std::uint64_t here = label_raw(r, -1, 0);
+  if (r.held < 0) {
+    // transit(i, g): free-hand roadmap 0.
+    if (r.ee == 0) {
+      starts.assign(1, Costmap::home_endpoint());
+    } else if (r.ee == 1) {
+      starts = free_else_starts_;
+    } else {
+      const int j = (r.ee - 2 - m_) / g_;
+      const int gj = (r.ee - 2 - m_) % g_;
+      endpoints_at(r.loc[j], gj, starts);
+    }
+    for (int i = 0; i < n_; ++i) {
+      for (int g = 0; g < g_; ++g) {
+        if (!grasp_applies(i, g)) continue;
+        const int target_ee = 2 + m_ + i * g_ + g;
+        if (r.ee == target_ee) continue;
+        endpoints_at(r.loc[i], g, goals);
+        e = RobotEdge{};
+        e.action = {RobotAction::Kind::Transit, i, g, -1};
+        e.roadmap = 0;
+        const double c = get_cost(0, starts, goals, i, r, witnesses ? &e : nullptr);
+        if (c == kInf) continue;
+        e.cost = c;
+        e.to = successor(s, r, -1, 0, target_ee);
+        e.label = here;
+        out.push_back(std::move(e));
+      }
+    }
+    // grab: ee = AT(i, g), GRASP feasible at loc_i (every Else sample for ELSE).
+    if (r.ee >= 2 + m_) {
+      const int i = (r.ee - 2 - m_) / g_;
+      const int g = (r.ee - 2 - m_) % g_;
+      const int li = r.loc[i];
+      bool feasible = false;
+      if (li < m_) {
+        feasible = cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(li), static_cast<std::uint32_t>(g));
+      } else if (li == m_ && p_ > m_) {
+        feasible = true;
+        for (int p = m_; p < p_; ++p) {
+          feasible = feasible && cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
+        }
+      }
+      if (feasible && scene_->costs.grasp < kInf) {
+        e = RobotEdge{};
+        e.action = {RobotAction::Kind::Grab, i, g, -1};
+        e.cost = scene_->costs.grasp;
+        e.to = successor(s, r, i, m_ + 1 + g, li < m_ ? 2 + li : 1);
+        e.label = label_raw(r, i, m_ + 1 + g);
+        out.push_back(std::move(e));
+      }
+    }
+  } else {
+    const int i = r.held;
+    const int g = r.held_grasp;
+    const std::size_t hr_idx = static_cast<std::size_t>(cm.object_shape[i]) * G + static_cast<std::uint32_t>(g);
+    const int roadmap = hr_idx < cm.holding_roadmap.size() ? cm.holding_roadmap[hr_idx] : -1;
+    // transfer(l): holding roadmap of (shape of i, g).
+    if (roadmap >= 0) {
+      if (r.ee == 1) {
+        endpoints_at(m_, g, starts);
+      } else {
+        endpoints_at(r.ee - 2, g, starts);
+      }
+      for (int l = 0; l < m_; ++l) {
+        if (r.ee == 2 + l) continue;
+        goals.assign(1, cm.endpoint(static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g)));
+        e = RobotEdge{};
+        e.action = {RobotAction::Kind::Transfer, i, g, l};
+        e.roadmap = roadmap;
+        const double c = get_cost(roadmap, starts, goals, i, r, witnesses ? &e : nullptr);
+        if (c == kInf) continue;
+        e.cost = c;
+        e.to = successor(s, r, -1, 0, 2 + l);
+        e.label = here;
+        out.push_back(std::move(e));
+      }
+    }
+    // drop: ee = l, l unoccupied, PLACE feasible.
+    if (r.ee >= 2 && r.ee < 2 + m_) {
+      const int l = r.ee - 2;
+      if (r.occ[l] == -1 &&
+          cm.place_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g)) &&
+          scene_->costs.place < kInf) {
+        e = RobotEdge{};
+        e.action = {RobotAction::Kind::Drop, i, g, l};
+        e.cost = scene_->costs.place;
+        e.to = successor(s, r, i, l, 2 + m_ + i * g_ + g);
+        e.label = label_raw(r, i, l);
+        out.push_back(std::move(e));
+      }
+    }
+  }
+}
+
+void Abstraction::human_actions(StateId s, std::vector<HumanEdge>& out) const {
+  out.clear();
+  Raw r;
+  decode_raw(s, r);
+  for (int i = 0; i < n_; ++i) {
+    const int li = r.loc[i];
+    if (li > m_) continue;  // in the hand
+    const bool ee_at_i = r.ee >= 2 + m_ && (r.ee - 2 - m_) / g_ == i;
+    for (int t = -1; t < m_; ++t) {
+      if (t >= 0 && r.occ[t] != -1) continue;  // occupied (also excludes t == loc_i)
+      const int nl = t < 0 ? m_ : t;
+      out.push_back({i, t, successor(s, r, i, nl, ee_at_i ? 1 : r.ee), label_raw(r, i, nl)});
+    }
+  }
+}
+
+std::uint64_t Abstraction::label(StateId s) const {
+  Raw r;
+  decode_raw(s, r);
+  return label_raw(r, -1, 0);
+}
+
+std::uint64_t Abstraction::label_raw(const Raw& r, int changed, int new_loc) const {
+  std::uint64_t letter = 0;
+  int held = r.held;
+  if (changed >= 0) {
+    if (new_loc > m_) {
+      held = changed;
+    } else if (held == changed) {
+      held = -1;
+    }
+  }
+  for (std::size_t b = 0; b < atoms_.size(); ++b) {
+    const AtomDef& a = atoms_[b];
+    bool v = false;
+    if (a.holding) {
+      v = held >= 0 && ((a.objects >> held) & 1u) != 0;
+    } else if (a.location >= 0 && a.location < m_) {
+      int o = r.occ[a.location];
+      if (changed >= 0) {
+        if (new_loc == a.location) {
+          o = changed;
+        } else if (o == changed) {
+          o = -1;
+        }
+      }
+      v = o >= 0 && ((a.objects >> o) & 1u) != 0;
+    }
+    if (v) letter |= std::uint64_t{1} << b;
+  }
+  return letter;
+}
+
+StateId Abstraction::successor(StateId s, const Raw& r, int obj, int new_loc, int new_ee) const {
+  StateId t = s - static_cast<StateId>(r.ee) + static_cast<StateId>(new_ee);
+  if (obj >= 0) {
+    t = t - loc_pow_[obj] * static_cast<StateId>(r.loc[obj]) + loc_pow_[obj] * static_cast<StateId>(new_loc);
+  }
+  return t;
+}
+
+std::vector<std::string> Abstraction::label_atoms(StateId s) const {
+  const std::uint64_t letter = label(s);
+  std::vector<std::string> out;
+  for (std::size_t b = 0; b < dfa_->atoms.size(); ++b) {
+    if (((letter >> b) & 1u) != 0) out.push_back(dfa_->atoms[b]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string Abstraction::loc_name(int loc) const {
+  if (loc >= 0 && loc < m_) return scene_->locations[loc].name;
+  if (loc == m_) return "else";
+  return "hand:" + scene_->grasps[loc - m_ - 1].name;
+}
+
+std::string Abstraction::ee_name(const EndEffector& ee) const {
+  switch (ee.kind) {
+    case EndEffector::Kind::Home: return "home";
+    case EndEffector::Kind::Else: return "else";
+    case EndEffector::Kind::Location: return scene_->locations[ee.location].name;
+    case EndEffector::Kind::At: return "at:" + scene_->objects[ee.object].name + ":" + scene_->grasps[ee.grasp].name;
+  }
+  return "?";
+}
+
+std::string Abstraction::state_name(StateId s) const {
+  const AbsState a = decode(s);
+  std::string out;
+  for (int i = 0; i < n_; ++i) {
+    if (i > 0) out += ' ';
+    out += scene_->objects[i].name;
+    out += ':';
+    const int v = a.loc[i];
+    if (v > m_) {
+      out += "hand(" + scene_->grasps[v - m_ - 1].name + ")";
+    } else {
+      out += loc_name(v);
+    }
+  }
+  out += " | ee=";
+  if (a.ee.kind == EndEffector::Kind::At) {
+    out += "at(" + scene_->objects[a.ee.object].name + "," + scene_->grasps[a.ee.grasp].name + ")";
+  } else {
+    out += ee_name(a.ee);
+  }
+  return out;
+}
+
+std::string Abstraction::action_name(const RobotAction& a) const {
+  switch (a.kind) {
+    case RobotAction::Kind::Transit:
+      return "transit(" + scene_->objects[a.object].name + "," + scene_->grasps[a.grasp].name + ")";
+    case RobotAction::Kind::Grab: return "grab";
+    case RobotAction::Kind::Transfer: return "transfer(" + scene_->locations[a.location].name + ")";
+    case RobotAction::Kind::Drop: return "drop";
+  }
+  return "?";
+}
+
+std::string Abstraction::action_name(const HumanEdge& e) const {
+  return "move(" + scene_->objects[e.object].name + "," + (e.target < 0 ? std::string("else") : scene_->locations[e.target].name) + ")";
+}
+
+std::string Abstraction::action_text(const RobotAction& a) const {
+  const std::string obj = a.object >= 0 ? scene_->objects[a.object].name : "?";
+  const std::string gr = a.grasp >= 0 ? scene_->grasps[a.grasp].name : "?";
+  switch (a.kind) {
+    case RobotAction::Kind::Transit: return "move the empty hand to grasp " + obj + " with " + gr;
+    case RobotAction::Kind::Grab: return "grab " + obj + " with " + gr;
+    case RobotAction::Kind::Transfer: return "carry " + obj + " to " + scene_->locations[a.location].name;
+    case RobotAction::Kind::Drop: return "place " + obj + " at " + scene_->locations[a.location].name;
+  }
+  return "?";
+}
+
+std::string Abstraction::action_text(const HumanEdge& e) const {
+  return scene_->objects[e.object].name + " to " + (e.target < 0 ? std::string("else") : scene_->locations[e.target].name);
+}
+
+}  // namespace rsc

@@ -1,0 +1,204 @@
+// The abstraction IR G = (V, v0, As, Ae, F, Pi, rho) of the paper (Sec. IV-A/B, Algorithm 1),
+// with the action costs F bound to a costmap by GetCost (Sec. IV-C, Algorithms 2 and 3).
+// Semantics exactly as DESIGN.md "Abstract states", "Robot actions", "Human actions",
+// "Labels", "Costmap conditions".
+//
+// Compact representation: a state is a 64-bit mixed-radix code (StateId); successors are
+// computed on demand, nothing is stored per state. Encoding (documented in docs/game.md):
+//   loc value of object i:  0..m-1 = location l, m = ELSE, m+1+g = HAND(g)   (radix m+1+G)
+//   ee value:               0 = HOME, 1 = ELSE, 2+l = location l (holding), 2+m+i*G+g = AT(i,g)
+//                                                                             (radix 2+m+n*G)
+//   code = ee + Ree * (loc_0 + Rloc * (loc_1 + Rloc * (... loc_{n-1})))
+// with m = |L|, G = number of scene grasps, n = number of objects.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "compiler/dfa/dfa.hpp"
+#include "compiler/motion/costmap.hpp"
+#include "lang/diag.hpp"
+#include "lang/scene.hpp"
+
+namespace rsc {
+
+/// A state of the abstraction, as its mixed-radix code (see the file comment).
+using StateId = std::uint64_t;
+
+/// Where the end-effector is (DESIGN.md "Abstract states").
+struct EndEffector {
+  enum class Kind : std::uint8_t {
+    Home,      ///< hand empty, home configuration
+    Else,      ///< hand empty: none of the others; holding: where it picked its object from Else
+    Location,  ///< holding: pre-image of PLACE at `location`
+    At,        ///< hand empty: pre-image of grasp `grasp` for object `object`
+  };
+  Kind kind = Kind::Home;
+  int object = -1;    ///< At
+  int grasp = -1;     ///< At
+  int location = -1;  ///< Location
+  friend bool operator==(const EndEffector&, const EndEffector&) = default;
+};
+
+/// The decoded form of a state. loc[i]: 0..m-1 = location, Abstraction::else_value() = ELSE,
+/// Abstraction::hand_value(g) = HAND(g).
+struct AbsState {
+  std::vector<int> loc;
+  EndEffector ee;
+  friend bool operator==(const AbsState&, const AbsState&) = default;
+};
+
+/// A robot action of As. Ordering (for deterministic tie-breaking) is the tuple
+/// (kind, object, grasp, location) with kinds ordered Transit < Grab < Transfer < Drop.
+struct RobotAction {
+  enum class Kind : std::uint8_t { Transit, Grab, Transfer, Drop };
+  Kind kind = Kind::Transit;
+  int object = -1;    ///< transit: target object; grab/transfer/drop: the object concerned
+  int grasp = -1;     ///< transit: target grasp; grab/transfer/drop: the grasp used
+  int location = -1;  ///< transfer/drop: the location; -1 otherwise
+  friend bool operator==(const RobotAction&, const RobotAction&) = default;
+  friend bool operator<(const RobotAction& a, const RobotAction& b) {
+    if (a.kind != b.kind) return a.kind < b.kind;
+    if (a.object != b.object) return a.object < b.object;
+    if (a.grasp != b.grasp) return a.grasp < b.grasp;
+    return a.location < b.location;
+  }
+};
+
+/// One (start configuration, goal configuration) pair a motion action's GetCost maxed over:
+/// costmap endpoints (Costmap::endpoint numbering), the cost of the rule chosen for it
+/// (the least-cost rule satisfied in the state) and that rule's witness path id
+/// (index into Costmap::paths; kNoPath when start == goal, which costs 0 with no motion).
+struct WitnessPair {
+  static constexpr std::uint32_t kNoPath = 0xffffffffu;
+  std::uint32_t start = 0;
+  std::uint32_t goal = 0;
+  double cost = 0;
+  std::uint32_t path = kNoPath;
+};
+
+/// An enabled robot action from a state, with its finite cost F(v, a).
+struct RobotEdge {
+  RobotAction action;
+  StateId to = 0;
+  double cost = 0;
+  /// Roadmap the motion uses (0 = free hand), -1 for grab/drop.
+  int roadmap = -1;
+  /// Filled only when witnesses are requested: every pair GetCost maxed over, in
+  /// (start, goal) order; `argmax` indexes the pair that gave the cost (first maximum).
+  std::vector<WitnessPair> witnesses;
+  int argmax = -1;
+  /// rho(to), the letter of the successor (same as Abstraction::label(to)).
+  std::uint64_t label = 0;
+};
+
+/// A human move move(i, t) of Ae; target -1 = ELSE.
+struct HumanEdge {
+  int object = 0;
+  int target = -1;
+  StateId to = 0;
+  std::uint64_t label = 0;  ///< rho(to)
+};
+
+/// The abstraction of a scene over a costmap, labelled over the atoms of a DFA.
+/// Stores the three inputs by reference: they must outlive the Abstraction.
+class Abstraction {
+ public:
+  /// Builds the abstraction. Problems (too many objects for 64-bit codes, a DFA atom that
+  /// is not a proposition of the scene, a costmap of the wrong size) are reported in
+  /// `diags`; check ok() before use.
+  Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa, Diagnostics& diags);
+  /// Same, discarding diagnostics.
+  Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa);
+
+  /// Whether construction succeeded (every other member requires it).
+  [[nodiscard]] bool ok() const { return ok_; }
+
+  [[nodiscard]] int num_objects() const { return n_; }
+  [[nodiscard]] int num_locations() const { return m_; }
+  [[nodiscard]] int num_grasps() const { return g_; }
+  [[nodiscard]] int else_value() const { return m_; }
+  [[nodiscard]] int hand_value(int grasp) const { return m_ + 1 + grasp; }
+  [[nodiscard]] bool is_hand(int loc) const { return loc > m_; }
+  [[nodiscard]] const Scene& scene() const { return *scene_; }
+  [[nodiscard]] const Costmap& costmap() const { return *costmap_; }
+  [[nodiscard]] const Dfa& dfa() const { return *dfa_; }
+
+  /// v0: objects at their initial locations (ELSE when Object::initial = -1), hand empty,
+  /// ee = HOME.
+  [[nodiscard]] StateId initial() const;
+
+  [[nodiscard]] AbsState decode(StateId s) const;
+  [[nodiscard]] StateId encode(const AbsState& s) const;
+  /// Validity (DESIGN.md): no two objects at one location, at most one in the hand, ee
+  /// consistent with the hand.
+  [[nodiscard]] bool valid(const AbsState& s) const;
+  /// Number of valid states (combinatorial count, saturating at UINT64_MAX).
+  [[nodiscard]] std::uint64_t count_valid_states() const;
+
+  /// The enabled robot actions from `s` with finite cost, in RobotAction order (replaces
+  /// the contents of `out`). With `witnesses`, each edge carries its GetCost pairs.
+  void robot_actions(StateId s, std::vector<RobotEdge>& out, bool witnesses = false) const;
+  /// The human moves from `s`, ordered by (object, target) with ELSE (-1) first.
+  void human_actions(StateId s, std::vector<HumanEdge>& out) const;
+
+  /// rho(v) as a letter over dfa().atoms (bit b = atoms[b] true).
+  [[nodiscard]] std::uint64_t label(StateId s) const;
+  /// The true atoms of rho(v), sorted.
+  [[nodiscard]] std::vector<std::string> label_atoms(StateId s) const;
+  /// DFA atoms that no scene proposition defines (always false).
+  [[nodiscard]] const std::vector<std::string>& unmatched_atoms() const { return unmatched_; }
+
+  /// "w1:table_1 w2:else black:hand(top) | ee=support_1"
+  [[nodiscard]] std::string state_name(StateId s) const;
+  /// Loc value as in abstraction.json: "table_1", "else", "hand:top".
+  [[nodiscard]] std::string loc_name(int loc) const;
+  /// Ee as in abstraction.json: "home", "else", "at:w1:top", "table_1".
+  [[nodiscard]] std::string ee_name(const EndEffector& ee) const;
+  /// "transit(w1,top)", "grab", "transfer(support_1)", "drop".
+  [[nodiscard]] std::string action_name(const RobotAction& a) const;
+  /// "move(w1,else)".
+  [[nodiscard]] std::string action_name(const HumanEdge& e) const;
+  /// Longer readable forms: "grab w1 with top", "drop w1 at support_1", ...
+  [[nodiscard]] std::string action_text(const RobotAction& a) const;
+  [[nodiscard]] std::string action_text(const HumanEdge& e) const;
+
+  /// Whether grasp g applies to object i (Grasp::classes empty, or naming the object or
+  /// one of its classes).
+  [[nodiscard]] bool grasp_applies(int object, int grasp) const;
+
+ private:
+  struct AtomDef {
+    bool holding = false;
+    int location = -1;
+    std::uint64_t objects = 0;  // bit mask
+  };
+  // Raw decoded form for the hot paths.
+  struct Raw;
+  void decode_raw(StateId s, Raw& r) const;
+  [[nodiscard]] StateId encode_raw(const Raw& r) const;
+  // rho of r with object `changed` (if >= 0) moved to loc value `new_loc`.
+  [[nodiscard]] std::uint64_t label_raw(const Raw& r, int changed, int new_loc) const;
+  // Code of s (decoded as r) with object obj (if >= 0) at new_loc and ee = new_ee.
+  [[nodiscard]] StateId successor(StateId s, const Raw& r, int obj, int new_loc, int new_ee) const;
+  // GetCost over roadmap r between two endpoint sets, acting on `object`, in state r.
+  [[nodiscard]] double get_cost(int roadmap, const std::vector<std::uint32_t>& starts,
+                                const std::vector<std::uint32_t>& goals, int object, const Raw& raw,
+                                RobotEdge* edge) const;
+  [[nodiscard]] bool rule_satisfied(const CostRule& rule, int object, const Raw& raw) const;
+
+  const Scene* scene_ = nullptr;
+  const Costmap* costmap_ = nullptr;
+  const Dfa* dfa_ = nullptr;
+  bool ok_ = false;
+  int n_ = 0, m_ = 0, g_ = 0, p_ = 0;
+  std::uint64_t loc_radix_ = 0, ee_radix_ = 0;
+  std::vector<std::uint64_t> loc_pow_;      // ee_radix * loc_radix^i
+  std::vector<std::uint8_t> applies_;       // [i*G+g]
+  std::vector<AtomDef> atoms_;
+  std::vector<std::string> unmatched_;
+  std::vector<std::uint32_t> free_else_starts_;  // every existing pre-grasp endpoint
+};
+
+}  // namespace rsc

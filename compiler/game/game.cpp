@@ -1,0 +1,589 @@
+// The min-max reachability game of DESIGN.md "The game" (paper Sec. V-A, its ref. [6]),
+// built on the fly and solved layer by layer with a Dijkstra-style propagation.
+#include "compiler/game/game.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <queue>
+#include <unordered_map>
+
+namespace rsc {
+
+namespace {
+
+std::uint64_t mix(StateId s, std::uint32_t q) {
+  std::uint64_t h = s * 0x9E3779B97F4A7C15ull ^ (static_cast<std::uint64_t>(q) + 0x632BE59BD9B4E019ull);
+  h ^= h >> 31;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 29;
+  return h;
+}
+
+std::string num(double v) {
+  if (v == kInfinity) return "inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  std::string s = buf;
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  if (s == "-0") s = "0";
+  return s;
+}
+
+constexpr std::uint16_t kNone = 0xffff;
+
+}  // namespace
+
+std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter) {
+  std::size_t b = 0;
+  std::size_t e = dfa.edges.size();
+  if (dfa.edge_begin.size() > q + 1) {
+    b = dfa.edge_begin[q];
+    e = dfa.edge_begin[q + 1];
+  }
+  for (std::size_t k = b; k < e; ++k) {
+    const DfaEdge& ed = dfa.edges[k];
+    if (ed.src != q) continue;
+    for (const Cube& c : ed.cubes) {
+      if (c.matches(letter)) return ed.dst;
+    }
+  }
+  return q;  // incomplete DFA: stay (never happens for a complete one)
+}
+
+GameOptions GameOptions::from_scene(const Scene& scene) {
+  GameOptions o;
+  o.human_moves = scene.task.human_moves;
+  o.budget = scene.task.budget;
+  return o;
+}
+
+std::int64_t GameSolution::find(StateId s, std::uint32_t q) const {
+  if (table_.empty()) return -1;
+  const std::size_t mask = table_.size() - 1;
+  const std::uint64_t h = mix(s, q);
+  const std::uint64_t tag = h >> 32;
+  for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
+    const std::uint64_t e = table_[slot];
+    if (e == 0) return -1;
+    const std::uint32_t i = static_cast<std::uint32_t>(e) - 1;
+    if ((e >> 32) == tag && key_state_[i] == s && key_q_[i] == q) return static_cast<std::int64_t>(i);
+  }
+}
+
+bool GameSolution::accepting(std::uint32_t q) const {
+  const Dfa& d = abs_->dfa();
+  return q < d.accepting.size() && d.accepting[q] != 0;
+}
+
+std::uint32_t GameSolution::step(std::uint32_t q, StateId s) const { return dfa_step(abs_->dfa(), q, abs_->label(s)); }
+
+double GameSolution::robot_value(StateId s, std::uint32_t q, int h) const {
+  if (accepting(q)) return 0;
+  const std::int64_t x = find(s, q);
+  if (x < 0 || h < 0 || h >= static_cast<int>(robot_val_.size())) return kInfinity;
+  return robot_val_[h][static_cast<std::size_t>(x)];
+}
+
+double GameSolution::human_value(StateId s, std::uint32_t q, int h) const {
+  if (accepting(q)) return 0;
+  const std::int64_t x = find(s, q);
+  if (x < 0 || h < 0 || h >= static_cast<int>(human_val_.size())) return kInfinity;
+  return human_val_[h][static_cast<std::size_t>(x)];
+}
+
+std::optional<StrategyRow> GameSolution::choice(StateId s, std::uint32_t q, int h) const {
+  if (accepting(q)) return std::nullopt;
+  const std::int64_t x = find(s, q);
+  if (x < 0 || h < 0 || h >= static_cast<int>(choice_.size())) return std::nullopt;
+  const std::uint16_t c = choice_[h][static_cast<std::size_t>(x)];
+  if (c == kNone) return std::nullopt;
+  std::vector<RobotEdge> edges;
+  abs_->robot_actions(s, edges, true);
+  if (c >= edges.size()) return std::nullopt;
+  RobotEdge& e = edges[c];
+  StrategyRow row;
+  row.state = s;
+  row.q = q;
+  row.h = h;
+  row.action = e.action;
+  row.next = e.to;
+  row.next_q = step(q, e.to);
+  row.cost = e.cost;
+  row.value = robot_val_[h][static_cast<std::size_t>(x)];
+  row.roadmap = e.roadmap;
+  row.witnesses = std::move(e.witnesses);
+  row.argmax = e.argmax;
+  return row;
+}
+
+/// Builds the explored product and runs the layered propagation (friend of GameSolution).
+class GameBuilder {
+ public:
+  GameBuilder(const Abstraction& abs, const GameOptions& opts, GameSolution& sol)
+      : abs_(abs), dfa_(abs.dfa()), opts_(opts), sol_(sol) {
+    sol_.abs_ = &abs;
+  }
+
+  bool explore(Diagnostics& diags);
+  void solve();
+  void extract_rows();
+  void spoil();
+
+ private:
+  std::uint32_t intern(StateId s, std::uint32_t q);
+  void grow();
+  std::uint32_t step(std::uint32_t q, std::uint64_t letter);
+  [[nodiscard]] bool accepting(std::uint32_t q) const { return q < dfa_.accepting.size() && dfa_.accepting[q] != 0; }
+
+  const Abstraction& abs_;
+  const Dfa& dfa_;
+  const GameOptions& opts_;
+  GameSolution& sol_;
+  std::vector<std::unordered_map<std::uint64_t, std::uint32_t>> step_cache_;
+  // Forward robot edges (CSR by pair): cost; reverse edges: predecessor pair and forward index.
+  struct Fwd {
+    std::uint32_t succ;
+    std::uint16_t action;  // index into Abstraction::robot_actions of the source
+    double cost;
+  };
+  struct Rev {
+    std::uint32_t pred;
+    std::uint16_t action;
+    double cost;
+  };
+  std::vector<Rev> rev_;
+  std::vector<std::uint64_t> rev_begin_;
+  // Forward human edges (CSR by pair).
+  std::vector<std::uint64_t> hum_begin_;
+  std::vector<std::uint32_t> hum_succ_;
+};
+
+void GameBuilder::grow() {
+  std::vector<std::uint64_t>& t = sol_.table_;
+  const std::size_t size = t.empty() ? 1024 : t.size() * 2;
+  t.assign(size, 0);
+  const std::size_t mask = size - 1;
+  for (std::size_t i = 0; i < sol_.key_state_.size(); ++i) {
+    const std::uint64_t h = mix(sol_.key_state_[i], sol_.key_q_[i]);
+    std::size_t slot = h & mask;
+    while (t[slot] != 0) slot = (slot + 1) & mask;
+    t[slot] = ((h >> 32) << 32) | static_cast<std::uint64_t>(i + 1);
+  }
+}
+
+std::uint32_t GameBuilder::intern(StateId s, std::uint32_t q) {
+  if ((sol_.key_state_.size() + 1) * 2 > sol_.table_.size()) grow();
+  std::vector<std::uint64_t>& t = sol_.table_;
+  const std::size_t mask = t.size() - 1;
+  const std::uint64_t h = mix(s, q);
+  const std::uint64_t tag = h >> 32;
+  std::size_t slot = h & mask;
+  for (;; slot = (slot + 1) & mask) {
+    const std::uint64_t e = t[slot];
+    if (e == 0) break;
+    const std::uint32_t i = static_cast<std::uint32_t>(e) - 1;
+    if ((e >> 32) == tag && sol_.key_state_[i] == s && sol_.key_q_[i] == q) return i;
+  }
+  sol_.key_state_.push_back(s);
+  sol_.key_q_.push_back(q);
+  t[slot] = (tag << 32) | static_cast<std::uint64_t>(sol_.key_state_.size());
+  return static_cast<std::uint32_t>(sol_.key_state_.size() - 1);
+}
+
+std::uint32_t GameBuilder::step(std::uint32_t q, std::uint64_t letter) {
+  auto& cache = step_cache_[q];
+  const auto it = cache.find(letter);
+  if (it != cache.end()) return it->second;
+  const std::uint32_t r = dfa_step(dfa_, q, letter);
+  cache.emplace(letter, r);
+  return r;
+}
+
+bool GameBuilder::explore(Diagnostics& diags) {
+  const int k = opts_.human_moves;
+  const std::uint64_t per_pair = static_cast<std::uint64_t>(k + 1) * 2;
+  step_cache_.assign(dfa_.num_states, {});
+  const StateId v0 = abs_.initial();
+  const std::uint32_t q0 = dfa_step(dfa_, dfa_.initial, abs_.label(v0));
+  sol_.start_state = v0;
+  sol_.start_q = q0;
+  // Reservations are virtual until touched: size them for the whole estimate (capped).
+  {
+    const std::uint64_t est_pairs = std::min<std::uint64_t>(opts_.max_game_nodes / per_pair + 1, 1u << 26);
+    const std::uint64_t est = std::min<std::uint64_t>(est_pairs, abs_.count_valid_states() * dfa_.num_states);
+    sol_.key_state_.reserve(est);
+    sol_.key_q_.reserve(est);
+    hum_begin_.reserve(est + 1);
+    std::size_t slots = 1024;
+    while (slots < 2 * est + 2) slots *= 2;
+    sol_.table_.assign(slots, 0);
+  }
+  intern(v0, q0);
+  std::vector<RobotEdge> redges;
+  std::vector<HumanEdge> hedges;
+  std::vector<Fwd> fwd;
+  hum_begin_.push_back(0);
+  std::vector<std::uint64_t> fwd_begin{0};
+  for (std::size_t x = 0; x < sol_.key_state_.size(); ++x) {
+    const StateId v = sol_.key_state_[x];
+    const std::uint32_t q = sol_.key_q_[x];
+    if (!accepting(q)) {
+      abs_.robot_actions(v, redges);
+      for (std::size_t a = 0; a < redges.size(); ++a) {
+        const RobotEdge& e = redges[a];
+        fwd.push_back({intern(e.to, step(q, e.label)), static_cast<std::uint16_t>(a), e.cost});
+      }
+      if (k > 0) {
+        abs_.human_actions(v, hedges);
+        for (const HumanEdge& e : hedges) hum_succ_.push_back(intern(e.to, step(q, e.label)));
+      }
+    }
+    fwd_begin.push_back(fwd.size());
+    hum_begin_.push_back(hum_succ_.size());
+    if (sol_.key_state_.size() * per_pair > opts_.max_game_nodes) {
+      diags.error({}, "game: the explored game exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
+                          " nodes (more than " + std::to_string(sol_.key_state_.size()) + " (state, DFA state) pairs x " +
+                          std::to_string(per_pair) + ")",
+                  "reduce the number of objects or locations, the human budget k, or raise the node limit");
+      return false;
+    }
+  }
+  const std::size_t n = sol_.key_state_.size();
+  // Reverse robot edges by counting sort on the successor.
+  rev_begin_.assign(n + 1, 0);
+  for (const Fwd& f : fwd) ++rev_begin_[f.succ + 1];
+  for (std::size_t i = 0; i < n; ++i) rev_begin_[i + 1] += rev_begin_[i];
+  rev_.resize(fwd.size());
+  {
+    std::vector<std::uint64_t> fill(rev_begin_.begin(), rev_begin_.end() - 1);
+    for (std::size_t x = 0; x < n; ++x) {
+      for (std::uint64_t e = fwd_begin[x]; e < fwd_begin[x + 1]; ++e) {
+        rev_[fill[fwd[e].succ]++] = {static_cast<std::uint32_t>(x), fwd[e].action, fwd[e].cost};
+      }
+    }
+  }
+  const std::size_t robot_edges = fwd.size();
+  std::vector<Fwd>().swap(fwd);
+  GameStats& st = sol_.stats;
+  st.product = n;
+  st.game_nodes = n * per_pair;
+  st.robot_edges = robot_edges;
+  st.human_edges = hum_succ_.size();
+  std::vector<StateId> states(sol_.key_state_);
+  std::sort(states.begin(), states.end());
+  st.states = static_cast<std::uint64_t>(std::unique(states.begin(), states.end()) - states.begin());
+  return true;
+}
+
+void GameBuilder::solve() {
+  const int k = opts_.human_moves;
+  const std::size_t n = sol_.key_state_.size();
+  sol_.robot_val_.assign(k + 1, {});  // filled per layer below
+  sol_.human_val_.assign(k + 1, {});
+  sol_.choice_.assign(k + 1, {});
+  std::vector<double> best_move(n);
+  // Per pair within the current layer: robot value, choice, settled bits (bit 0 robot,
+  // bit 1 human), packed for locality.
+  struct Node {
+    double r;
+    std::uint16_t choice;
+    std::uint8_t settled;
+  };
+  std::vector<Node> node;
+  struct Entry {
+    double value;
+    std::uint32_t x;
+    std::uint8_t human;  // 0 = ROBOT node, 1 = HUMAN node
+  };
+  struct Later {
+    bool operator()(const Entry& a, const Entry& b) const {
+      if (a.value != b.value) return a.value > b.value;
+      if (a.human != b.human) return a.human > b.human;
+      return a.x > b.x;
+    }
+  };
+  std::uint64_t finite = 0;
+  for (int h = 0; h <= k; ++h) {
+    std::vector<double>& H = sol_.human_val_[h];
+    H.assign(n, kInfinity);
+    node.assign(n, Node{kInfinity, kNone, 0});
+    // Best human move into the finished layer h-1 (-inf: none).
+    for (std::size_t x = 0; x < n; ++x) {
+      double m = -kInfinity;
+      if (h > 0) {
+        const std::vector<double>& Hp = sol_.human_val_[h - 1];
+        for (std::uint64_t e = hum_begin_[x]; e < hum_begin_[x + 1]; ++e) m = std::max(m, Hp[hum_succ_[e]]);
+      }
+      best_move[x] = m;
+    }
+    std::vector<Entry> storage;
+    storage.reserve(n);
+    std::priority_queue<Entry, std::vector<Entry>, Later> pq(Later{}, std::move(storage));
+    for (std::size_t x = 0; x < n; ++x) {
+      if (accepting(sol_.key_q_[x])) {
+        node[x] = Node{0, kNone, 1};  // robot settled; human pushed
+        H[x] = 0;
+        pq.push({0.0, static_cast<std::uint32_t>(x), 1});
+      }
+    }
+    while (!pq.empty()) {
+      const Entry top = pq.top();
+      pq.pop();
+      const std::uint32_t x = top.x;
+      Node& nx = node[x];
+      if (top.human == 0) {
+        if ((nx.settled & 1u) != 0 || top.value != nx.r) continue;
+        nx.settled |= 1u;
+        const double hv = std::max(nx.r, best_move[x]);
+        if (hv < kInfinity) {
+          H[x] = hv;
+          pq.push({hv, x, 1});
+        }
+      } else {
+        if ((nx.settled & 2u) != 0) continue;
+        nx.settled |= 2u;
+        ++finite;
+        const double d = H[x];
+        for (std::uint64_t r = rev_begin_[x]; r < rev_begin_[x + 1]; ++r) {
+          const Rev& re = rev_[r];
+          Node& ny = node[re.pred];
+          if ((ny.settled & 1u) != 0) continue;
+          const double cand = re.cost + d;
+          if (cand < ny.r || (cand == ny.r && re.action < ny.choice)) {
+            const bool improved = cand < ny.r;
+            ny.r = cand;
+            ny.choice = re.action;
+            if (improved) pq.push({cand, re.pred, 0});
+          }
+        }
+      }
+    }
+    // Robot nodes never settled keep R = inf and no choice.
+    std::vector<double>& R = sol_.robot_val_[h];
+    std::vector<std::uint16_t>& C = sol_.choice_[h];
+    R.resize(n);
+    C.resize(n);
+    for (std::size_t x = 0; x < n; ++x) {
+      const bool ok = (node[x].settled & 1u) != 0;
+      R[x] = ok ? node[x].r : kInfinity;
+      C[x] = (ok && !accepting(sol_.key_q_[x])) ? node[x].choice : kNone;
+    }
+  }
+  sol_.stats.settled = finite;
+  sol_.value = sol_.human_val_[k][0];
+  sol_.winning = sol_.value <= opts_.budget;
+}
+
+void GameBuilder::extract_rows() {
+  const int k = opts_.human_moves;
+  const std::size_t n = sol_.key_state_.size();
+  std::vector<std::vector<std::uint8_t>> seen(k + 1, std::vector<std::uint8_t>(n, 0));  // bit0 human, bit1 robot
+  std::vector<std::pair<std::uint32_t, int>> stack{{0u, k}};
+  seen[k][0] |= 1u;
+  std::vector<HumanEdge> hedges;
+  while (!stack.empty()) {
+    const auto [x, h] = stack.back();
+    stack.pop_back();
+    const StateId v = sol_.key_state_[x];
+    const std::uint32_t q = sol_.key_q_[x];
+    if (accepting(q)) continue;
+    // Human moves.
+    if (h > 0) {
+      abs_.human_actions(v, hedges);
+      for (const HumanEdge& e : hedges) {
+        const std::int64_t y = sol_.find(e.to, sol_.step(q, e.to));
+        if (y >= 0 && (seen[h - 1][y] & 1u) == 0) {
+          seen[h - 1][y] |= 1u;
+          stack.emplace_back(static_cast<std::uint32_t>(y), h - 1);
+        }
+      }
+    }
+    // Pass: the robot node (x, h).
+    if ((seen[h][x] & 2u) != 0) continue;
+    seen[h][x] |= 2u;
+    std::optional<StrategyRow> row = sol_.choice(v, q, h);
+    if (!row) continue;
+    const std::int64_t y = sol_.find(row->next, row->next_q);
+    sol_.rows.push_back(std::move(*row));
+    if (y >= 0 && (seen[h][y] & 1u) == 0) {
+      seen[h][y] |= 1u;
+      stack.emplace_back(static_cast<std::uint32_t>(y), h);
+    }
+  }
+  std::sort(sol_.rows.begin(), sol_.rows.end(), [](const StrategyRow& a, const StrategyRow& b) {
+    if (a.state != b.state) return a.state < b.state;
+    if (a.q != b.q) return a.q < b.q;
+    return a.h < b.h;
+  });
+}
+
+void GameBuilder::spoil() {
+  const int k = opts_.human_moves;
+  StateId v = sol_.start_state;
+  std::uint32_t q = sol_.start_q;
+  int h = k;
+  double total = 0;
+  std::vector<HumanEdge> hedges;
+  bool budget_noted = false;
+  auto push = [&](PlayStep s) { sol_.spoil.push_back(std::move(s)); };
+  for (int steps = 0; steps < opts_.max_spoil_steps; ++steps) {
+    if (accepting(q)) {
+      PlayStep s;
+      s.kind = PlayStep::Kind::Accepted;
+      s.state = v;
+      s.q = q;
+      s.h = h;
+      s.total = total;
+      s.text = "task complete in " + abs_.state_name(v) + ", total cost " + num(total);
+      push(std::move(s));
+      break;
+    }
+    // The human's turn. With a finite value: the option of largest value, passing on ties
+    // (fewest moves). With an infinite value: the move into the most hopeless node (infinite
+    // with the fewest moves left for the human), else pass.
+    const double pass = sol_.robot_value(v, q, h);
+    const double here = sol_.human_value(v, q, h);
+    HumanEdge best_move;
+    bool moved = false;
+    if (h > 0) {
+      abs_.human_actions(v, hedges);
+      if (here < kInfinity) {
+        double best = pass;
+        for (const HumanEdge& e : hedges) {
+          const double val = sol_.human_value(e.to, sol_.step(q, e.to), h - 1);
+          if (val > best) {
+            best = val;
+            best_move = e;
+            moved = true;
+          }
+        }
+      } else {
+        int best_level = h;  // smallest j with H_j(y) infinite, among moves to y
+        for (const HumanEdge& e : hedges) {
+          const std::uint32_t q2 = sol_.step(q, e.to);
+          for (int j = 0; j < best_level; ++j) {
+            if (sol_.human_value(e.to, q2, j) == kInfinity) {
+              best_level = j;
+              best_move = e;
+              moved = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (moved) {
+      PlayStep s;
+      s.kind = PlayStep::Kind::HumanMove;
+      s.state = v;
+      s.q = q;
+      s.h = h;
+      s.human = best_move;
+      s.total = total;
+      s.text = "human moves " + abs_.action_text(best_move);
+      push(std::move(s));
+      v = best_move.to;
+      q = sol_.step(q, v);
+      --h;
+      continue;
+    }
+    // The robot: its strategy; where every action is hopeless, the most cautious choice
+    // that would still work with fewer human moves left.
+    std::optional<StrategyRow> row = sol_.choice(v, q, h);
+    for (int j = h - 1; !row && j >= 0; --j) row = sol_.choice(v, q, j);
+    if (!row) {
+      PlayStep s;
+      s.kind = PlayStep::Kind::Blocked;
+      s.state = v;
+      s.q = q;
+      s.h = h;
+      s.total = total;
+      s.text = "blocked in " + abs_.state_name(v) + ": no sequence of robot actions reaches an accepting DFA state" +
+               (h > 0 ? " against the remaining " + std::to_string(h) + " human move(s)" : "");
+      push(std::move(s));
+      break;
+    }
+    PlayStep s;
+    s.kind = PlayStep::Kind::Robot;
+    s.state = v;
+    s.q = q;
+    s.h = h;
+    s.robot = row->action;
+    s.cost = row->cost;
+    total += row->cost;
+    s.total = total;
+    s.text = "robot " + abs_.action_name(row->action) + " cost " + num(row->cost) + " (total " + num(total) + ")";
+    if (!budget_noted && total > opts_.budget) {
+      s.text += ": budget E = " + num(opts_.budget) + " exceeded";
+      budget_noted = true;
+    }
+    push(std::move(s));
+    v = row->next;
+    q = row->next_q;
+  }
+  // Reason.
+  const double v0 = sol_.human_val_[0][0];
+  if (sol_.value == kInfinity) {
+    if (v0 == kInfinity) {
+      sol_.reason = "no sequence of robot actions can reach an accepting DFA state from the initial state " +
+                    abs_.state_name(sol_.start_state) + ", even without human moves";
+    } else {
+      int need = 1;
+      while (need <= k && sol_.human_val_[need][0] < kInfinity) ++need;
+      sol_.reason = "the human can block the task with " + std::to_string(need) + " move(s) (k = " +
+                    std::to_string(k) + "); without human moves it would cost " + num(v0);
+    }
+  } else {
+    sol_.reason = "the human can force cost " + num(sol_.value) + " > E = " + num(opts_.budget) +
+                  " (without human moves: " + num(v0) + ")";
+  }
+}
+
+std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions& opts, Diagnostics& diags) {
+  if (!abs.ok()) {
+    diags.error({}, "game: the abstraction could not be built");
+    return std::nullopt;
+  }
+  if (opts.human_moves < 0) {
+    diags.error({}, "game: the human budget k must be >= 0");
+    return std::nullopt;
+  }
+  const Dfa& dfa = abs.dfa();
+  if (dfa.num_states == 0 || dfa.accepting.size() != dfa.num_states) {
+    diags.error({}, "game: the task's DFA is empty");
+    return std::nullopt;
+  }
+  GameSolution sol;
+  sol.budget = opts.budget;
+  sol.human_moves = opts.human_moves;
+  GameBuilder b(abs, opts, sol);
+  GameStats& st = sol.stats;
+  st.valid_states = abs.count_valid_states();
+  {
+    long double est = static_cast<long double>(st.valid_states) * dfa.num_states * (opts.human_moves + 1) * 2;
+    st.estimate = est > 1.8e19L ? UINT64_MAX : static_cast<std::uint64_t>(est);
+  }
+  if (st.estimate > opts.max_game_nodes) {
+    diags.error({}, "game: estimated size " + std::to_string(st.estimate) + " nodes (" + std::to_string(st.valid_states) +
+                        " abstract states x " + std::to_string(dfa.num_states) + " DFA states x " +
+                        std::to_string(opts.human_moves + 1) + " human budgets x 2 turns) exceeds the limit of " +
+                        std::to_string(opts.max_game_nodes),
+                "reduce the number of objects or locations, the human budget k, or simplify the task; or raise the node limit");
+    return std::nullopt;
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (!b.explore(diags)) return std::nullopt;
+  const auto t1 = Clock::now();
+  b.solve();
+  b.extract_rows();
+  if (!sol.winning) b.spoil();
+  const auto t2 = Clock::now();
+  st.explore_seconds = std::chrono::duration<double>(t1 - t0).count();
+  st.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
+  return sol;
+}
+
+}  // namespace rsc

@@ -1,0 +1,133 @@
+// The quantitative game of DESIGN.md "The game" (paper Sec. V-A, its reference [6]):
+// nodes (v, q, h, turn) of the product of the abstraction, the task's DFA and the human
+// budget. Built on the fly from the start node (the reachable (v, q) pairs are explored
+// first), then solved layer by layer h = 0..k with a Dijkstra-style propagation:
+//   ROBOT(x, h) = min over enabled a of  F(v, a) + HUMAN(succ_a(x), h)
+//   HUMAN(x, h) = max( ROBOT(x, h),  max over moves of HUMAN(move(x), h-1) )   (h > 0)
+//   any node with accepting q has value 0.
+// Costs are >= 0, so within a layer the values settle in increasing order (a generalised
+// Dijkstra: max(r, M) and c + d are non-decreasing and never below their argument).
+// Tie-breaking is documented in docs/game.md.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compiler/game/abstraction.hpp"
+#include "lang/diag.hpp"
+
+namespace rsc {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Options of the game solver.
+struct GameOptions {
+  int human_moves = 0;   ///< k
+  double budget = 0;     ///< E
+  /// Resource limit: refuse when the estimate |valid states| x |DFA states| x (k+1) x 2
+  /// exceeds this, and stop if the explored game grows beyond it.
+  std::uint64_t max_game_nodes = 400'000'000;
+  /// Longest spoiling play reported (steps).
+  int max_spoil_steps = 200;
+  /// Options from the scene's task (k and E).
+  static GameOptions from_scene(const Scene& scene);
+};
+
+/// One row of the strategy: a ROBOT node (state, q, h) reachable from the start under the
+/// strategy, its chosen action, the action's cost and the node's value.
+struct StrategyRow {
+  StateId state = 0;
+  std::uint32_t q = 0;
+  int h = 0;
+  RobotAction action;
+  StateId next = 0;    ///< state after the action
+  std::uint32_t next_q = 0;
+  double cost = 0;     ///< F(v, a)
+  double value = 0;    ///< value of the ROBOT node (cost + value of the successor)
+  int roadmap = -1;    ///< roadmap of the motion (0 = free hand), -1 for grab/drop
+  std::vector<WitnessPair> witnesses;  ///< GetCost pairs with their witness path ids
+  int argmax = -1;     ///< index into witnesses of the pair that gave the cost
+};
+
+/// One step of a spoiling play.
+struct PlayStep {
+  enum class Kind : std::uint8_t { HumanMove, HumanPass, Robot, Blocked, Accepted };
+  Kind kind = Kind::HumanPass;
+  StateId state = 0;    ///< state before the step
+  std::uint32_t q = 0;
+  int h = 0;            ///< human moves left before the step
+  RobotAction robot;    ///< Robot
+  HumanEdge human;      ///< HumanMove
+  double cost = 0;      ///< Robot: cost of the action
+  double total = 0;     ///< cost accumulated after the step
+  std::string text;     ///< "human moves black to support_1", "robot transit(w1,top) cost 2.31"
+};
+
+struct GameStats {
+  std::uint64_t valid_states = 0;    ///< |V| (combinatorial)
+  std::uint64_t estimate = 0;        ///< |V| x |Q| x (k+1) x 2, the pre-build estimate
+  std::uint64_t states = 0;          ///< distinct abstract states v explored
+  std::uint64_t product = 0;         ///< reachable (v, q) pairs
+  std::uint64_t game_nodes = 0;      ///< product x (k+1) x 2
+  std::uint64_t robot_edges = 0;     ///< per layer, between explored pairs
+  std::uint64_t human_edges = 0;     ///< per layer
+  std::uint64_t settled = 0;         ///< nodes with a finite value (all layers)
+  double explore_seconds = 0;
+  double solve_seconds = 0;
+};
+
+/// The solved game. Keeps pointers to the Abstraction (and its Dfa): they must outlive it.
+class GameSolution {
+ public:
+  double value = kInfinity;  ///< E_p
+  double budget = 0;         ///< E
+  int human_moves = 0;       ///< k
+  bool winning = false;      ///< E_p <= E
+  StateId start_state = 0;
+  std::uint32_t start_q = 0;
+  /// ROBOT nodes reachable from the start under the strategy against any allowed human
+  /// play, with a finite value, sorted by (state, q, h).
+  std::vector<StrategyRow> rows;
+  /// When not winning: the human's best counter-play against the strategy, and why.
+  std::vector<PlayStep> spoil;
+  std::string reason;
+  GameStats stats;
+
+  /// Value of a node; kInfinity when it is not in the explored game or has no finite value.
+  [[nodiscard]] double robot_value(StateId s, std::uint32_t q, int h) const;
+  [[nodiscard]] double human_value(StateId s, std::uint32_t q, int h) const;
+  /// The strategy's choice at ROBOT node (s, q, h) (with witnesses), or nullopt when the
+  /// node is unexplored, accepting or has infinite value.
+  [[nodiscard]] std::optional<StrategyRow> choice(StateId s, std::uint32_t q, int h) const;
+  [[nodiscard]] const Abstraction& abstraction() const { return *abs_; }
+  [[nodiscard]] bool accepting(std::uint32_t q) const;
+  /// DFA successor of q on the label of s.
+  [[nodiscard]] std::uint32_t step(std::uint32_t q, StateId s) const;
+
+ private:
+  friend class GameBuilder;
+  const Abstraction* abs_ = nullptr;
+  // Explored (v, q) pairs in discovery order, with an open-addressing index on them.
+  std::vector<StateId> key_state_;
+  std::vector<std::uint32_t> key_q_;
+  // slot -> (hash tag << 32) | (pair index + 1), 0 = empty; size a power of 2
+  std::vector<std::uint64_t> table_;
+  std::vector<std::vector<double>> robot_val_;     // [h][pair]
+  std::vector<std::vector<double>> human_val_;     // [h][pair]
+  std::vector<std::vector<std::uint16_t>> choice_;  // [h][pair]: index into robot_actions, 0xffff none
+  [[nodiscard]] std::int64_t find(StateId s, std::uint32_t q) const;
+};
+
+/// Builds and solves the game of `abs` (whose Dfa is the task's) for k = opts.human_moves.
+/// Returns nullopt with an error in `diags` when the size estimate (or the explored game)
+/// exceeds opts.max_game_nodes, or the abstraction is not ok().
+std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions& opts,
+                                       Diagnostics& diags);
+
+/// The DFA successor of q on `letter` (cube matching; same as Dfa::step).
+[[nodiscard]] std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter);
+
+}  // namespace rsc

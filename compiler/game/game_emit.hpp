@@ -1,0 +1,41 @@
+// Outputs of the game stage: the abstraction and the strategy as JSON (DESIGN.md
+// "Interchange formats": rsc-abstraction/1, rsc-strategy/1), the strategy graph as DOT,
+// and a readable explanation of the strategy (for `rsc explain`). Deterministic output.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "compiler/game/abstraction.hpp"
+#include "compiler/game/game.hpp"
+#include "lang/diag.hpp"
+
+namespace rsc {
+
+/// rsc-abstraction/1 of the states reachable from v0 (robot and human actions), sorted by
+/// state id (the mixed-radix code). Refuses (nullopt + error) above `max_states` states
+/// unless `force`.
+std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags,
+                                               std::uint64_t max_states = 100'000,
+                                               bool force = false);
+
+/// rsc-strategy/1: value (null when infinite), budget, winning, human_moves, rows.
+/// Rows additionally carry "next" (state after the action) and "witness" (path ids of the
+/// chosen rule per GetCost pair; the argmax pair first).
+std::string strategy_to_json(const GameSolution& sol);
+
+/// The reachable part of the strategy graph: ROBOT nodes (boxes) and HUMAN nodes
+/// (ellipses) with readable labels and values; robot edges solid with action and cost,
+/// human edges dashed ("pass" dotted). At most `max_nodes` nodes (then a note node).
+std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes = 2000);
+
+/// Readable text: the value, what the robot does from the start and how it answers each
+/// possible human move, to `depth` robot actions along every branch. When not winning,
+/// the reason and the spoiling play.
+std::string explain_strategy(const GameSolution& sol, int depth = 3);
+
+/// The spoiling play alone, one step per line (empty when winning).
+std::string spoil_text(const GameSolution& sol);
+
+}  // namespace rsc

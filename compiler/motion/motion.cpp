@@ -1,0 +1,269 @@
+// The motion stage: World ─▶ roadmaps ─▶ Costmap (paper Sec. IV-C, Algorithms 2 and 3).
+#include "compiler/motion/motion.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+#include <utility>
+
+#include "compiler/motion/roadmap.hpp"
+#include "compiler/world/world.hpp"
+
+namespace rsc {
+
+namespace {
+
+/// SpaceChecker over the world's FCL checker, with the roadmap's object attached.
+class WorldSpaceChecker : public motion::SpaceChecker {
+ public:
+  WorldSpaceChecker(const World& world, int shape, int grasp) : checker_(world.make_checker()) {
+    if (shape >= 0 && grasp >= 0) checker_->set_attached(shape, grasp);
+  }
+  bool valid(const Config& q) override { return checker_->valid(q); }
+  std::vector<std::uint32_t> colliding_positions(const Config& q,
+                                                 const std::vector<std::uint32_t>& candidates) override {
+    return checker_->colliding_positions(q.data(), candidates);
+  }
+  [[nodiscard]] std::size_t checks() const override { return static_cast<std::size_t>(checker_->checks()); }
+
+ private:
+  std::unique_ptr<CollisionChecker> checker_;
+};
+
+std::uint64_t roadmap_seed(std::uint64_t seed, std::size_t index) {
+  return seed * 0x100000001B3ULL + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(index) + 1);
+}
+
+std::string roadmap_name(const World& world, int shape, int grasp) {
+  if (shape < 0) return "free";
+  return "hold:" + std::to_string(shape) + ":" + world.scene().grasps[static_cast<std::size_t>(grasp)].name;
+}
+
+std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagnostics& diags,
+                                  const CostmapOptions& opts, CostmapStats* stats) {
+  Costmap cm;
+  cm.algorithm = scene.planner.algorithm;
+  cm.num_locations = world.num_locations();
+  cm.num_positions = world.num_positions();
+  cm.num_grasps = world.num_grasps();
+  cm.dof = static_cast<std::uint32_t>(world.dof());
+  const auto num_shapes = static_cast<int>(world.shapes().size());
+  const auto G = static_cast<int>(cm.num_grasps);
+
+  cm.roadmaps.push_back({"free", -1, -1, 0, 0, 0, 0});
+  cm.holding_roadmap.assign(static_cast<std::size_t>(num_shapes) * cm.num_grasps, -1);
+  for (int s = 0; s < num_shapes; ++s)
+    for (int g = 0; g < G; ++g)
+      if (world.shape_grasp_applies(s, g)) {
+        cm.holding_roadmap[static_cast<std::size_t>(s * G + g)] = static_cast<int>(cm.roadmaps.size());
+        cm.roadmaps.push_back({roadmap_name(world, s, g), s, g, 0, 0, 0, 0});
+      }
+  cm.allocate(scene.objects.size());
+  world.compute_grasps(cm, diags);
+  if (cm.home.size() != cm.dof) cm.home = world.home();
+
+  const int threads = motion::resolve_threads(opts.threads > 0 ? opts.threads : scene.planner.threads);
+  const motion::CostMetric metric = motion::CostMetric::from(scene.costs);
+  const std::uint32_t E = cm.endpoints();
+  const double resolution = scene.planner.resolution > 0 ? scene.planner.resolution : 0.01;
+
+  for (std::size_t r = 0; r < cm.roadmaps.size(); ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RoadmapInfo& info = cm.roadmaps[r];
+    const int shape = info.shape;
+    const int grasp = info.grasp;
+
+    motion::MotionSpace space;
+    space.lower = world.lower();
+    space.upper = world.upper();
+    space.num_positions = cm.num_positions;
+    space.make_checker = [&world, shape, grasp]() -> std::unique_ptr<motion::SpaceChecker> {
+      return std::make_unique<WorldSpaceChecker>(world, shape, grasp);
+    };
+
+    // Endpoints: home (free hand only) and the pre-grasp configuration of every (p, g) —
+    // for a holding roadmap only those of its grasp (Alg. 2 line 2: L+ in the roadmap).
+    std::vector<std::optional<Config>> ends(E);
+    if (shape < 0) ends[0] = cm.home;
+    for (std::uint32_t p = 0; p < cm.num_positions; ++p)
+      for (std::uint32_t g = 0; g < cm.num_grasps; ++g)
+        if (shape < 0 || static_cast<int>(g) == grasp) ends[cm.endpoint(p, g)] = cm.pregrasp[p * cm.num_grasps + g];
+
+    motion::RoadmapParams rp;
+    rp.milestones = static_cast<std::size_t>(std::max(1, scene.planner.milestones)) *
+                    static_cast<std::size_t>(std::max(1, opts.milestone_factor));
+    rp.neighbors = scene.planner.neighbors;
+    rp.seed = roadmap_seed(scene.planner.seed, r);
+    rp.resolution = resolution;
+    rp.threads = threads;
+    rp.metric = metric;
+    const std::string stage = "roadmap " + info.name;
+    if (opts.progress) rp.progress = [&](std::size_t d, std::size_t t) { opts.progress(stage, d, t); };
+    motion::Roadmap rm = motion::build_roadmap(space, ends, rp);
+
+    // Start-goal pairs: free hand home<->all and (p,g)<->(p',g'); holding (p,g)<->(p',g).
+    // Only a < b is planned; b -> a reuses the reversed witness (the metric is symmetric).
+    std::vector<motion::PairQuery> queries;
+    auto pos_of = [&](std::uint32_t e) { return e == 0 ? -1 : static_cast<int>((e - 1) / cm.num_grasps); };
+    for (std::uint32_t a = 0; a < E; ++a)
+      for (std::uint32_t b = a + 1; b < E; ++b)
+        if (rm.endpoint_vertex[a] != motion::kNoVertex && rm.endpoint_vertex[b] != motion::kNoVertex)
+          queries.push_back({a, b, pos_of(a), pos_of(b)});
+
+    motion::PairParams pp;
+    pp.algorithm = scene.planner.algorithm;
+    pp.resolution = resolution;
+    pp.recheck_resolution = resolution / 4;
+    pp.threads = threads;
+    const std::string rstage = "rules " + info.name;
+    if (opts.progress) pp.progress = [&](std::size_t d, std::size_t t) { opts.progress(rstage, d, t); };
+    motion::SolveStats solve;
+    std::vector<motion::PairResult> results = motion::solve_pairs(rm, metric, space, queries, pp, &solve);
+
+    // Merge in query order: forward witnesses, then the reversed ones.
+    std::size_t dropped = 0, truncated = 0, searches = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const auto& q = queries[i];
+      auto& res = results[i];
+      dropped += res.dropped;
+      truncated += res.truncated ? 1 : 0;
+      searches += res.searches;
+      auto& fwd = cm.at(r, q.a, q.b);
+      auto& bwd = cm.at(r, q.b, q.a);
+      for (auto& rule : res.rules) {
+        fwd.push_back({rule.cond, rule.cost, static_cast<std::uint32_t>(cm.paths.size())});
+        cm.paths.push_back(rule.path);
+        std::reverse(rule.path.begin(), rule.path.end());
+        bwd.push_back({rule.cond, rule.cost, static_cast<std::uint32_t>(cm.paths.size())});
+        cm.paths.push_back(std::move(rule.path));
+      }
+    }
+    // The hand already at the goal: cost 0 (used when `ee = ELSE` stands for every endpoint).
+    for (std::uint32_t e = 0; e < E; ++e)
+      if (rm.endpoint_vertex[e] != motion::kNoVertex) {
+        cm.at(r, e, e).push_back({{}, 0.0, static_cast<std::uint32_t>(cm.paths.size())});
+        cm.paths.push_back({rm.config(rm.endpoint_vertex[e])});
+      }
+
+    info.milestones = rm.num_vertices();
+    info.edges = rm.edges.size();
+    info.collision_checks = rm.collision_checks + solve.collision_checks;
+    info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Endpoints with a configuration that this roadmap cannot use or connect.
+    std::vector<std::string> lost;
+    for (std::uint32_t e = 0; e < E; ++e) {
+      if (!ends[e]) continue;
+      bool linked = false;
+      for (std::uint32_t b = 0; b < E && !linked; ++b) linked = b != e && !cm.at(r, e, b).empty();
+      if (linked) continue;
+      if (e == 0) {
+        lost.emplace_back("home");
+      } else {
+        const std::uint32_t p = (e - 1) / cm.num_grasps, g = (e - 1) % cm.num_grasps;
+        lost.push_back(world.position_name(p) + " with grasp `" + scene.grasps[g].name + "`" +
+                       (rm.endpoint_vertex[e] == motion::kNoVertex ? " (in collision)" : ""));
+      }
+    }
+    if (!lost.empty()) {
+      std::string msg = "roadmap `" + info.name + "`: no path to or from ";
+      for (std::size_t i = 0; i < lost.size(); ++i) { msg += (i ? ", " : ""); msg += lost[i]; }
+      diags.warning(scene.planner.loc, msg, "raise planner.milestones or check the configurations");
+    }
+    if (dropped > 0)
+      diags.note(scene.planner.loc, "roadmap `" + info.name + "`: " + std::to_string(dropped) +
+                                        " rule(s) dropped: witness failed the dense re-check");
+    if (truncated > 0)
+      diags.warning(scene.planner.loc, "roadmap `" + info.name + "`: Algorithm 3 stopped early for " +
+                                           std::to_string(truncated) + " pair(s) (too many condition sets)");
+    if (stats) {
+      CostmapStats::Roadmap s;
+      s.name = info.name;
+      s.edges_checked = solve.edges_checked;
+      s.edges_valid = solve.edges_valid;
+      s.edges_rechecked = solve.edges_rechecked;
+      s.rounds = solve.rounds;
+      s.pairs = queries.size();
+      s.searches = searches;
+      s.dropped = dropped;
+      s.truncated = truncated;
+      s.unreachable = lost;
+      stats->roadmaps.push_back(std::move(s));
+    }
+  }
+  return cm;
+}
+
+}  // namespace
+
+std::optional<Costmap> build_costmap(const Scene& scene, const World& world, Diagnostics& diags,
+                                     const CostmapOptions& opts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opts.stats) *opts.stats = {};
+  try {
+    auto cm = build_impl(scene, world, diags, opts, opts.stats);
+    if (opts.stats)
+      opts.stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return cm;
+  } catch (const std::exception& e) {
+    diags.error(scene.planner.loc, std::string("costmap construction failed: ") + e.what());
+  } catch (...) {
+    diags.error(scene.planner.loc, "costmap construction failed");
+  }
+  return std::nullopt;
+}
+
+DensityCheck compare_costmaps(const Costmap& base, const Costmap& dense) {
+  DensityCheck dc;
+  if (base.rules.size() != dense.rules.size() || base.endpoints() != dense.endpoints()) return dc;
+  const std::uint32_t E = base.endpoints();
+  double sum = 0;
+  bool first = true;
+  for (std::size_t r = 0; r < base.roadmaps.size(); ++r)
+    for (std::uint32_t a = 0; a < E; ++a)
+      for (std::uint32_t b = 0; b < E; ++b) {
+        if (a == b) continue;
+        auto cheapest = [&](const Costmap& cm) {
+          double c = std::numeric_limits<double>::infinity();
+          for (const auto& rule : cm.at(r, a, b)) c = std::min(c, rule.cost);
+          return c;
+        };
+        const double cb = cheapest(base), cd = cheapest(dense);
+        const bool fb = std::isfinite(cb), fd = std::isfinite(cd);
+        if (fb && fd) {
+          const double rel = cb > 0 ? (cb - cd) / cb : 0.0;
+          sum += rel;
+          dc.max_rel_change = first ? rel : std::max(dc.max_rel_change, rel);
+          first = false;
+          ++dc.compared;
+        } else if (fb) {
+          ++dc.only_base;
+        } else if (fd) {
+          ++dc.only_dense;
+        }
+      }
+  dc.mean_rel_change = dc.compared ? sum / static_cast<double>(dc.compared) : 0.0;
+  return dc;
+}
+
+std::optional<DensityCheck> costmap_density_check(const Scene& scene, const World& world,
+                                                  const Costmap& base, Diagnostics& diags,
+                                                  const CostmapOptions& opts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CostmapOptions o = opts;
+  o.milestone_factor = 2 * std::max(1, opts.milestone_factor);
+  o.stats = nullptr;
+  Diagnostics local;
+  auto dense = build_costmap(scene, world, local, o);
+  if (!dense) {
+    diags.append(local);
+    return std::nullopt;
+  }
+  DensityCheck dc = compare_costmaps(base, *dense);
+  dc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return dc;
+}
+
+}  // namespace rsc

@@ -1,0 +1,131 @@
+// Closed-loop simulation of a compiled strategy (issue 6, `rsc simulate`; docs/simulate.md).
+//
+// Each run plays the runtime Executive (runtime/include/rsc/executive.hpp) exactly as a
+// controller would: it is fed CONTINUOUS observations (object frame poses, joints, the held
+// object) and decides each robot action; the simulated robot follows the decision's witness
+// motion (joint waypoints) in the continuous world, every executed segment is
+// collision-checked against the ACTUAL object poses (CollisionChecker::set_objects, the held
+// object attached), and its cost is measured with the scene's metric. A human model moves
+// objects between the robot's actions (DESIGN.md "Human actions"; paper Sec. V).
+//
+// Consumes: the Scene and its World (geometry, FK, collision), the strategy table the
+// runtime runs, and optionally the solved game (for the adversarial human's values; without
+// it they are recomputed from the table's rows). Produces: SimReport (text + SVG figures).
+// Never prints, never exits. Deterministic: same inputs and seed, same report and figures.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compiler/game/game.hpp"
+#include "compiler/world/world.hpp"
+#include "lang/diag.hpp"
+#include "lang/scene.hpp"
+#include "rsc/strategy_table.hpp"
+
+namespace rsc {
+
+/// One line of a scripted human: `before N: move OBJ TARGET` (docs/simulate.md). Before the
+/// N-th robot action of a run (N >= 1), move object `object` to `target`.
+struct ScriptedMove {
+  int before = 1;        ///< robot action index (1-based) the move happens before
+  int object = 0;        ///< scene object index
+  int target = -1;       ///< scene location index, or -1 for Else
+  /// Else only: an explicit object-frame position (x, y) in the world; unset = the first
+  /// Else sample not occupied by another object.
+  std::optional<std::array<double, 2>> else_xy;
+  int line = 0;          ///< line in the script file (for messages)
+};
+
+/// Parses a script; unknown objects/targets and syntax errors go to `diags` (with `name` and
+/// the line) and give nullopt.
+std::optional<std::vector<ScriptedMove>> parse_human_script(const std::string& text, const std::string& name,
+                                                            const Scene& scene, Diagnostics& diags);
+
+/// The human model of a simulation.
+struct HumanModel {
+  enum class Kind : std::uint8_t {
+    Random,       ///< before each robot action, with `move_probability`, one uniformly random move
+    Adversarial,  ///< the game's spoiling strategy: maximises the human value of the next node
+    Scripted,     ///< the moves of `script` (may exceed k)
+  };
+  Kind kind = Kind::Random;
+  double move_probability = 0.3;  ///< Random: chance of a move before each robot action
+  std::vector<ScriptedMove> script;  ///< Scripted
+};
+
+struct SimOptions {
+  HumanModel human;
+  int runs = 100;
+  std::uint64_t seed = 1;
+  int max_steps = 200;          ///< robot actions per run at most
+  int threads = 1;              ///< worker threads (results do not depend on it)
+  int max_violations_shown = 20;  ///< plays printed in the report (all are counted)
+};
+
+/// One event of a run's play, in order.
+struct SimEvent {
+  enum class Kind : std::uint8_t { Human, Robot, Note };
+  Kind kind = Kind::Note;
+  std::string text;  ///< "human moves w1 to else (0.112, -0.43)", "robot transit(w1,side) cost 1.234"
+};
+
+/// Why a run is flagged. OffSampleElse is a documented limitation, not a violation.
+enum class SimIssue : std::uint8_t {
+  Collision,          ///< an executed segment collides (robot or held object)
+  CostOverBound,      ///< total executed cost > E_p + 1e-6 (guaranteed runs only)
+  NotCompleted,       ///< no Done (NoAction, step limit) in a guaranteed run
+  NoWitness,          ///< the decision has no witness motion from the current joints to the target
+  ObservationMismatch,  ///< after a robot action γ did not confirm the action's successor
+  Unguaranteed,       ///< the executive said NotGuaranteed although the human made <= k moves
+  OffSampleElse,      ///< the robot must fetch an object in Else that is not at an Else sample
+};
+
+/// Readable name of an issue ("collision", "cost over bound", ...).
+const char* to_string(SimIssue i);
+/// True for every issue that counts as a violation (all but OffSampleElse).
+bool is_violation(SimIssue i);
+
+struct SimIssueRecord {
+  SimIssue kind = SimIssue::Collision;
+  std::string detail;
+};
+
+/// The outcome of one run.
+struct SimRun {
+  bool completed = false;       ///< the executive said Done
+  bool guarantee_lost = false;  ///< the executive said NotGuaranteed at some decision
+  double cost = 0;              ///< executed cost (motions + primitives)
+  int human_moves = 0;          ///< moves the human model made
+  int robot_actions = 0;
+  std::vector<SimIssueRecord> issues;
+  std::vector<SimEvent> play;
+  /// TCP positions (world x, y, z) along every executed motion, in order; one polyline per
+  /// motion. Kept for the first run only.
+  std::vector<std::vector<std::array<double, 3>>> tcp_trace;
+};
+
+struct SimReport {
+  std::vector<SimRun> runs;
+  double bound = 0;             ///< E_p of the table
+  int violations = 0;           ///< number of runs with at least one violation
+  int off_sample = 0;           ///< runs stopped by OffSampleElse (not violations)
+  std::string text;             ///< the report (deterministic)
+  std::string scene_svg;        ///< the scene from above with the first run's TCP trace
+  std::string cost_svg;         ///< cost per run against the E_p line
+};
+
+/// Runs the simulation. `table` is the strategy the Executive runs; `solution` (may be null)
+/// gives the adversarial human's values (GameSolution::human_value / robot_value); without
+/// it they are computed from the table's rows. Problems that prevent simulating (table and
+/// scene disagree in sizes, no Else region for an Else script move) go to `diags` and give
+/// nullopt.
+std::optional<SimReport> simulate(const Scene& scene, const World& world,
+                                  std::shared_ptr<const rt::StrategyTable> table, const GameSolution* solution,
+                                  const SimOptions& opts, Diagnostics& diags);
+
+}  // namespace rsc

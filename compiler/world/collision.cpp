@@ -1,0 +1,192 @@
+// CollisionChecker: FCL objects created once per checker and moved per query (paper Alg. 2
+// line 2: collision against static obstacles; position obstacles of DESIGN.md on demand).
+#include <algorithm>
+#include <cmath>
+
+#include "compiler/world/world_impl.hpp"
+
+namespace rsc {
+
+CollisionChecker::CollisionChecker(const World& world) : impl_(std::make_unique<Impl>()) {
+  Impl& c = *impl_;
+  const World::Impl& w = world.impl();
+  c.w = &w;
+  c.robot.resize(w.links.size());
+  for (std::size_t l = 0; l < w.links.size(); ++l)
+    for (const Part& part : w.links[l].parts) c.robot[l].emplace_back(part.geom);
+  for (const Part& ob : w.obstacles) {
+    c.statics.emplace_back(ob.geom, ob.offset);
+    c.statics.back().computeAABB();
+  }
+  c.positions.resize(w.position_shapes.size());
+  for (std::size_t p = 0; p < w.position_shapes.size(); ++p)
+    for (const PlacedShape& ps : w.position_shapes[p]) {
+      c.positions[p].emplace_back(w.shape_geoms[static_cast<std::size_t>(ps.shape)], ps.pose);
+      c.positions[p].back().computeAABB();
+    }
+  for (const Geometry& g : w.shape_geoms) c.attached_objs.emplace_back(g);
+  c.active.assign(w.position_shapes.size(), 0);
+}
+
+CollisionChecker::~CollisionChecker() = default;
+
+void CollisionChecker::set_attached(int shape, int grasp) {
+  impl_->attached_shape = shape;
+  impl_->attached_grasp = grasp;
+}
+void CollisionChecker::clear_attached() {
+  impl_->attached_shape = -1;
+  impl_->attached_grasp = -1;
+}
+void CollisionChecker::set_attached_offset(const Eigen::Isometry3d& world_offset) { impl_->attached_offset = world_offset; }
+
+void CollisionChecker::set_obstacles(const std::vector<std::uint32_t>& positions) {
+  std::fill(impl_->active.begin(), impl_->active.end(), 0);
+  for (std::uint32_t p : positions)
+    if (p < impl_->active.size()) impl_->active[p] = 1;
+}
+
+void CollisionChecker::set_objects(std::vector<std::pair<int, Eigen::Isometry3d>> shape_and_pose) {
+  impl_->sim.clear();
+  for (const auto& [s, pose] : shape_and_pose) {
+    impl_->sim.emplace_back(impl_->w->shape_geoms[static_cast<std::size_t>(s)], pose);
+    impl_->sim.back().computeAABB();
+  }
+}
+
+void CollisionChecker::Impl::update(const double* q) {
+  ++checks;
+  w->link_poses(q, poses);
+  for (std::size_t l = 0; l < robot.size(); ++l) {
+    const auto& parts = w->links[l].parts;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      robot[l][k].setTransform(poses[l] * parts[k].offset);
+      robot[l][k].computeAABB();
+    }
+  }
+  if (attached_shape >= 0) {
+    const Eigen::Isometry3d tcp = poses[static_cast<std::size_t>(w->ee_link)] * w->tcp;
+    auto& o = attached_objs[static_cast<std::size_t>(attached_shape)];
+    o.setTransform(attached_offset * tcp * w->grasp_frame[static_cast<std::size_t>(attached_grasp)].inverse());
+    o.computeAABB();
+  }
+}
+
+bool CollisionChecker::Impl::robot_hits(const fcl::CollisionObjectd& o, bool include_root) {
+  for (std::size_t l = 0; l < robot.size(); ++l) {
+    if (!include_root && !w->link_vs_static[l]) continue;
+    for (const auto& part : robot[l])
+      if (collide(part, o)) return true;
+  }
+  return attached_shape >= 0 && collide(attached_objs[static_cast<std::size_t>(attached_shape)], o);
+}
+
+bool CollisionChecker::Impl::free(bool with_active) {
+  // self-collision
+  for (const auto& [a, b] : w->self_pairs)
+    for (const auto& pa : robot[static_cast<std::size_t>(a)])
+      for (const auto& pb : robot[static_cast<std::size_t>(b)])
+        if (collide(pa, pb)) return false;
+  if (attached_shape >= 0) {
+    const auto& o = attached_objs[static_cast<std::size_t>(attached_shape)];
+    for (std::size_t l = 0; l < robot.size(); ++l) {
+      if (!w->link_vs_attached[l]) continue;
+      for (const auto& part : robot[l])
+        if (collide(part, o)) return false;
+    }
+  }
+  // static obstacles (the root body never moves: see World::build)
+  for (const auto& s : statics)
+    if (robot_hits(s, false)) return false;
+  if (!with_active) return true;
+  for (std::size_t p = 0; p < positions.size(); ++p) {
+    if (!active[p]) continue;
+    for (const auto& o : positions[p])
+      if (robot_hits(o, true)) return false;
+  }
+  for (const auto& o : sim)
+    if (robot_hits(o, true)) return false;
+  return true;
+}
+
+bool CollisionChecker::valid(const double* q) {
+  const World::Impl& w = *impl_->w;
+  for (std::size_t k = 0; k < w.dof; ++k)
+    if (!(q[k] >= w.lower[k] && q[k] <= w.upper[k])) {
+      ++impl_->checks;
+      return false;
+    }
+  impl_->update(q);
+  return impl_->free(true);
+}
+
+std::vector<std::uint32_t> CollisionChecker::colliding_positions(const double* q,
+                                                                 const std::vector<std::uint32_t>& candidates) {
+  impl_->update(q);
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t p : candidates) {
+    if (p >= impl_->positions.size()) continue;
+    for (const auto& o : impl_->positions[p])
+      if (impl_->robot_hits(o, true)) {
+        out.push_back(p);
+        break;
+      }
+  }
+  return out;
+}
+
+namespace {
+
+/// Number of segments so that consecutive states differ by at most `resolution` per joint.
+int segments(const double* a, const double* b, std::size_t dof, double resolution) {
+  double d = 0;
+  for (std::size_t k = 0; k < dof; ++k) d = std::max(d, std::abs(b[k] - a[k]));
+  if (!(resolution > 0)) return 1;
+  return std::max(1, static_cast<int>(std::ceil(d / resolution)));
+}
+
+}  // namespace
+
+bool CollisionChecker::motion_valid(const double* a, const double* b, double resolution) {
+  const std::size_t dof = impl_->w->dof;
+  if (!valid(a) || !valid(b)) return false;
+  const int n = segments(a, b, dof, resolution);
+  Config q(dof);
+  // Bisection order finds collisions in the middle of an edge early.
+  std::vector<std::pair<int, int>> stack{{0, n}};
+  while (!stack.empty()) {
+    auto [lo, hi] = stack.back();
+    stack.pop_back();
+    if (hi - lo < 2) continue;
+    const int mid = (lo + hi) / 2;
+    const double t = static_cast<double>(mid) / n;
+    for (std::size_t k = 0; k < dof; ++k) q[k] = a[k] + t * (b[k] - a[k]);
+    if (!valid(q.data())) return false;
+    stack.emplace_back(lo, mid);
+    stack.emplace_back(mid, hi);
+  }
+  return true;
+}
+
+std::vector<std::uint32_t> CollisionChecker::motion_colliding_positions(const double* a, const double* b,
+                                                                        double resolution,
+                                                                        const std::vector<std::uint32_t>& candidates) {
+  const std::size_t dof = impl_->w->dof;
+  const int n = segments(a, b, dof, resolution);
+  std::vector<std::uint32_t> out;
+  Config q(dof);
+  for (int i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    for (std::size_t k = 0; k < dof; ++k) q[k] = a[k] + t * (b[k] - a[k]);
+    std::vector<std::uint32_t> rest;
+    for (std::uint32_t p : candidates)
+      if (!std::binary_search(out.begin(), out.end(), p)) rest.push_back(p);
+    if (rest.empty()) break;
+    for (std::uint32_t p : colliding_positions(q.data(), rest)) out.insert(std::upper_bound(out.begin(), out.end(), p), p);
+  }
+  return out;
+}
+
+std::uint64_t CollisionChecker::checks() const { return impl_->checks; }
+
+}  // namespace rsc

@@ -1,0 +1,1537 @@
+// Loading and validating `.rscene` files (docs/rscene.md): YAML (yaml-cpp) -> Scene.
+// Every problem becomes a Diagnostic with the place of the offending key or value; all of
+// them are collected and sorted. The walk is driven by the schema, never by the input's
+// shape, so aliases, cycles and deep nesting cannot make it recurse without bound; the raw
+// text is pre-scanned for nesting depth before yaml-cpp (which recurses) sees it.
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <console_bridge/console.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "lang/pose.hpp"
+#include "lang/scene.hpp"
+
+namespace rsc {
+
+std::array<double, 4> quat_from_rpy(double roll, double pitch, double yaw) {
+  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
+  const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
+  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
+  return {sr * cp * cy - cr * sp * sy,   // x
+          cr * sp * cy + sr * cp * sy,   // y
+          cr * cp * sy - sr * sp * cy,   // z
+          cr * cp * cy + sr * sp * sy};  // w
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kUnitTolerance = 1e-6;
+
+/// A number formatted for messages: shortest form that reads back, at most 10 digits.
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::string quote(std::string_view s) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "`";
+  if (s.size() > kMax) {
+    out.append(s.substr(0, kMax));
+    out += "...";
+  } else {
+    out.append(s);
+  }
+  out += '`';
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v, std::string_view sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) out.append(sep);
+    out += v[i];
+  }
+  return out;
+}
+
+std::string backticked_list(const std::vector<std::string>& v) {
+  std::vector<std::string> q;
+  q.reserve(v.size());
+  for (const std::string& s : v) q.push_back("`" + s + "`");
+  return join(q);
+}
+
+bool is_identifier(std::string_view s) {
+  if (s.empty()) return false;
+  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  if (!alpha(s[0])) return false;
+  return std::all_of(s.begin(), s.end(), [&](char c) { return alpha(c) || digit(c); });
+}
+
+/// Words the LTLf syntax reserves: an object, class or location may not be called so.
+bool is_reserved(std::string_view s) {
+  static const std::set<std::string, std::less<>> words = {"true", "false", "X", "WX", "F", "G", "U", "W",
+                                                           "R", "at", "holding", "else"};
+  return words.count(s) > 0;
+}
+
+/// "object `w1`" when the entry has a plain `name`, else "an object".
+std::string entry_what(const YAML::Node& n, const std::string& kind) {
+  if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (it->first.IsScalar() && it->first.Scalar() == "name" && it->second.IsScalar())
+        return kind + " " + quote(it->second.Scalar());
+    }
+  }
+  return (std::string("aeiou").find(kind[0]) != std::string::npos ? "an " : "a ") + kind;
+}
+
+/// One `key: value` entry of a YAML map.
+struct Entry {
+  std::string key;
+  YAML::Node key_node;
+  YAML::Node value;
+};
+
+/// The entries of a map that passed the key checks.
+struct Fields {
+  std::vector<Entry> entries;
+  SrcLoc where;  ///< place of the map (or of the key introducing it)
+  [[nodiscard]] const Entry* find(std::string_view k) const {
+    for (const Entry& e : entries)
+      if (e.key == k) return &e;
+    return nullptr;
+  }
+};
+
+/// Result of the raw-text nesting pre-scan.
+struct DepthScan {
+  int depth = 0;
+  int line = 0;  ///< 1-based line where `depth` was first exceeded (or reached)
+  int col = 0;
+};
+
+/// Estimates how deeply YAML collections nest, without parsing: block indentation levels
+/// (each `- ` sequence marker counts as one), plus flow brackets. Quotes and comments are
+/// skipped. Over-estimates slightly, which is fine for refusing absurd inputs.
+DepthScan scan_depth(std::string_view text, int limit) {
+  DepthScan out;
+  std::vector<std::size_t> indents;
+  int flow = 0;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    ++line_no;
+    std::size_t i = 0;
+    if (flow == 0) {
+      while (i < line.size() && line[i] == ' ') ++i;
+      bool blank = i >= line.size() || line[i] == '#' || line[i] == '\r';
+      if (!blank) {
+        std::vector<std::size_t> cols{i};
+        while (i + 1 < line.size() && line[i] == '-' && (line[i + 1] == ' ' || line[i + 1] == '\t')) {
+          i += 2;
+          while (i < line.size() && line[i] == ' ') ++i;
+          cols.push_back(i);
+        }
+        while (!indents.empty() && indents.back() >= cols.front()) indents.pop_back();
+        for (std::size_t c : cols)
+          if (indents.empty() || c > indents.back()) indents.push_back(c);
+      }
+    }
+    char in_quote = 0;
+    for (; i < line.size(); ++i) {
+      char c = line[i];
+      if (in_quote) {
+        if (c == '\\' && in_quote == '"') ++i;
+        else if (c == in_quote) in_quote = 0;
+        continue;
+      }
+      if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) break;
+      if ((c == '"' || c == '\'') && (i == 0 || std::string_view(" \t[{,:").find(line[i - 1]) != std::string_view::npos))
+        in_quote = c;
+      else if (c == '[' || c == '{') {
+        ++flow;
+        int d = static_cast<int>(indents.size()) + flow;
+        if (d > out.depth) {
+          out.depth = d;
+          if (d > limit && out.line == 0) {
+            out.line = line_no;
+            out.col = static_cast<int>(i) + 1;
+          }
+        }
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      }
+    }
+    int d = static_cast<int>(indents.size()) + flow;
+    if (d > out.depth) {
+      out.depth = d;
+      if (d > limit && out.line == 0) {
+        out.line = line_no;
+        out.col = indents.empty() ? 1 : static_cast<int>(indents.back()) + 1;
+      }
+    }
+    if (end == text.size()) break;
+    pos = end + 1;
+  }
+  return out;
+}
+
+/// Collects console_bridge messages (urdfdom's logging) instead of printing them.
+class CaptureLog : public console_bridge::OutputHandler {
+ public:
+  std::vector<std::string> errors;
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/, int /*line*/) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
+  }
+};
+
+/// A hint for yaml-cpp's terse parser messages.
+std::string yaml_hint(const std::string& msg, std::string_view text, int line) {
+  // Tabs in the indentation are the most common cause of confusing YAML errors.
+  std::size_t pos = 0;
+  for (int l = 1; l < line && pos != std::string_view::npos; ++l) {
+    pos = text.find('\n', pos);
+    if (pos != std::string_view::npos) ++pos;
+  }
+  if (line > 0 && pos < text.size() && text[pos] == '\t') return "YAML does not allow tabs in indentation; indent with spaces";
+  if (line > 0 && pos < text.size()) {
+    std::string_view l = text.substr(pos, text.find('\n', pos) - pos);
+    if (l.find(": !") != std::string_view::npos || l.find("- !") != std::string_view::npos)
+      return "in YAML a value starting with `!` is a tag: put the value (e.g. the formula) in double quotes";
+  }
+  if (msg == "end of sequence flow not found") return "this `[` is never closed with `]`";
+  if (msg == "end of map flow not found") return "this `{` is never closed with `}`";
+  if (msg == "illegal flow end") return "a closing `]` or `}` does not match the bracket it should close";
+  if (msg == "illegal map value") return "a `key: value` cannot start here; check the indentation and quote values containing `: `";
+  if (msg == "end of map not found" || msg == "end of sequence not found")
+    return "check the indentation: entries of one map or list start in the same column";
+  if (msg.find("unknown escape") != std::string::npos) return "in double quotes write a backslash as `\\\\`";
+  return "the file must be valid YAML; see docs/rscene.md";
+}
+
+enum class Sign : std::uint8_t { Any, Positive, NonNegative };
+
+class Loader {
+ public:
+  Loader(std::string_view text, std::string file, std::string base_dir, FormulaManager& fm, const LoadOptions& opts)
+      : text_(text), file_(std::move(file)), base_dir_(std::move(base_dir)), fm_(fm), opts_(opts) {
+    std::size_t p = 0;
+    line_starts_.push_back(0);
+    while ((p = text_.find('\n', p)) != std::string_view::npos) line_starts_.push_back(++p);
+  }
+
+  std::optional<Scene> run();
+  Diagnostics diags;
+
+ private:
+  // ---- places -----------------------------------------------------------------------------
+  [[nodiscard]] SrcLoc loc(const YAML::Node& n) const {
+    try {
+      YAML::Mark m = n.Mark();
+      if (m.is_null()) return {file_, 0, 0};
+      return {file_, m.line + 1, m.column + 1};
+    } catch (const YAML::Exception&) {
+      return {file_, 0, 0};
+    }
+  }
+  /// Place of a value: its own mark, or (for an empty value, whose mark is the next token)
+  /// the place of the key that introduced it.
+  [[nodiscard]] SrcLoc vloc(const YAML::Node& n, const SrcLoc& ctx) const {
+    if (!n.IsDefined() || n.IsNull()) return ctx;
+    SrcLoc l = loc(n);
+    return l.line > 0 ? l : ctx;
+  }
+  [[nodiscard]] SrcLoc loc_of_pos(std::size_t pos) const {
+    auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), pos);
+    std::size_t line = static_cast<std::size_t>(it - line_starts_.begin());  // 1-based
+    return {file_, static_cast<int>(line), static_cast<int>(pos - line_starts_[line - 1]) + 1};
+  }
+
+  void error(const SrcLoc& l, std::string msg, std::string hint = {}) {
+    diags.error(l, std::move(msg), std::move(hint));
+  }
+
+  static std::string what_is(const YAML::Node& n) {
+    switch (n.Type()) {
+      case YAML::NodeType::Undefined:
+      case YAML::NodeType::Null: return "nothing";
+      case YAML::NodeType::Scalar: return quote(n.Scalar());
+      case YAML::NodeType::Sequence: return "a list";
+      case YAML::NodeType::Map: return "a map";
+    }
+    return "nothing";
+  }
+
+  // ---- structure ----------------------------------------------------------------------------
+  std::optional<Fields> map(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                            const std::vector<std::string>& allowed, const std::vector<std::string>& required);
+  std::optional<std::vector<YAML::Node>> list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
+
+  // ---- values -------------------------------------------------------------------------------
+  std::optional<double> number(const YAML::Node& n, const SrcLoc& ctx, std::string_view what, Sign sign);
+  std::optional<long long> integer(const YAML::Node& n, const SrcLoc& ctx, std::string_view what, long long lo,
+                                   long long hi);
+  std::optional<std::string> string(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
+  std::optional<std::string> name(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
+  std::optional<std::vector<double>> numbers(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                             std::size_t count, Sign sign);
+  std::optional<Pose> pose(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
+  std::optional<Shape> shape(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
+  std::optional<std::string> file_path(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                       std::string_view kind);
+  std::vector<std::string> name_list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                     std::vector<SrcLoc>* locs = nullptr);
+
+  // ---- sections -----------------------------------------------------------------------------
+  void robot(const Entry& e, Scene& s);
+  void check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcLoc>& joint_locs,
+                  const std::vector<SrcLoc>& home_locs, const SrcLoc& ee_loc,
+                  const std::vector<std::pair<SrcLoc, SrcLoc>>& collision_locs);
+  void world(const Entry& e, Scene& s);
+  void locations(const Entry& e, Scene& s);
+  void objects(const Entry& e, Scene& s);
+  void else_region(const Entry& e, Scene& s);
+  void grasps(const Entry& e, Scene& s);
+  void costs(const Entry& e, Scene& s);
+  void task(const Entry& e, Scene& s);
+  void planner(const Entry& e, Scene& s);
+  SrcLoc formula_place(const YAML::Node& n, const std::string& value, std::vector<SrcLoc>& map_out) const;
+
+  std::string_view text_;
+  std::string file_;
+  std::string base_dir_;
+  FormulaManager& fm_;
+  const LoadOptions& opts_;
+  std::vector<std::size_t> line_starts_;
+  bool robot_ok_ = false;
+  /// Grasp `classes` entries, checked once objects are known.
+  std::vector<std::pair<std::string, SrcLoc>> grasp_refs_;
+  std::vector<SrcLoc> object_at_locs_;
+  std::vector<std::pair<std::string, SrcLoc>> object_at_names_;
+  SrcLoc joint_weights_loc_;
+};
+
+std::optional<Fields> Loader::map(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                  const std::vector<std::string>& allowed, const std::vector<std::string>& required) {
+  if (!n.IsMap()) {
+    std::string hint;
+    if (!required.empty()) hint = "expected keys: " + backticked_list(allowed);
+    error(vloc(n, ctx), std::string(what) + " must be a map, not " + what_is(n), hint);
+    return std::nullopt;
+  }
+  Fields f;
+  f.where = ctx;
+  std::vector<std::string> typos;  // allowed keys an unknown key probably meant
+  std::map<std::string, SrcLoc> seen;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const YAML::Node k = it->first;  // a copy: `it->` yields a temporary proxy
+    SrcLoc kl = loc(k);
+    if (!k.IsScalar()) {
+      error(kl, "keys must be plain names, not " + what_is(k));
+      continue;
+    }
+    std::string key = k.Scalar();
+    if (auto prev = seen.find(key); prev != seen.end()) {
+      error(kl, "duplicate key " + quote(key) + " in " + std::string(what),
+            "the first one is on line " + std::to_string(prev->second.line) + "; remove one of them");
+      continue;
+    }
+    seen.emplace(key, kl);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string m = closest_match(key, allowed);
+      std::string hint = m.empty() ? "allowed keys here: " + backticked_list(allowed) : "did you mean `" + m + "`?";
+      if (!m.empty()) typos.push_back(m);
+      error(kl, "unknown key " + quote(key) + " in " + std::string(what), hint);
+      continue;
+    }
+    f.entries.push_back({key, k, it->second});
+  }
+  std::vector<std::string> missing;
+  for (const std::string& r : required) {
+    if (seen.count(r) || std::find(typos.begin(), typos.end(), r) != typos.end()) continue;
+    missing.push_back("`" + r + "`");
+  }
+  if (!missing.empty()) {
+    const bool several = missing.size() > 1;
+    std::string keys = missing.back();
+    if (several) {
+      missing.pop_back();
+      keys = join(missing) + " and " + keys;
+    }
+    error(ctx, std::string(what) + " is missing the required key" + (several ? "s " : " ") + keys);
+  }
+  return f;
+}
+
+std::optional<std::vector<YAML::Node>> Loader::list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
+  if (!n.IsSequence()) {
+    error(vloc(n, ctx), std::string(what) + " must be a list, not " + what_is(n),
+          n.IsMap() ? "start each entry of the list with `- `, or write it as `[a, b, ...]`" : "");
+    return std::nullopt;
+  }
+  std::vector<YAML::Node> out;
+  for (auto it = n.begin(); it != n.end(); ++it) out.push_back(*it);
+  return out;
+}
+
+std::optional<double> Loader::number(const YAML::Node& n, const SrcLoc& ctx, std::string_view what, Sign sign) {
+  SrcLoc l = vloc(n, ctx);
+  if (!n.IsScalar()) {
+    error(l, std::string(what) + " must be a number, not " + what_is(n));
+    return std::nullopt;
+  }
+  double v = 0;
+  if (!YAML::convert<double>::decode(n, v)) {
+    error(l, std::string(what) + " must be a number, not " + what_is(n));
+    return std::nullopt;
+  }
+  if (!std::isfinite(v)) {
+    error(l, std::string(what) + " must be a finite number, not " + what_is(n));
+    return std::nullopt;
+  }
+  switch (sign) {
+    case Sign::Any: break;
+    case Sign::Positive:
+      if (!(v > 0)) {
+        error(l, std::string(what) + " must be greater than 0, not " + what_is(n));
+        return std::nullopt;
+      }
+      break;
+    case Sign::NonNegative:
+      if (v < 0) {
+        error(l, std::string(what) + " must not be negative, not " + what_is(n));
+        return std::nullopt;
+      }
+      break;
+  }
+  return v;
+}
+
+std::optional<long long> Loader::integer(const YAML::Node& n, const SrcLoc& ctx, std::string_view what, long long lo,
+                                         long long hi) {
+  SrcLoc l = vloc(n, ctx);
+  if (!n.IsScalar()) {
+    error(l, std::string(what) + " must be a whole number, not " + what_is(n));
+    return std::nullopt;
+  }
+  const std::string& t = n.Scalar();
+  long long v = 0;
+  const char* b = t.data();
+  const char* e = t.data() + t.size();
+  if (b != e && *b == '+') ++b;
+  auto [p, ec] = std::from_chars(b, e, v);
+  if (ec == std::errc::result_out_of_range) {
+    error(l, std::string(what) + " is too large: " + what_is(n));
+    return std::nullopt;
+  }
+  if (ec != std::errc{} || p != e) {
+    error(l, std::string(what) + " must be a whole number, not " + what_is(n));
+    return std::nullopt;
+  }
+  if (v < lo || v > hi) {
+    std::string range = lo == 0 && hi == std::numeric_limits<int>::max() ? "must not be negative"
+                        : lo == 1 && hi == std::numeric_limits<int>::max()
+                            ? "must be at least 1"
+                            : "must be between " + std::to_string(lo) + " and " + std::to_string(hi);
+    error(l, std::string(what) + " " + range + ", not " + what_is(n));
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::string> Loader::string(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
+  if (!n.IsScalar()) {
+    error(vloc(n, ctx), std::string(what) + " must be a string, not " + what_is(n));
+    return std::nullopt;
+  }
+  return n.Scalar();
+}
+
+std::optional<std::string> Loader::name(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
+  auto s = string(n, ctx, what);
+  if (!s) return std::nullopt;
+  if (!is_identifier(*s)) {
+    error(vloc(n, ctx), std::string(what) + " " + quote(*s) + " is not a valid name",
+          "names start with a letter or `_` and contain only letters, digits and `_`");
+    return std::nullopt;
+  }
+  if (is_reserved(*s)) {
+    error(vloc(n, ctx), std::string(what) + " " + quote(*s) + " is a reserved word",
+          "`true`, `false`, `X`, `WX`, `F`, `G`, `U`, `W`, `R`, `at`, `holding` and `else` cannot be names");
+    return std::nullopt;
+  }
+  return s;
+}
+
+std::optional<std::vector<double>> Loader::numbers(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                                   std::size_t count, Sign sign) {
+  auto items = list(n, ctx, what);
+  if (!items) return std::nullopt;
+  if (count > 0 && items->size() != count) {
+    error(vloc(n, ctx),
+          std::string(what) + " must have " + std::to_string(count) + " numbers, not " + std::to_string(items->size()));
+    return std::nullopt;
+  }
+  std::vector<double> out;
+  bool ok = true;
+  for (const YAML::Node& i : *items) {
+    auto v = number(i, vloc(n, ctx), std::string("each value of ") + std::string(what), sign);
+    if (v) out.push_back(*v);
+    else ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+std::optional<Pose> Loader::pose(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
+  auto f = map(n, ctx, what, {"xyz", "rpy", "quat"}, {});
+  if (!f) return std::nullopt;
+  Pose p;
+  bool ok = true;
+  if (const Entry* e = f->find("xyz")) {
+    auto v = numbers(e->value, loc(e->key_node), "`xyz`", 3, Sign::Any);
+    if (v) std::copy(v->begin(), v->end(), p.xyz.begin());
+    else ok = false;
+  }
+  const Entry* rpy = f->find("rpy");
+  const Entry* q = f->find("quat");
+  if (rpy && q) {
+    error(loc(q->key_node), std::string(what) + " has both `rpy` and `quat`", "give the rotation one way only");
+    return std::nullopt;
+  }
+  if (rpy) {
+    auto v = numbers(rpy->value, loc(rpy->key_node), "`rpy`", 3, Sign::Any);
+    if (v) p.quat = quat_from_rpy((*v)[0], (*v)[1], (*v)[2]);
+    else ok = false;
+  }
+  if (q) {
+    auto v = numbers(q->value, loc(q->key_node), "`quat`", 4, Sign::Any);
+    if (v) {
+      double norm = std::sqrt((*v)[0] * (*v)[0] + (*v)[1] * (*v)[1] + (*v)[2] * (*v)[2] + (*v)[3] * (*v)[3]);
+      if (std::abs(norm - 1) > kUnitTolerance) {
+        std::string hint = "a rotation quaternion [x, y, z, w] has length 1";
+        if (norm > 0) {
+          hint += "; normalised it is [" + num((*v)[0] / norm) + ", " + num((*v)[1] / norm) + ", " +
+                  num((*v)[2] / norm) + ", " + num((*v)[3] / norm) + "]";
+        }
+        error(vloc(q->value, loc(q->key_node)), "`quat` is not a unit quaternion (its length is " + num(norm) + ")",
+              hint);
+        ok = false;
+      } else {
+        for (std::size_t i = 0; i < 4; ++i) p.quat[i] = (*v)[i] / norm;
+      }
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return p;
+}
+
+std::optional<std::string> Loader::file_path(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                             std::string_view kind) {
+  auto s = string(n, ctx, what);
+  if (!s) return std::nullopt;
+  if (s->empty()) {
+    error(vloc(n, ctx), std::string(what) + " is empty");
+    return std::nullopt;
+  }
+  fs::path p(*s);
+  if (p.is_relative()) p = fs::path(base_dir_) / p;
+  p = p.lexically_normal();
+  if (opts_.check_files) {
+    std::error_code ec;
+    bool exists = fs::exists(p, ec);
+    if (!exists || ec) {
+      error(vloc(n, ctx), std::string(kind) + " file " + quote(*s) + " not found",
+            "paths are relative to the directory of the scene file");
+      return std::nullopt;
+    }
+    if (!fs::is_regular_file(p, ec)) {
+      error(vloc(n, ctx), std::string(kind) + " file " + quote(*s) + " is not a regular file");
+      return std::nullopt;
+    }
+    std::ifstream probe(p, std::ios::binary);
+    if (!probe) {
+      error(vloc(n, ctx), std::string(kind) + " file " + quote(*s) + " cannot be read");
+      return std::nullopt;
+    }
+  }
+  return p.string();
+}
+
+std::optional<Shape> Loader::shape(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
+  static const std::vector<std::string> kinds = {"box", "cylinder", "capsule", "sphere", "mesh"};
+  auto f = map(n, ctx, what, {"box", "cylinder", "capsule", "sphere", "mesh", "scale"}, {});
+  if (!f) return std::nullopt;
+  std::vector<const Entry*> given;
+  for (const Entry& e : f->entries)
+    if (e.key != "scale") given.push_back(&e);
+  if (given.empty()) {
+    error(ctx, std::string(what) + " names no shape", "give one of `box`, `cylinder`, `capsule`, `sphere`, `mesh`");
+    return std::nullopt;
+  }
+  if (given.size() > 1) {
+    error(loc(given[1]->key_node), std::string(what) + " gives more than one shape (`" + given[0]->key + "` and `" +
+                                       given[1]->key + "`)",
+          "a shape is exactly one of `box`, `cylinder`, `capsule`, `sphere`, `mesh`");
+    return std::nullopt;
+  }
+  const Entry& e = *given[0];
+  SrcLoc kl = loc(e.key_node);
+  Shape s;
+  s.loc = kl;
+  if (const Entry* sc = f->find("scale"); sc && e.key != "mesh") {
+    error(loc(sc->key_node), "`scale` applies only to a `mesh` shape");
+    return std::nullopt;
+  }
+  if (e.key == "box") {
+    s.kind = Shape::Kind::Box;
+    auto v = numbers(e.value, kl, "`box`", 3, Sign::Positive);
+    if (!v) return std::nullopt;
+    std::copy(v->begin(), v->end(), s.size.begin());
+  } else if (e.key == "sphere") {
+    s.kind = Shape::Kind::Sphere;
+    auto g = map(e.value, kl, "`sphere`", {"radius"}, {"radius"});
+    if (!g) return std::nullopt;
+    const Entry* r = g->find("radius");
+    if (!r) return std::nullopt;
+    auto v = number(r->value, loc(r->key_node), "`radius`", Sign::Positive);
+    if (!v) return std::nullopt;
+    s.radius = *v;
+  } else if (e.key == "cylinder" || e.key == "capsule") {
+    s.kind = e.key == "cylinder" ? Shape::Kind::Cylinder : Shape::Kind::Capsule;
+    auto g = map(e.value, kl, "`" + e.key + "`", {"radius", "length"}, {"radius", "length"});
+    if (!g) return std::nullopt;
+    const Entry* r = g->find("radius");
+    const Entry* l = g->find("length");
+    if (!r || !l) return std::nullopt;
+    auto rv = number(r->value, loc(r->key_node), "`radius`", Sign::Positive);
+    auto lv = number(l->value, loc(l->key_node), "`length`", e.key == "capsule" ? Sign::NonNegative : Sign::Positive);
+    if (!rv || !lv) return std::nullopt;
+    s.radius = *rv;
+    s.length = *lv;
+  } else {
+    s.kind = Shape::Kind::Mesh;
+    auto str = string(e.value, kl, "`mesh`");
+    if (!str) return std::nullopt;
+    std::string ext = fs::path(*str).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".stl" && ext != ".obj" && ext != ".dae") {
+      error(vloc(e.value, kl), "mesh file " + quote(*str) + " is not STL, OBJ or DAE",
+            "use a file ending in .stl, .obj or .dae");
+      return std::nullopt;
+    }
+    auto p = file_path(e.value, kl, "`mesh`", "mesh");
+    if (!p) return std::nullopt;
+    s.mesh = *p;
+    if (const Entry* sc = f->find("scale")) {
+      auto v = numbers(sc->value, loc(sc->key_node), "`scale`", 3, Sign::Positive);
+      if (!v) return std::nullopt;
+      std::copy(v->begin(), v->end(), s.scale.begin());
+    }
+  }
+  return s;
+}
+
+std::vector<std::string> Loader::name_list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
+                                           std::vector<SrcLoc>* locs) {
+  std::vector<std::string> out;
+  auto items = list(n, ctx, what);
+  if (!items) return out;
+  for (const YAML::Node& i : *items) {
+    auto s = name(i, vloc(n, ctx), std::string("each entry of ") + std::string(what));
+    if (!s) continue;
+    out.push_back(*s);
+    if (locs) locs->push_back(vloc(i, ctx));
+  }
+  return out;
+}
+
+// ---- robot ----------------------------------------------------------------------------------
+
+void Loader::robot(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  s.robot.loc = kl;
+  auto f = map(e.value, kl, "`robot`", {"urdf", "base", "ee_link", "tcp", "joints", "home", "allowed_collisions"},
+               {"urdf", "ee_link", "joints", "home"});
+  if (!f) return;
+  bool ok = true;
+  SrcLoc urdf_loc, ee_loc;
+  std::vector<SrcLoc> joint_locs, home_locs;
+  std::vector<std::pair<SrcLoc, SrcLoc>> coll_locs;
+  bool urdf_ok = false;
+  if (const Entry* u = f->find("urdf")) {
+    urdf_loc = vloc(u->value, loc(u->key_node));
+    if (auto p = file_path(u->value, loc(u->key_node), "`urdf`", "URDF")) {
+      s.robot.urdf = *p;
+      urdf_ok = true;
+    }
+  }
+  if (const Entry* b = f->find("base")) {
+    if (auto p = pose(b->value, loc(b->key_node), "`base`")) s.robot.base = *p;
+  }
+  if (const Entry* t = f->find("tcp")) {
+    if (auto p = pose(t->value, loc(t->key_node), "`tcp`")) s.robot.tcp = *p;
+  }
+  if (const Entry* l = f->find("ee_link")) {
+    ee_loc = vloc(l->value, loc(l->key_node));
+    if (auto v = string(l->value, loc(l->key_node), "`ee_link`")) s.robot.ee_link = *v;
+    else ok = false;
+  }
+  if (const Entry* j = f->find("joints")) {
+    if (auto items = list(j->value, loc(j->key_node), "`joints`")) {
+      if (items->empty()) {
+        error(vloc(j->value, loc(j->key_node)), "`joints` is empty", "list the robot's planning joints, base to tip");
+        ok = false;
+      }
+      std::map<std::string, SrcLoc> seen;
+      for (const YAML::Node& i : *items) {
+        auto v = string(i, loc(j->key_node), "each entry of `joints`");
+        if (!v) {
+          ok = false;
+          continue;
+        }
+        SrcLoc il = vloc(i, loc(j->key_node));
+        if (auto prev = seen.find(*v); prev != seen.end()) {
+          error(il, "joint " + quote(*v) + " is listed twice in `joints`");
+          ok = false;
+          continue;
+        }
+        seen.emplace(*v, il);
+        s.robot.joints.push_back(*v);
+        joint_locs.push_back(il);
+      }
+    } else {
+      ok = false;
+    }
+  }
+  if (const Entry* h = f->find("home")) {
+    SrcLoc hl = loc(h->key_node);
+    if (auto items = list(h->value, hl, "`home`")) {
+      bool hok = true;
+      for (const YAML::Node& i : *items) {
+        auto v = number(i, hl, "each value of `home`", Sign::Any);
+        if (v) {
+          s.robot.home.push_back(*v);
+          home_locs.push_back(vloc(i, hl));
+        } else {
+          hok = false;
+        }
+      }
+      if (hok && ok && s.robot.home.size() != s.robot.joints.size()) {
+        error(vloc(h->value, hl),
+              "`home` has " + std::to_string(s.robot.home.size()) +
+                  (s.robot.home.size() == 1 ? " value" : " values") + " but `joints` names " +
+                  std::to_string(s.robot.joints.size()) + " joints",
+              "give one value (rad, or m for a prismatic joint) per planning joint, in the same order");
+        hok = false;
+      }
+      if (!hok) ok = false;
+    } else {
+      ok = false;
+    }
+  }
+  if (const Entry* a = f->find("allowed_collisions")) {
+    SrcLoc al = loc(a->key_node);
+    if (auto items = list(a->value, al, "`allowed_collisions`")) {
+      for (const YAML::Node& i : *items) {
+        SrcLoc il = vloc(i, al);
+        if (!i.IsSequence() || i.size() != 2 || !i[0].IsScalar() || !i[1].IsScalar()) {
+          error(il, "each entry of `allowed_collisions` must be a pair of link names `[link_a, link_b]`, not " +
+                        what_is(i));
+          continue;
+        }
+        s.robot.allowed_collisions.emplace_back(i[0].Scalar(), i[1].Scalar());
+        coll_locs.emplace_back(vloc(i[0], il), vloc(i[1], il));
+      }
+    }
+  }
+  robot_ok_ = ok && urdf_ok;
+  if (urdf_ok && opts_.check_files) check_urdf(s, urdf_loc, joint_locs, home_locs, ee_loc, coll_locs);
+}
+
+void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcLoc>& joint_locs,
+                        const std::vector<SrcLoc>& home_locs, const SrcLoc& ee_loc,
+                        const std::vector<std::pair<SrcLoc, SrcLoc>>& collision_locs) {
+  CaptureLog capture;
+  console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDFFile(s.robot.urdf);
+  } catch (const std::exception& ex) {
+    capture.errors.emplace_back(ex.what());
+    model.reset();
+  }
+  console_bridge::useOutputHandler(previous);
+  if (!model) {
+    std::string why = capture.errors.empty() ? "" : ": " + capture.errors.front();
+    error(urdf_loc, "cannot load the URDF" + why, "check that the file is a valid URDF robot description");
+    robot_ok_ = false;
+    return;
+  }
+  std::vector<std::string> links, joints;
+  for (const auto& [n, l] : model->links_) links.push_back(n);
+  for (const auto& [n, j] : model->joints_) joints.push_back(n);  // std::map: sorted
+  auto link = model->getLink(s.robot.ee_link);
+  if (!s.robot.ee_link.empty() && !link) {
+    std::string h = did_you_mean(s.robot.ee_link, links);
+    error(ee_loc, "the URDF has no link " + quote(s.robot.ee_link),
+          h.empty() ? "its links are " + backticked_list(links) : h);
+    robot_ok_ = false;
+  }
+  // Joints that move the end-effector link, base to tip.
+  std::vector<std::string> chain;
+  for (auto l = link; l && l->parent_joint; l = l->getParent()) {
+    chain.push_back(l->parent_joint->name);
+    if (chain.size() > model->joints_.size()) break;  // malformed tree: stop
+  }
+  std::reverse(chain.begin(), chain.end());
+  int last_index = -1;
+  std::string last_name;
+  for (std::size_t i = 0; i < s.robot.joints.size(); ++i) {
+    const std::string& jn = s.robot.joints[i];
+    const SrcLoc& jl = i < joint_locs.size() ? joint_locs[i] : s.robot.loc;
+    auto j = model->getJoint(jn);
+    if (!j) {
+      std::string h = did_you_mean(jn, joints);
+      error(jl, "the URDF has no joint " + quote(jn), h.empty() ? "its joints are " + backticked_list(joints) : h);
+      robot_ok_ = false;
+      continue;
+    }
+    if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::PRISMATIC) {
+      error(jl, "joint " + quote(jn) + " is not movable (planning joints are revolute, continuous or prismatic)");
+      robot_ok_ = false;
+      continue;
+    }
+    if (link) {
+      auto pos = std::find(chain.begin(), chain.end(), jn);
+      if (pos == chain.end()) {
+        error(jl, "joint " + quote(jn) + " does not move the end-effector link " + quote(s.robot.ee_link),
+              "planning joints must lie on the chain from the URDF root to `ee_link`");
+        robot_ok_ = false;
+        continue;
+      }
+      int index = static_cast<int>(pos - chain.begin());
+      if (index < last_index) {
+        error(jl, "joint " + quote(jn) + " comes before " + quote(last_name) + " in the kinematic chain",
+              "list the planning joints from base to tip");
+        robot_ok_ = false;
+      }
+      last_index = index;
+      last_name = jn;
+    }
+    if (i < s.robot.home.size() && s.robot.home.size() == s.robot.joints.size() &&
+        j->type != urdf::Joint::CONTINUOUS && j->limits) {
+      double v = s.robot.home[i];
+      double lo = j->limits->lower, hi = j->limits->upper;
+      constexpr double kSlack = 1e-9;
+      if (lo <= hi && (v < lo - kSlack || v > hi + kSlack)) {
+        error(i < home_locs.size() ? home_locs[i] : s.robot.loc,
+              "home value " + num(v) + " of joint " + quote(jn) + " is outside its limits [" + num(lo) + ", " +
+                  num(hi) + "]",
+              "the URDF's <limit lower=... upper=...> of the joint bound it");
+        robot_ok_ = false;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < s.robot.allowed_collisions.size(); ++i) {
+    const auto& [a, b] = s.robot.allowed_collisions[i];
+    for (int side = 0; side < 2; ++side) {
+      const std::string& ln = side == 0 ? a : b;
+      if (model->getLink(ln)) continue;
+      std::string h = did_you_mean(ln, links);
+      error(side == 0 ? collision_locs[i].first : collision_locs[i].second, "the URDF has no link " + quote(ln),
+            h.empty() ? "its links are " + backticked_list(links) : h);
+      robot_ok_ = false;
+    }
+  }
+}
+
+// ---- world, locations, objects ----------------------------------------------------------------
+
+void Loader::world(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  if (e.value.IsNull()) return;
+  auto items = list(e.value, kl, "`world`");
+  if (!items) return;
+  std::map<std::string, SrcLoc> seen;
+  for (const YAML::Node& i : *items) {
+    SrcLoc il = vloc(i, kl);
+    auto f = map(i, il, entry_what(i, "obstacle"), {"name", "shape", "pose"}, {"name", "shape"});
+    if (!f) continue;
+    Obstacle o;
+    o.loc = il;
+    bool ok = true;
+    if (const Entry* n = f->find("name")) {
+      auto v = string(n->value, loc(n->key_node), "`name`");
+      if (v) {
+        if (auto prev = seen.find(*v); prev != seen.end()) {
+          error(vloc(n->value, il), "duplicate obstacle name " + quote(*v),
+                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
+          ok = false;
+        } else {
+          seen.emplace(*v, vloc(n->value, il));
+        }
+        o.name = *v;
+      } else {
+        ok = false;
+      }
+    }
+    if (const Entry* sh = f->find("shape")) {
+      if (auto v = shape(sh->value, loc(sh->key_node), "`shape`")) o.shape = *v;
+      else ok = false;
+    }
+    if (const Entry* p = f->find("pose")) {
+      if (auto v = pose(p->value, loc(p->key_node), "`pose`")) o.pose = *v;
+      else ok = false;
+    }
+    if (ok && f->find("name") && f->find("shape")) s.world.push_back(std::move(o));
+  }
+}
+
+void Loader::locations(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  auto items = list(e.value, kl, "`locations`");
+  if (!items) return;
+  std::map<std::string, SrcLoc> seen;
+  for (const YAML::Node& i : *items) {
+    SrcLoc il = vloc(i, kl);
+    auto f = map(i, il, entry_what(i, "location"), {"name", "pose", "tolerance", "angle_tolerance"}, {"name", "pose"});
+    if (!f) continue;
+    Location l;
+    l.loc = il;
+    bool named = false;
+    if (const Entry* n = f->find("name")) {
+      if (auto v = name(n->value, loc(n->key_node), "location name")) {
+        if (auto prev = seen.find(*v); prev != seen.end()) {
+          error(vloc(n->value, il), "duplicate location name " + quote(*v),
+                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
+        } else {
+          seen.emplace(*v, vloc(n->value, il));
+          l.name = *v;
+          named = true;
+        }
+      }
+    }
+    if (const Entry* p = f->find("pose")) {
+      if (auto v = pose(p->value, loc(p->key_node), "`pose`")) l.pose = *v;
+    }
+    if (const Entry* t = f->find("tolerance")) {
+      if (auto v = number(t->value, loc(t->key_node), "`tolerance`", Sign::Positive)) l.tolerance = *v;
+    }
+    if (const Entry* t = f->find("angle_tolerance")) {
+      if (auto v = number(t->value, loc(t->key_node), "`angle_tolerance`", Sign::Positive)) l.angle_tolerance = *v;
+    }
+    // Keep every named location (even with errors elsewhere) so references resolve.
+    if (named) s.locations.push_back(std::move(l));
+  }
+}
+
+/// Default placement of a shape's centre in the object frame (bottom centre, z up).
+Pose default_shape_pose(const Shape& sh) {
+  Pose p;
+  switch (sh.kind) {
+    case Shape::Kind::Box: p.xyz[2] = sh.size[2] / 2; break;
+    case Shape::Kind::Cylinder: p.xyz[2] = sh.length / 2; break;
+    case Shape::Kind::Capsule: p.xyz[2] = sh.length / 2 + sh.radius; break;
+    case Shape::Kind::Sphere: p.xyz[2] = sh.radius; break;
+    case Shape::Kind::Mesh: break;
+  }
+  return p;
+}
+
+void Loader::objects(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  auto items = list(e.value, kl, "`objects`");
+  if (!items) return;
+  std::map<std::string, SrcLoc> seen;
+  std::vector<std::string> location_names;
+  for (const Location& l : s.locations) location_names.push_back(l.name);
+  std::map<int, std::string> occupied;  // location index -> object
+  struct ClassRef {
+    std::string object, cls;
+    SrcLoc where;
+  };
+  std::vector<ClassRef> class_refs;
+  for (const YAML::Node& i : *items) {
+    SrcLoc il = vloc(i, kl);
+    auto f = map(i, il, entry_what(i, "object"), {"name", "classes", "shape", "shape_pose", "at", "pose"}, {"name", "shape", "at"});
+    if (!f) continue;
+    Object o;
+    o.loc = il;
+    bool named = false;
+    if (const Entry* n = f->find("name")) {
+      if (auto v = name(n->value, loc(n->key_node), "object name")) {
+        if (auto prev = seen.find(*v); prev != seen.end()) {
+          error(vloc(n->value, il), "duplicate object name " + quote(*v),
+                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
+        } else {
+          seen.emplace(*v, vloc(n->value, il));
+          o.name = *v;
+          named = true;
+        }
+      }
+    }
+    if (const Entry* c = f->find("classes")) {
+      std::vector<SrcLoc> locs;
+      o.classes = name_list(c->value, loc(c->key_node), "`classes`", &locs);
+      for (std::size_t k = 0; k < o.classes.size(); ++k) class_refs.push_back({o.name, o.classes[k], locs[k]});
+      std::sort(o.classes.begin(), o.classes.end());
+      o.classes.erase(std::unique(o.classes.begin(), o.classes.end()), o.classes.end());
+    }
+    bool have_shape = false;
+    if (const Entry* sh = f->find("shape")) {
+      if (auto v = shape(sh->value, loc(sh->key_node), "`shape`")) {
+        o.shape = *v;
+        o.shape_pose = default_shape_pose(o.shape);
+        have_shape = true;
+      }
+    }
+    if (const Entry* sp = f->find("shape_pose")) {
+      if (auto v = pose(sp->value, loc(sp->key_node), "`shape_pose`")) o.shape_pose = *v;
+    }
+    const Entry* pe = f->find("pose");
+    if (const Entry* a = f->find("at")) {
+      SrcLoc al = vloc(a->value, loc(a->key_node));
+      if (auto v = string(a->value, loc(a->key_node), "`at`")) {
+        if (*v == "else") {
+          if (!pe) {
+            error(al, "object " + quote(o.name) + " starts at `else` but has no `pose`",
+                  "give the object's initial pose, e.g. `pose: {xyz: [0.3, -0.4, 0]}`");
+          } else if (auto p = pose(pe->value, loc(pe->key_node), "`pose`")) {
+            o.else_pose = *p;
+          }
+        } else {
+          auto it = std::find(location_names.begin(), location_names.end(), *v);
+          if (it == location_names.end()) {
+            std::string h = did_you_mean(*v, location_names);
+            error(al, "unknown location " + quote(*v),
+                  h.empty() ? (location_names.empty() ? "declare it under `locations`, or use `else`"
+                                                      : "the locations are " + backticked_list(location_names) +
+                                                            ", or `else`")
+                            : h);
+          } else {
+            o.initial = static_cast<int>(it - location_names.begin());
+            if (auto occ = occupied.find(o.initial); occ != occupied.end()) {
+              error(al, "objects " + quote(occ->second) + " and " + quote(o.name) + " both start at " + quote(*v),
+                    "a location holds at most one object; start one of them elsewhere (another location or `else`)");
+            } else {
+              occupied.emplace(o.initial, o.name);
+            }
+          }
+          if (pe) {
+            error(loc(pe->key_node), "`pose` is only used with `at: else`",
+                  "an object at a location stands at the location's pose; remove `pose`");
+          }
+        }
+      }
+    }
+    // Keep every named object (even with errors elsewhere) so references resolve.
+    (void)have_shape;
+    if (named) s.objects.push_back(std::move(o));
+  }
+  // A class named like another object would make `at(X, L)` mean two things.
+  for (const ClassRef& r : class_refs) {
+    if (r.cls == r.object || !seen.count(r.cls)) continue;
+    error(r.where, "class " + quote(r.cls) + " of object " + quote(r.object) + " is the name of another object",
+          "`at(" + r.cls + ", ...)` would cover both; rename the class or the object");
+  }
+}
+
+void Loader::else_region(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  auto f = map(e.value, kl, "`else`", {"pose", "size", "samples", "min_separation"}, {"pose", "size"});
+  if (!f) return;
+  ElseRegion r;
+  r.loc = kl;
+  if (const Entry* p = f->find("pose")) {
+    if (auto v = pose(p->value, loc(p->key_node), "`pose`")) r.pose = *v;
+  }
+  if (const Entry* z = f->find("size")) {
+    if (auto v = numbers(z->value, loc(z->key_node), "`size`", 2, Sign::Positive)) r.size = {(*v)[0], (*v)[1]};
+  }
+  if (const Entry* n = f->find("samples")) {
+    if (auto v = integer(n->value, loc(n->key_node), "`samples`", 1, std::numeric_limits<int>::max()))
+      r.samples = static_cast<int>(*v);
+  }
+  if (const Entry* m = f->find("min_separation")) {
+    if (auto v = number(m->value, loc(m->key_node), "`min_separation`", Sign::NonNegative)) r.min_separation = *v;
+  }
+  s.else_region = r;
+}
+
+void Loader::grasps(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  auto items = list(e.value, kl, "`grasps`");
+  if (!items) return;
+  std::map<std::string, SrcLoc> seen;
+  for (const YAML::Node& i : *items) {
+    SrcLoc il = vloc(i, kl);
+    auto f = map(i, il, entry_what(i, "grasp"), {"name", "frame", "approach", "distance", "classes"}, {"name", "frame"});
+    if (!f) continue;
+    Grasp g;
+    g.loc = il;
+    bool named = false;
+    if (const Entry* n = f->find("name")) {
+      if (auto v = name(n->value, loc(n->key_node), "grasp name")) {
+        if (auto prev = seen.find(*v); prev != seen.end()) {
+          error(vloc(n->value, il), "duplicate grasp name " + quote(*v),
+                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
+        } else {
+          seen.emplace(*v, vloc(n->value, il));
+          g.name = *v;
+          named = true;
+        }
+      }
+    }
+    if (const Entry* fr = f->find("frame")) {
+      if (auto v = pose(fr->value, loc(fr->key_node), "`frame`")) g.frame = *v;
+    }
+    if (const Entry* a = f->find("approach")) {
+      if (auto v = numbers(a->value, loc(a->key_node), "`approach`", 3, Sign::Any)) {
+        double n = std::sqrt((*v)[0] * (*v)[0] + (*v)[1] * (*v)[1] + (*v)[2] * (*v)[2]);
+        if (n < 1e-9) {
+          error(vloc(a->value, loc(a->key_node)), "`approach` is the zero vector", "give a direction, e.g. [0, 0, 1]");
+        } else {
+          g.approach = {(*v)[0] / n, (*v)[1] / n, (*v)[2] / n};
+        }
+      }
+    }
+    if (const Entry* d = f->find("distance")) {
+      if (auto v = number(d->value, loc(d->key_node), "`distance`", Sign::NonNegative)) g.distance = *v;
+    }
+    if (const Entry* c = f->find("classes")) {
+      std::vector<SrcLoc> locs;
+      g.classes = name_list(c->value, loc(c->key_node), "`classes`", &locs);
+      for (std::size_t k = 0; k < g.classes.size(); ++k) grasp_refs_.emplace_back(g.classes[k], locs[k]);
+      std::sort(g.classes.begin(), g.classes.end());
+      g.classes.erase(std::unique(g.classes.begin(), g.classes.end()), g.classes.end());
+    }
+    if (named) s.grasps.push_back(std::move(g));
+  }
+}
+
+void Loader::costs(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  s.costs.loc = kl;
+  auto f = map(e.value, kl, "`costs`", {"grasp", "place", "per_radian", "metric", "joint_weights"}, {});
+  if (!f) return;
+  if (const Entry* x = f->find("grasp"))
+    if (auto v = number(x->value, loc(x->key_node), "`grasp`", Sign::NonNegative)) s.costs.grasp = *v;
+  if (const Entry* x = f->find("place"))
+    if (auto v = number(x->value, loc(x->key_node), "`place`", Sign::NonNegative)) s.costs.place = *v;
+  if (const Entry* x = f->find("per_radian"))
+    if (auto v = number(x->value, loc(x->key_node), "`per_radian`", Sign::NonNegative)) s.costs.per_radian = *v;
+  if (const Entry* x = f->find("metric")) {
+    if (auto v = string(x->value, loc(x->key_node), "`metric`")) {
+      if (*v == "l2") s.costs.metric = CostSpec::Metric::L2;
+      else if (*v == "l1") s.costs.metric = CostSpec::Metric::L1;
+      else if (*v == "max") s.costs.metric = CostSpec::Metric::Max;
+      else {
+        std::string h = did_you_mean(*v, {"l1", "l2", "max"});
+        error(vloc(x->value, loc(x->key_node)), "unknown metric " + quote(*v),
+              h.empty() ? "use `l2`, `l1` or `max`" : h);
+      }
+    }
+  }
+  if (const Entry* x = f->find("joint_weights")) {
+    joint_weights_loc_ = vloc(x->value, loc(x->key_node));
+    if (auto v = numbers(x->value, loc(x->key_node), "`joint_weights`", 0, Sign::NonNegative)) s.costs.joint_weights = *v;
+  }
+}
+
+void Loader::planner(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  s.planner.loc = kl;
+  auto f = map(e.value, kl, "`planner`",
+               {"algorithm", "milestones", "neighbors", "seed", "resolution", "threads", "ik_timeout"}, {});
+  if (!f) return;
+  constexpr long long kIntMax = std::numeric_limits<int>::max();
+  if (const Entry* x = f->find("algorithm")) {
+    if (auto v = string(x->value, loc(x->key_node), "`algorithm`")) {
+      if (*v == "recursive") s.planner.algorithm = PlannerSpec::Algorithm::Recursive;
+      else if (*v == "start-goal") s.planner.algorithm = PlannerSpec::Algorithm::StartGoal;
+      else {
+        std::string h = did_you_mean(*v, {"recursive", "start-goal"});
+        error(vloc(x->value, loc(x->key_node)), "unknown planner algorithm " + quote(*v),
+              h.empty() ? "use `recursive` (Alg. 3) or `start-goal` (Alg. 2)" : h);
+      }
+    }
+  }
+  if (const Entry* x = f->find("milestones"))
+    if (auto v = integer(x->value, loc(x->key_node), "`milestones`", 1, kIntMax)) s.planner.milestones = static_cast<int>(*v);
+  if (const Entry* x = f->find("neighbors"))
+    if (auto v = integer(x->value, loc(x->key_node), "`neighbors`", 1, kIntMax)) s.planner.neighbors = static_cast<int>(*v);
+  if (const Entry* x = f->find("seed"))
+    if (auto v = integer(x->value, loc(x->key_node), "`seed`", 0, std::numeric_limits<long long>::max()))
+      s.planner.seed = static_cast<std::uint64_t>(*v);
+  if (const Entry* x = f->find("resolution"))
+    if (auto v = number(x->value, loc(x->key_node), "`resolution`", Sign::Positive)) s.planner.resolution = *v;
+  if (const Entry* x = f->find("threads"))
+    if (auto v = integer(x->value, loc(x->key_node), "`threads`", 0, kIntMax)) s.planner.threads = static_cast<int>(*v);
+  if (const Entry* x = f->find("ik_timeout"))
+    if (auto v = number(x->value, loc(x->key_node), "`ik_timeout`", Sign::Positive)) s.planner.ik_timeout = *v;
+}
+
+/// Maps every byte of a scalar's value to its place in the file. yaml-cpp gives the place
+/// of the scalar's token (the quote or block indicator); the content is aligned with the
+/// raw text character by character, so escapes, folding and block indentation are handled.
+SrcLoc Loader::formula_place(const YAML::Node& n, const std::string& value, std::vector<SrcLoc>& map_out) const {
+  YAML::Mark m = n.Mark();
+  map_out.clear();
+  if (m.is_null() || m.pos < 0 || static_cast<std::size_t>(m.pos) >= text_.size()) {
+    SrcLoc l = loc(n);
+    map_out.assign(value.size() + 1, l);
+    return l;
+  }
+  std::size_t p = static_cast<std::size_t>(m.pos);
+  char c0 = text_[p];
+  if (c0 == '"' || c0 == '\'') {
+    ++p;
+  } else if (c0 == '|' || c0 == '>') {
+    std::size_t nl = text_.find('\n', p);
+    p = nl == std::string_view::npos ? text_.size() : nl + 1;
+  }
+  for (char c : value) {
+    bool ws = c == ' ' || c == '\n' || c == '\t';
+    if (ws) {
+      map_out.push_back(loc_of_pos(std::min(p, text_.size())));
+      if (p < text_.size() && text_[p] == c) {
+        ++p;
+      } else {
+        while (p < text_.size() && (text_[p] == ' ' || text_[p] == '\n' || text_[p] == '\r' || text_[p] == '\t')) ++p;
+      }
+      continue;
+    }
+    // Skip indentation / escapes until the character appears (bounded look-ahead).
+    std::size_t q = p;
+    constexpr std::size_t kLook = 8;
+    while (q < text_.size() && q < p + kLook && text_[q] != c) ++q;
+    if (q < text_.size() && text_[q] == c) p = q;
+    map_out.push_back(loc_of_pos(std::min(p, text_.size())));
+    if (p < text_.size()) ++p;
+  }
+  map_out.push_back(loc_of_pos(std::min(p, text_.size())));  // one past the end
+  return map_out.front();
+}
+
+void Loader::task(const Entry& e, Scene& s) {
+  SrcLoc kl = loc(e.key_node);
+  s.task.loc = kl;
+  auto f = map(e.value, kl, "`task`", {"formula", "budget", "human_moves"}, {"formula", "budget"});
+  if (!f) return;
+  if (const Entry* x = f->find("budget")) {
+    SrcLoc l = loc(x->key_node);
+    if (auto v = number(x->value, l, "`budget`", Sign::Any)) {
+      if (*v <= 0)
+        error(vloc(x->value, l), "the budget E must be greater than 0, not " + what_is(x->value),
+              "E bounds the total cost of the robot's actions; e.g. `budget: 400`");
+      else
+        s.task.budget = *v;
+    }
+  }
+  if (const Entry* x = f->find("human_moves")) {
+    SrcLoc l = loc(x->key_node);
+    if (auto v = integer(x->value, l, "`human_moves`", std::numeric_limits<int>::min(), std::numeric_limits<int>::max())) {
+      if (*v < 0)
+        error(vloc(x->value, l), "the number of human moves k must not be negative, not " + what_is(x->value),
+              "k = 0 means the human never interferes");
+      else
+        s.task.human_moves = static_cast<int>(*v);
+    }
+  }
+  if (const Entry* x = f->find("formula")) {
+    SrcLoc l = loc(x->key_node);
+    auto text = string(x->value, l, "`formula`");
+    if (!text) return;
+    s.task.formula_text = *text;
+    std::vector<SrcLoc> places;
+    s.task.formula_loc = formula_place(x->value, *text, places);
+    // A single-line scalar without escapes maps its bytes to consecutive columns: parse it
+    // at its place in the file. Otherwise parse against a private origin and move every
+    // place into the file through the character alignment.
+    bool linear = true;
+    for (std::size_t i = 0; i < places.size() && linear; ++i)
+      linear = places[i].line == s.task.formula_loc.line &&
+               places[i].col == s.task.formula_loc.col + static_cast<int>(i);
+    const std::string inner = "\x01formula";
+    Diagnostics fd;
+    ParseResult r = parse_ltlf(*text, fm_, fd, linear ? s.task.formula_loc : SrcLoc{inner, 1, 1});
+    std::vector<std::size_t> text_lines{0};
+    for (std::size_t i = 0; i < text->size(); ++i)
+      if ((*text)[i] == '\n') text_lines.push_back(i + 1);
+    auto place_of_offset = [&](std::size_t off) {
+      return places.empty() ? s.task.formula_loc : places[std::min(off, places.size() - 1)];
+    };
+    for (Diagnostic d : fd.items()) {
+      if (d.loc.file == inner) {
+        std::size_t line = d.loc.line > 0 ? static_cast<std::size_t>(d.loc.line) : 1;
+        std::size_t off = text_lines[std::min(line, text_lines.size()) - 1] +
+                          static_cast<std::size_t>(std::max(d.loc.col, 1) - 1);
+        d.loc = place_of_offset(off);
+      }
+      if (d.severity == Severity::Error) d.message = "in the formula: " + d.message;
+      diags.add(std::move(d));
+    }
+    if (r.formula.is_null()) {
+      if (!fd.has_errors()) error(s.task.formula_loc, "the formula could not be parsed");
+      return;
+    }
+    s.task.formula = r.formula;
+    // Atoms: checked against the scene's names in sections(), after objects are known.
+    std::vector<std::string> objects, classes_and_objects, locs;
+    for (const Object& o : s.objects) objects.push_back(o.name);
+    std::vector<std::string> cls = s.classes();
+    classes_and_objects = objects;
+    classes_and_objects.insert(classes_and_objects.end(), cls.begin(), cls.end());
+    std::sort(classes_and_objects.begin(), classes_and_objects.end());
+    classes_and_objects.erase(std::unique(classes_and_objects.begin(), classes_and_objects.end()),
+                              classes_and_objects.end());
+    for (const Location& lo : s.locations) locs.push_back(lo.name);
+    std::map<std::string, AtomUse> first_use;
+    bool atoms_ok = true;
+    for (const AtomUse& u : r.atoms) {
+      first_use.emplace(u.atom, u);
+      SrcLoc at = place_of_offset(u.offset);
+      auto arg_at = [&](std::size_t k) {
+        return k < u.arg_offsets.size() ? place_of_offset(u.arg_offsets[k]) : at;
+      };
+      if (u.kind.empty()) {
+        error(at, "in the formula: " + quote(u.atom) + " is not a proposition of the scene",
+              "use at(NAME, LOCATION) or holding(NAME)");
+        atoms_ok = false;
+        continue;
+      }
+      std::size_t want = u.kind == "at" ? 2 : 1;
+      if (u.args.size() != want) {
+        error(at, "in the formula: `" + u.kind + "` takes " + std::to_string(want) + " argument" +
+                      (want == 1 ? "" : "s") + ", not " + std::to_string(u.args.size()),
+              "use at(NAME, LOCATION) or holding(NAME)");
+        atoms_ok = false;
+        continue;
+      }
+      const std::string& subject = u.args[0];
+      if (!std::binary_search(classes_and_objects.begin(), classes_and_objects.end(), subject)) {
+        std::string h = did_you_mean(subject, classes_and_objects);
+        error(arg_at(0), "in the formula: unknown object or class " + quote(subject),
+              h.empty() ? (classes_and_objects.empty() ? "the scene declares no objects"
+                                                       : "objects and classes: " + backticked_list(classes_and_objects))
+                        : h);
+        atoms_ok = false;
+      }
+      if (u.kind == "at") {
+        const std::string& where = u.args[1];
+        if (where == "else") {
+          error(arg_at(1), "in the formula: `else` is not a location of interest",
+                "atoms name locations declared under `locations`");
+          atoms_ok = false;
+        } else if (std::find(locs.begin(), locs.end(), where) == locs.end()) {
+          std::string h = did_you_mean(where, locs);
+          error(arg_at(1), "in the formula: unknown location " + quote(where),
+                h.empty() ? (locs.empty() ? "the scene declares no locations" : "the locations are " + backticked_list(locs))
+                          : h);
+          atoms_ok = false;
+        }
+      }
+    }
+    if (!atoms_ok) return;
+    for (const std::string& a : atoms_of(r.formula)) {
+      auto it = first_use.find(a);
+      if (it == first_use.end()) continue;  // cannot happen: every atom of the formula was written
+      const AtomUse& u = it->second;
+      Proposition p;
+      p.kind = u.kind == "at" ? Proposition::Kind::At : Proposition::Kind::Holding;
+      p.subject = u.args[0];
+      p.atom = a;
+      for (std::size_t oi = 0; oi < s.objects.size(); ++oi) {
+        const Object& o = s.objects[oi];
+        if (o.name == p.subject || std::binary_search(o.classes.begin(), o.classes.end(), p.subject))
+          p.objects.push_back(static_cast<int>(oi));
+      }
+      if (p.kind == Proposition::Kind::At) {
+        auto li = std::find(locs.begin(), locs.end(), u.args[1]);
+        p.location = static_cast<int>(li - locs.begin());
+      }
+      s.propositions.push_back(std::move(p));
+    }
+  }
+}
+
+// ---- top level --------------------------------------------------------------------------------
+
+std::optional<Scene> Loader::run() {
+  Scene s;
+  s.dir = base_dir_;
+  if (text_.size() > opts_.max_file_bytes) {
+    error({file_, 0, 0},
+          "the scene file is too large (" + std::to_string(text_.size()) + " bytes; the limit is " +
+              std::to_string(opts_.max_file_bytes) + ")",
+          "a scene is a short YAML file; check that this is the right file");
+    return std::nullopt;
+  }
+  DepthScan depth = scan_depth(text_, opts_.max_depth);
+  if (depth.depth > opts_.max_depth) {
+    error({file_, depth.line, depth.col},
+          "the scene nests more than " + std::to_string(opts_.max_depth) + " levels deep",
+          "a scene needs only a few levels of nesting; check the brackets and indentation");
+    return std::nullopt;
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text_));
+  } catch (const YAML::Exception& ex) {
+    SrcLoc l{file_, 0, 0};
+    if (!ex.mark.is_null()) l = {file_, ex.mark.line + 1, ex.mark.column + 1};
+    error(l, "YAML syntax error: " + ex.msg, yaml_hint(ex.msg, text_, l.line));
+    return std::nullopt;
+  } catch (const std::exception& ex) {
+    error({file_, 0, 0}, std::string("cannot read the scene as YAML: ") + ex.what());
+    return std::nullopt;
+  }
+  const SrcLoc top{file_, 1, 1};
+  if (root.IsNull() || !root.IsDefined()) {
+    error({file_, 0, 0}, "the scene file is empty",
+          "a scene is a YAML map starting with `rscene: 1`; see docs/rscene.md");
+    return std::nullopt;
+  }
+  if (!root.IsMap()) {
+    error(vloc(root, top), "the scene must be a YAML map of sections, not " + what_is(root),
+          "a scene starts with `rscene: 1` followed by `robot:`, `objects:`, `locations:`, `grasps:` and `task:`");
+    return std::nullopt;
+  }
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    if (!it->first.IsScalar() || it->first.Scalar() != "rscene") continue;
+    const YAML::Node v = it->second;
+    if (!v.IsScalar() || v.Scalar() != "1") {
+      error(vloc(v, loc(it->first)), "unsupported schema version " + what_is(v), "this rsc reads `rscene: 1`");
+      return std::nullopt;
+    }
+  }
+  static const std::vector<std::string> sections = {"rscene", "name",   "robot",  "world", "objects", "locations",
+                                                    "else",   "grasps", "costs", "task",  "planner"};
+  auto f = map(root, SrcLoc{file_, 0, 0}, "the scene", sections, {"rscene", "robot", "objects", "locations", "grasps", "task"});
+  if (!f) return std::nullopt;
+  fs::path p(file_);
+  s.name = p.stem().string();
+  if (const Entry* n = f->find("name")) {
+    if (auto v = string(n->value, loc(n->key_node), "`name`")) {
+      bool ok = !v->empty() && std::all_of(v->begin(), v->end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+      }) && (*v)[0] != '.';
+      if (ok) s.name = *v;
+      else
+        error(vloc(n->value, loc(n->key_node)), "scene name " + quote(*v) + " is not usable in file names",
+              "use letters, digits, `_`, `-` and `.`");
+    }
+  }
+  // Order matters: locations before objects (objects refer to them), objects before the
+  // grasps' and the task's references are checked.
+  auto section = [&](const char* k) { return f->find(k); };
+  if (const Entry* e = section("robot")) robot(*e, s);
+  if (const Entry* e = section("world")) world(*e, s);
+  if (const Entry* e = section("locations")) locations(*e, s);
+  if (const Entry* e = section("objects")) objects(*e, s);
+  if (const Entry* e = section("else")) else_region(*e, s);
+  if (const Entry* e = section("grasps")) grasps(*e, s);
+  if (const Entry* e = section("costs")) costs(*e, s);
+  if (const Entry* e = section("planner")) planner(*e, s);
+  if (const Entry* e = section("task")) task(*e, s);
+
+  // Cross references.
+  std::vector<std::string> names;
+  for (const Object& o : s.objects) names.push_back(o.name);
+  for (const std::string& c : s.classes()) names.push_back(c);
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  for (const auto& [ref, where] : grasp_refs_) {
+    if (std::binary_search(names.begin(), names.end(), ref)) continue;
+    std::string h = did_you_mean(ref, names);
+    error(where, "grasp applies to unknown object or class " + quote(ref),
+          h.empty() ? "name object classes (from `objects[].classes`) or object names" : h);
+  }
+  if (!s.costs.joint_weights.empty() && !s.robot.joints.empty() &&
+      s.costs.joint_weights.size() != s.robot.joints.size()) {
+    error(joint_weights_loc_,
+          "`joint_weights` has " + std::to_string(s.costs.joint_weights.size()) +
+              (s.costs.joint_weights.size() == 1 ? " value" : " values") + " but `robot.joints` names " +
+              std::to_string(s.robot.joints.size()) + " joints",
+          "give one weight per planning joint, in the same order");
+  }
+  diags.sort();
+  if (diags.has_errors()) return std::nullopt;
+  return s;
+}
+
+}  // namespace
+
+std::optional<Scene> load_scene_text(const std::string& text, const std::string& path, const std::string& base_dir,
+                                     FormulaManager& fm, Diagnostics& diags, SourceMap& sources,
+                                     const LoadOptions& opts) {
+  sources.add(path, text);
+  std::error_code ec;
+  fs::path dir = base_dir.empty() ? fs::current_path(ec) : fs::path(base_dir);
+  dir = fs::absolute(dir, ec).lexically_normal();
+  std::string d = dir.string();
+  if (d.size() > 1 && d.back() == '/') d.pop_back();
+  Loader loader(text, path, d, fm, opts);
+  std::optional<Scene> s;
+  try {
+    s = loader.run();
+  } catch (const std::exception& ex) {
+    // A safety net: yaml-cpp may throw on inputs our checks did not foresee.
+    loader.diags.error({path, 0, 0}, std::string("internal error while reading the scene: ") + ex.what());
+    s.reset();
+  }
+  if (s) s->path = path;
+  diags.append(loader.diags);
+  return s;
+}
+
+std::optional<Scene> load_scene(const std::string& path, FormulaManager& fm, Diagnostics& diags, SourceMap& sources,
+                                const LoadOptions& opts) {
+  std::error_code ec;
+  fs::path p(path);
+  auto size = fs::file_size(p, ec);
+  if (ec) {
+    diags.error({path, 0, 0}, "cannot read the scene file: " + ec.message());
+    return std::nullopt;
+  }
+  if (size > opts.max_file_bytes) {
+    diags.error({path, 0, 0},
+                "the scene file is too large (" + std::to_string(size) + " bytes; the limit is " +
+                    std::to_string(opts.max_file_bytes) + ")",
+                "a scene is a short YAML file; check that this is the right file");
+    return std::nullopt;
+  }
+  std::ifstream in(p, std::ios::binary);
+  if (!in) {
+    diags.error({path, 0, 0}, "cannot open the scene file");
+    return std::nullopt;
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  fs::path dir = fs::absolute(p, ec).parent_path();
+  return load_scene_text(buf.str(), path, dir.string(), fm, diags, sources, opts);
+}
+
+}  // namespace rsc

@@ -1,0 +1,238 @@
+// The C API (rsc_runtime.h) over the C++ loader and executive. No exception crosses it.
+#include "rsc_runtime.h"
+
+#include <exception>
+#include <memory>
+#include <new>
+#include <string>
+
+#include "rsc/executive.hpp"
+
+struct rsc_error {
+  int code = 0;
+  std::string message;
+};
+struct rsc_table {
+  std::shared_ptr<const rsc::rt::StrategyTable> t;
+};
+struct rsc_exec {
+  std::shared_ptr<const rsc::rt::StrategyTable> t;
+  rsc::rt::Executive ex;
+  std::string name, reason;
+};
+
+namespace {
+
+void set_error(rsc_error** err, int code, std::string msg) noexcept {
+  if (!err) return;
+  try {
+    *err = new rsc_error{code, std::move(msg)};
+  } catch (...) {
+    *err = nullptr;
+  }
+}
+
+rsc_table* load(rsc::rt::LoadResult&& r, rsc_error** err) noexcept {
+  try {
+    if (!r.ok()) {
+      set_error(err, static_cast<int>(r.error), r.message);
+      return nullptr;
+    }
+    auto* t = new rsc_table{std::make_shared<const rsc::rt::StrategyTable>(std::move(r.table))};
+    return t;
+  } catch (...) {
+    set_error(err, RSC_ERR_INTERNAL, "out of memory");
+    return nullptr;
+  }
+}
+
+const char* name_at(const std::vector<std::string>& v, size_t i) { return i < v.size() ? v[i].c_str() : nullptr; }
+
+}  // namespace
+
+extern "C" {
+
+int rsc_error_code(const rsc_error* err) { return err ? err->code : RSC_ERR_INVALID_ARGUMENT; }
+const char* rsc_error_message(const rsc_error* err) { return err ? err->message.c_str() : "no error object"; }
+void rsc_error_free(rsc_error* err) { delete err; }
+
+const char* rsc_error_string(int code) {
+  if (code >= 0 && code <= static_cast<int>(rsc::rt::LoadError::BadRow))
+    return rsc::rt::to_string(static_cast<rsc::rt::LoadError>(code));
+  switch (code) {
+    case RSC_ERR_INVALID_ARGUMENT: return "invalid argument";
+    case RSC_ERR_BAD_OBSERVATION: return "bad observation";
+    case RSC_ERR_INTERNAL: return "internal error";
+    default: return "unknown error";
+  }
+}
+
+const char* rsc_status_string(int status) {
+  if (status >= 0 && status <= 3) return rsc::rt::to_string(static_cast<rsc::rt::DecisionStatus>(status));
+  return "unknown status";
+}
+
+rsc_table* rsc_table_load(const char* path, rsc_error** err) {
+  if (err) *err = nullptr;
+  if (!path) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "path is NULL");
+    return nullptr;
+  }
+  try {
+    return load(rsc::rt::load_table_file(path), err);
+  } catch (...) {
+    set_error(err, RSC_ERR_INTERNAL, "out of memory");
+    return nullptr;
+  }
+}
+
+rsc_table* rsc_table_load_bytes(const void* data, size_t size, rsc_error** err) {
+  if (err) *err = nullptr;
+  if (!data && size > 0) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "data is NULL");
+    return nullptr;
+  }
+  try {
+    return load(rsc::rt::load_table(std::string_view(static_cast<const char*>(data), data ? size : 0)), err);
+  } catch (...) {
+    set_error(err, RSC_ERR_INTERNAL, "out of memory");
+    return nullptr;
+  }
+}
+
+void rsc_table_free(rsc_table* t) { delete t; }
+const char* rsc_table_scene(const rsc_table* t) { return t ? t->t->scene.c_str() : nullptr; }
+double rsc_table_value(const rsc_table* t) { return t ? t->t->value : 0.0; }
+double rsc_table_budget(const rsc_table* t) { return t ? t->t->budget : 0.0; }
+int rsc_table_winning(const rsc_table* t) { return t && t->t->winning ? 1 : 0; }
+uint32_t rsc_table_human_moves(const rsc_table* t) { return t ? t->t->human_moves : 0; }
+size_t rsc_table_num_objects(const rsc_table* t) { return t ? t->t->objects.size() : 0; }
+size_t rsc_table_num_locations(const rsc_table* t) { return t ? t->t->locations.size() : 0; }
+size_t rsc_table_num_grasps(const rsc_table* t) { return t ? t->t->grasps.size() : 0; }
+size_t rsc_table_num_rows(const rsc_table* t) { return t ? t->t->rows.size() : 0; }
+size_t rsc_table_dof(const rsc_table* t) { return t ? t->t->dof : 0; }
+const char* rsc_table_object_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->objects, i) : nullptr; }
+const char* rsc_table_location_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->locations, i) : nullptr; }
+const char* rsc_table_grasp_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->grasps, i) : nullptr; }
+
+size_t rsc_table_path_num_waypoints(const rsc_table* t, int32_t path) {
+  if (!t || path < 0 || static_cast<size_t>(path) >= t->t->paths.size()) return 0;
+  return t->t->paths[static_cast<size_t>(path)].waypoints.size();
+}
+const double* rsc_table_path_waypoint(const rsc_table* t, int32_t path, size_t w) {
+  if (!t || path < 0 || static_cast<size_t>(path) >= t->t->paths.size()) return nullptr;
+  const auto& wp = t->t->paths[static_cast<size_t>(path)].waypoints;
+  return w < wp.size() ? wp[w].data() : nullptr;
+}
+
+rsc_exec* rsc_exec_create(const rsc_table* t, rsc_error** err) {
+  if (err) *err = nullptr;
+  if (!t) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "table is NULL");
+    return nullptr;
+  }
+  try {
+    return new rsc_exec{t->t, rsc::rt::Executive(t->t), {}, {}};
+  } catch (...) {
+    set_error(err, RSC_ERR_INTERNAL, "out of memory");
+    return nullptr;
+  }
+}
+
+void rsc_exec_free(rsc_exec* e) { delete e; }
+void rsc_exec_reset(rsc_exec* e) {
+  if (e) e->ex.reset();
+}
+
+int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const rsc_ee* ee, rsc_error** err) {
+  if (err) *err = nullptr;
+  if (!e || !ee || (!locs && n > 0)) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
+    return RSC_ERR_INVALID_ARGUMENT;
+  }
+  if (ee->kind < 0 || ee->kind > 3) {
+    set_error(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
+    return RSC_ERR_BAD_OBSERVATION;
+  }
+  try {
+    std::vector<int> v(locs, locs + n);
+    rsc::rt::EeObs o{static_cast<rsc::rt::EeKind>(ee->kind), ee->object, ee->grasp, ee->location};
+    rsc::rt::ObserveResult r = e->ex.observe_symbolic(v, o);
+    if (!r.ok) {
+      set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
+      return RSC_ERR_BAD_OBSERVATION;
+    }
+    return RSC_OK;
+  } catch (...) {
+    set_error(err, RSC_ERR_INTERNAL, "out of memory");
+    return RSC_ERR_INTERNAL;
+  }
+}
+
+int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, const double* joints, size_t dof,
+                                int32_t held_object, int32_t held_grasp, rsc_error** err) {
+  if (err) *err = nullptr;
+  if (!e || (!poses && n > 0) || (!joints && dof > 0)) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
+    return RSC_ERR_INVALID_ARGUMENT;
+  }
+  try {
+    rsc::rt::ContinuousObs obs;
+    obs.objects.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) obs.objects[i].xyz[k] = poses[7 * i + k];
+      for (int k = 0; k < 4; ++k) obs.objects[i].quat[k] = poses[7 * i + 3 + k];
+    }
+    obs.joints.assign(joints, joints + dof);
+    obs.held_object = held_object;
+    obs.held_grasp = held_grasp;
+    rsc::rt::ObserveResult r = e->ex.observe_continuous(obs);
+    if (!r.ok) {
+      set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
+      return RSC_ERR_BAD_OBSERVATION;
+    }
+    return RSC_OK;
+  } catch (...) {
+    set_error(err, RSC_ERR_INTERNAL, "out of memory");
+    return RSC_ERR_INTERNAL;
+  }
+}
+
+int rsc_exec_next(rsc_exec* e, rsc_decision* out) {
+  if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
+  try {
+    rsc::rt::Decision d = e->ex.next();
+    e->name = d.name;
+    e->reason = d.reason;
+    out->status = static_cast<int32_t>(d.status);
+    out->action_kind = static_cast<int32_t>(d.action.kind);
+    out->object = d.action.object;
+    out->grasp = d.action.grasp;
+    out->location = d.action.location;
+    out->row = d.row;
+    out->path = d.path;
+    out->cost = d.cost;
+    out->value = d.value;
+    out->human_moves = d.human_moves;
+    out->q = d.q;
+    out->name = e->name.c_str();
+    out->reason = e->reason.c_str();
+    return RSC_OK;
+  } catch (...) {
+    return RSC_ERR_INTERNAL;
+  }
+}
+
+int rsc_exec_action_done(rsc_exec* e) {
+  if (!e) return 0;
+  try {
+    return e->ex.action_done() ? 1 : 0;
+  } catch (...) {
+    return 0;
+  }
+}
+
+uint32_t rsc_exec_human_moves(const rsc_exec* e) { return e ? e->ex.human_moves() : 0; }
+uint32_t rsc_exec_dfa_state(const rsc_exec* e) { return e ? e->ex.dfa_state() : 0; }
+
+}  // extern "C"

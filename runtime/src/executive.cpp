@@ -1,0 +1,483 @@
+// The executive (docs/runtime.md): γ, DFA tracking, human-move counting, row lookup.
+// Semantics: DESIGN.md "Abstract states", "Robot actions", "Human actions", "The game".
+#include "rsc/executive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <tuple>
+
+namespace rsc::rt {
+
+// Defined in table_io.cpp: whether `a` is enabled in `v` with canonical fields.
+bool detail_action_enabled(const StrategyTable& t, const AbstractState& v, const Action& a);
+bool detail_state_valid(const StrategyTable& t, const AbstractState& v, std::string* why);
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+double l2(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(d);
+}
+
+double dist3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+// Rotation of b relative to a about a's z axis (the twist of conj(a) * b), in [0, pi].
+double twist_angle(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  const double px = -a[0], py = -a[1], pz = -a[2], pw = a[3];
+  const double qx = b[0], qy = b[1], qz = b[2], qw = b[3];
+  const double w = pw * qw - px * qx - py * qy - pz * qz;
+  const double z = pw * qz + px * qy - py * qx + pz * qw;
+  double ang = std::fabs(2.0 * std::atan2(z, w));
+  if (ang > std::numbers::pi) ang = 2.0 * std::numbers::pi - ang;
+  return ang;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+}
+
+}  // namespace
+
+const char* to_string(DecisionStatus s) {
+  switch (s) {
+    case DecisionStatus::Ok: return "ok";
+    case DecisionStatus::Done: return "done";
+    case DecisionStatus::NotGuaranteed: return "not guaranteed";
+    case DecisionStatus::NoAction: return "no action";
+  }
+  return "?";
+}
+
+Executive::Executive(StrategyTable table) : Executive(std::make_shared<const StrategyTable>(std::move(table))) {}
+
+Executive::Executive(std::shared_ptr<const StrategyTable> table) : t_(std::move(table)) {
+  L_ = static_cast<std::uint32_t>(t_->locations.size());
+  G_ = static_cast<std::uint32_t>(t_->grasps.size());
+  n_ = static_cast<std::uint32_t>(t_->objects.size());
+  index_.reserve(t_->states.size());
+  for (std::size_t i = 0; i < t_->states.size(); ++i) index_.emplace_back(t_->states[i], static_cast<std::uint32_t>(i));
+  std::sort(index_.begin(), index_.end());
+  edge_begin_.assign(std::size_t{t_->dfa.num_states} + 1, 0);
+  for (const auto& e : t_->dfa.edges)
+    if (e.src < t_->dfa.num_states) ++edge_begin_[e.src + 1];
+  for (std::size_t q = 0; q < t_->dfa.num_states; ++q) edge_begin_[q + 1] += edge_begin_[q];
+  reset();
+}
+
+void Executive::reset() {
+  moves_ = 0;
+  lost_ = false;
+  pending_.reset();
+  joints_.clear();
+  if (t_->initial_state < t_->states.size()) cur_ = t_->states[t_->initial_state];
+  bool matched = true;
+  q_ = step(t_->dfa.initial, letter(cur_), &matched);
+  if (!matched) lost_ = true;
+}
+
+std::uint64_t Executive::letter(const AbstractState& v) const {
+  std::uint64_t bits = 0;
+  for (std::size_t a = 0; a < t_->propositions.size() && a < 64; ++a) {
+    const Proposition& p = t_->propositions[a];
+    bool holds = false;
+    for (std::uint32_t o : p.objects) {
+      if (o >= v.loc.size()) continue;
+      switch (p.kind) {
+        case PropKind::At: holds = holds || v.loc[o] == p.location; break;
+        case PropKind::Holding: holds = holds || v.loc[o] > L_; break;
+      }
+    }
+    if (holds) bits |= std::uint64_t{1} << a;
+  }
+  return bits;
+}
+
+std::uint32_t Executive::step(std::uint32_t q, std::uint64_t letter, bool* matched) const {
+  if (matched) *matched = false;
+  if (q >= t_->dfa.num_states) return q;
+  for (std::size_t i = edge_begin_[q]; i < edge_begin_[q + 1]; ++i)
+    for (const Cube& c : t_->dfa.edges[i].cubes)
+      if ((letter & c.care) == c.value) {
+        if (matched) *matched = true;
+        return t_->dfa.edges[i].dst;
+      }
+  return q;
+}
+
+std::optional<AbstractState> Executive::apply(const AbstractState& v, const Action& a) const {
+  if (!detail_action_enabled(*t_, v, a)) return std::nullopt;
+  AbstractState w = v;
+  switch (a.kind) {
+    case ActionKind::Transit: w.ee = Ee::at(a.object, a.grasp); break;
+    case ActionKind::Grab: {
+      const std::uint32_t from = v.loc[a.object];
+      w.loc[a.object] = L_ + 1 + a.grasp;
+      w.ee = from < L_ ? Ee::at_location(from) : Ee::elsewhere();
+      break;
+    }
+    case ActionKind::Transfer: w.ee = Ee::at_location(a.location); break;
+    case ActionKind::Drop:
+      w.loc[a.object] = a.location;
+      w.ee = Ee::at(a.object, a.grasp);
+      break;
+  }
+  return w;
+}
+
+int Executive::state_index(const AbstractState& v) const {
+  auto it = std::lower_bound(index_.begin(), index_.end(), v,
+                             [](const auto& e, const AbstractState& s) { return e.first < s; });
+  if (it == index_.end() || it->first != v) return -1;
+  return static_cast<int>(it->second);
+}
+
+void Executive::feed(const AbstractState& v) {
+  cur_ = v;
+  bool matched = true;
+  q_ = step(q_, letter(v), &matched);
+  if (!matched) lost_ = true;
+}
+
+ObserveResult Executive::observe_symbolic(const std::vector<int>& object_locs, EeObs ee) {
+  ObserveResult r;
+  if (object_locs.size() != n_) {
+    r.error = "expected " + std::to_string(n_) + " object locations, got " + std::to_string(object_locs.size());
+    return r;
+  }
+  AbstractState v;
+  v.ee = ee;
+  for (int l : object_locs) {
+    if (l < 0 || static_cast<std::uint64_t>(l) >= std::uint64_t{L_} + 1 + G_) {
+      r.error = "object location code " + std::to_string(l) + " out of range 0.." + std::to_string(L_ + G_);
+      return r;
+    }
+    v.loc.push_back(static_cast<std::uint32_t>(l));
+  }
+  return observe_state(v);
+}
+
+ObserveResult Executive::observe_state(const AbstractState& v) {
+  ObserveResult r;
+  std::string why;
+  if (!detail_state_valid(*t_, v, &why)) {
+    r.error = "invalid abstract state: " + why;
+    return r;
+  }
+  return observe(v);
+}
+
+ObserveResult Executive::observe_continuous(const ContinuousObs& obs) {
+  ObserveResult r;
+  std::optional<AbstractState> v = classify(obs, &r.error);
+  if (!v) return r;
+  if (!detail_state_valid(*t_, *v, &r.error)) return r;
+  joints_ = obs.joints;
+  return observe(*v);
+}
+
+// The state after `b` by the human moves that explain the object changes towards `v`, the
+// moved objects, and how many differences remain unexplained (DESIGN.md "Human actions":
+// objects move only between L and ELSE, never in or out of the hand).
+namespace {
+struct Explanation {
+  std::vector<std::uint32_t> moved;
+  int unexplained = 0;
+};
+Explanation explain(const AbstractState& b, const AbstractState& v, std::uint32_t L) {
+  Explanation e;
+  AbstractState after = b;
+  for (std::uint32_t i = 0; i < b.loc.size(); ++i) {
+    if (b.loc[i] == v.loc[i]) continue;
+    if (b.loc[i] <= L && v.loc[i] <= L) {
+      e.moved.push_back(i);
+      after.loc[i] = v.loc[i];
+      if (after.ee.kind == EeKind::At && after.ee.object == i) after.ee = Ee::elsewhere();
+    } else {
+      ++e.unexplained;
+    }
+  }
+  // The hand was at the pre-grasp of an object in ELSE that is still in ELSE but the hand
+  // is no longer aligned: the human moved it within ELSE (one move).
+  if (after.ee.kind == EeKind::At && v.ee.kind == EeKind::Else && after.ee.object < b.loc.size() &&
+      b.loc[after.ee.object] == L && v.loc[after.ee.object] == L) {
+    e.moved.push_back(after.ee.object);
+    std::sort(e.moved.begin(), e.moved.end());
+    after.ee = Ee::elsewhere();
+  }
+  if (after.ee != v.ee) ++e.unexplained;
+  return e;
+}
+}  // namespace
+
+ObserveResult Executive::observe(const AbstractState& v) {
+  ObserveResult r;
+  r.ok = true;
+  r.state = v;
+  if (v == cur_) return r;  // nothing happened (the robot has not finished, the human passed)
+
+  std::optional<AbstractState> expected;
+  if (pending_) expected = apply(cur_, *pending_);
+  Explanation e0 = explain(cur_, v, L_);
+  bool robot = false;
+  Explanation e = e0;
+  if (expected) {
+    Explanation e1 = explain(*expected, v, L_);
+    // Prefer "the robot has not acted yet" on ties: a hand seen between two configurations
+    // does not confirm the action.
+    if (std::pair(e1.unexplained, e1.moved.size()) < std::pair(e0.unexplained, e0.moved.size())) {
+      robot = true;
+      e = std::move(e1);
+    }
+  }
+  if (robot) {
+    feed(*expected);
+    pending_.reset();
+    r.robot_action_confirmed = true;
+  }
+  // Human moves one at a time, in object order, deferring a move whose target is still
+  // occupied (e.g. two objects swapped); each intermediate state is a letter of the trace.
+  std::vector<std::uint32_t> todo = e.moved;
+  while (!todo.empty()) {
+    bool progress = false;
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+      const std::uint32_t i = todo[k];
+      const std::uint32_t target = v.loc[i];
+      bool occupied = false;
+      if (target < L_)
+        for (std::uint32_t j = 0; j < n_; ++j) occupied = occupied || (j != i && cur_.loc[j] == target);
+      if (occupied) continue;
+      AbstractState w = cur_;
+      w.loc[i] = target;
+      if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::elsewhere();
+      feed(w);
+      ++moves_;
+      ++r.human_moves;
+      todo.erase(todo.begin() + static_cast<std::ptrdiff_t>(k));
+      progress = true;
+      break;
+    }
+    if (!progress) {  // a cycle of moves through occupied places: count them, one letter
+      AbstractState w = cur_;
+      for (std::uint32_t i : todo) {
+        w.loc[i] = v.loc[i];
+        if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::elsewhere();
+        ++moves_;
+        ++r.human_moves;
+      }
+      todo.clear();
+      if (w.ee != v.ee || !detail_state_valid(*t_, w, nullptr)) w = v;
+      feed(w);
+    }
+  }
+  if (cur_ != v) {
+    r.unexplained = true;
+    // Only the hand's abstract value differs: no new label, no letter. Objects entering or
+    // leaving the hand without grab/drop change the label: read it.
+    if (letter(cur_) != letter(v)) feed(v);
+    else cur_ = v;
+  }
+  if (pending_ && !apply(cur_, *pending_)) pending_.reset();
+  return r;
+}
+
+std::optional<AbstractState> Executive::classify(const ContinuousObs& obs, std::string* error) const {
+  auto fail = [&](std::string m) -> std::optional<AbstractState> {
+    if (error) *error = std::move(m);
+    return std::nullopt;
+  };
+  const StrategyTable& t = *t_;
+  if (obs.objects.size() != n_)
+    return fail("expected " + std::to_string(n_) + " object poses, got " + std::to_string(obs.objects.size()));
+  if (obs.joints.size() != t.dof)
+    return fail("expected " + std::to_string(t.dof) + " joint values, got " + std::to_string(obs.joints.size()));
+  if (!all_finite(obs.joints)) return fail("joint values are not finite");
+  for (const ObjPose& p : obs.objects)
+    for (double d : p.xyz) if (!std::isfinite(d)) return fail("object position not finite");
+  if (obs.held_object < -1 || obs.held_object >= static_cast<int>(n_)) return fail("held object out of range");
+  if (obs.held_grasp < -1 || obs.held_grasp >= static_cast<int>(G_)) return fail("held grasp out of range");
+
+  AbstractState v;
+  v.loc.assign(n_, L_);
+  // Objects at locations: each location takes the nearest object within its tolerances.
+  std::vector<int> owner(L_, -1);
+  std::vector<double> owner_d(L_, kInf);
+  for (std::uint32_t i = 0; i < n_; ++i) {
+    if (static_cast<int>(i) == obs.held_object) continue;
+    for (double d : obs.objects[i].quat) if (!std::isfinite(d)) return fail("object quaternion not finite");
+    int best = -1;
+    double best_d = kInf;
+    for (std::uint32_t l = 0; l < L_; ++l) {
+      const PlaceGeom& g = t.location_geom[l];
+      const double d = dist3(obs.objects[i].xyz, g.xyz);
+      if (d > g.tolerance) continue;
+      if (std::isfinite(g.angle_tolerance) && twist_angle(g.quat, obs.objects[i].quat) > g.angle_tolerance) continue;
+      if (d < best_d) best = static_cast<int>(l), best_d = d;
+    }
+    if (best >= 0 && best_d < owner_d[best]) owner[best] = static_cast<int>(i), owner_d[best] = best_d;
+  }
+  for (std::uint32_t l = 0; l < L_; ++l)
+    if (owner[l] >= 0) v.loc[owner[l]] = l;
+
+  if (obs.held_object >= 0) {
+    const auto i = static_cast<std::uint32_t>(obs.held_object);
+    std::uint32_t g = 0;
+    if (obs.held_grasp >= 0) g = static_cast<std::uint32_t>(obs.held_grasp);
+    else if (cur_.loc.size() == n_ && cur_.loc[i] > L_) g = cur_.loc[i] - L_ - 1;
+    else if (pending_ && pending_->kind == ActionKind::Grab && pending_->object == i) g = pending_->grasp;
+    else return fail("the grasp of the held object is unknown: give held_grasp");
+    v.loc[i] = L_ + 1 + g;
+    // Holding: at the pre-place of a location (nearest within tolerance), else ELSE.
+    v.ee = Ee::elsewhere();
+    double best = kInf;
+    for (const GraspConfig& c : t.grasp_configs) {
+      if (c.position >= L_ || c.grasp != g || (c.object != kAnyObject && c.object != i)) continue;
+      const double d = max_norm(obs.joints, c.q);
+      if (d <= t.joint_tolerance && d < best) best = d, v.ee = Ee::at_location(c.position);
+    }
+    return v;
+  }
+  // Hand empty: HOME, AT(i,g) at the nearest pre-grasp whose position holds an object, else ELSE.
+  v.ee = Ee::elsewhere();
+  double best = kInf;
+  if (const double d = max_norm(obs.joints, t.home); d <= t.joint_tolerance) best = d, v.ee = Ee::home();
+  for (const GraspConfig& c : t.grasp_configs) {
+    const double d = max_norm(obs.joints, c.q);
+    if (d > t.joint_tolerance || d >= best) continue;
+    int obj = -1;
+    if (c.position < L_) {
+      obj = owner[c.position];
+    } else {  // an Else sample: the nearest object in ELSE within the sample's tolerance
+      const PlaceGeom& s = t.else_samples[c.position - L_];
+      double bd = kInf;
+      for (std::uint32_t i = 0; i < n_; ++i) {
+        if (v.loc[i] != L_) continue;
+        const double di = dist3(obs.objects[i].xyz, s.xyz);
+        if (di <= s.tolerance && di < bd) bd = di, obj = static_cast<int>(i);
+      }
+    }
+    if (obj < 0 || (c.object != kAnyObject && c.object != static_cast<std::uint32_t>(obj))) continue;
+    best = d;
+    v.ee = Ee::at(static_cast<std::uint32_t>(obj), c.grasp);
+  }
+  return v;
+}
+
+Decision Executive::next() {
+  const StrategyTable& t = *t_;
+  Decision d;
+  d.human_moves = moves_;
+  d.q = q_;
+  pending_.reset();
+  if (q_ < t.dfa.num_states && t.dfa.accepting[q_]) {
+    d.status = DecisionStatus::Done;
+    d.value = 0;
+    d.reason = "the task is complete (accepting DFA state)";
+    return d;
+  }
+  const long h_left = static_cast<long>(t.human_moves) - static_cast<long>(moves_);
+  const int s = state_index(cur_);
+  int row = -1;
+  if (s >= 0) {
+    const auto key = [](const Row& r) { return std::tuple(r.state, r.q, r.h); };
+    auto lo = std::lower_bound(t.rows.begin(), t.rows.end(), std::tuple(std::uint32_t(s), q_, 0u),
+                               [&](const Row& r, const auto& k) { return key(r) < k; });
+    auto hi = lo;
+    while (hi != t.rows.end() && hi->state == static_cast<std::uint32_t>(s) && hi->q == q_) ++hi;
+    if (lo != hi) {
+      if (h_left < 0) {
+        row = static_cast<int>(lo - t.rows.begin());  // the least h: closest to what is left
+        d.match = RowMatch::LowerH;
+      } else {
+        for (auto it = lo; it != hi; ++it)
+          if (static_cast<long>(it->h) >= h_left) {
+            row = static_cast<int>(it - t.rows.begin());
+            d.match = static_cast<long>(it->h) == h_left ? RowMatch::Exact : RowMatch::HigherH;
+            break;
+          }
+        if (row < 0) {
+          row = static_cast<int>(hi - t.rows.begin()) - 1;
+          d.match = RowMatch::LowerH;
+        }
+      }
+    }
+  }
+  if (row < 0) {  // not in the table: the nearest state with this q whose action is enabled here
+    std::tuple<std::size_t, long, double, std::size_t> best{~std::size_t{0}, 0, 0, 0};
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const Row& r = t.rows[i];
+      if (r.q != q_ || !detail_action_enabled(t, cur_, r.action)) continue;
+      const AbstractState& w = t.states[r.state];
+      std::size_t ham = w.ee == cur_.ee ? 0 : 1;
+      for (std::size_t j = 0; j < n_; ++j) ham += w.loc[j] != cur_.loc[j] ? 1 : 0;
+      const std::tuple<std::size_t, long, double, std::size_t> score{ham, std::labs(static_cast<long>(r.h) - h_left),
+                                                                      r.value, i};
+      if (row < 0 || score < best) best = score, row = static_cast<int>(i);
+    }
+    if (row >= 0) d.match = RowMatch::Nearest;
+  }
+  if (row < 0) {
+    d.status = DecisionStatus::NoAction;
+    d.reason = s < 0 ? "the state is not in the table and no row with this DFA state applies"
+                     : "no row for this state and DFA state (the task may no longer be completable)";
+    return d;
+  }
+  const Row& r = t.rows[static_cast<std::size_t>(row)];
+  d.row = row;
+  d.action = r.action;
+  d.name = action_name(t, r.action);
+  d.cost = r.cost;
+  d.value = r.value;
+  const bool exact = d.match == RowMatch::Exact || d.match == RowMatch::HigherH;
+  if (exact && h_left >= 0 && !lost_) {
+    d.status = DecisionStatus::Ok;
+  } else {
+    d.status = DecisionStatus::NotGuaranteed;
+    if (h_left < 0)
+      d.reason = "humans moved " + std::to_string(moves_) + " times, more than k = " + std::to_string(t.human_moves);
+    else if (lost_)
+      d.reason = "the DFA had no edge for an observed letter";
+    else if (d.match == RowMatch::LowerH)
+      d.reason = "no row for this many human moves left; using the row with the nearest h";
+    else
+      d.reason = "the state is not in the table; using the nearest state's row";
+  }
+  if (!r.paths.empty()) {
+    d.path = static_cast<int>(r.paths.front());
+    if (!joints_.empty()) {
+      double best = kInf;
+      for (std::uint32_t p : r.paths) {
+        const auto& wp = t.paths[p].waypoints;
+        const double dist = wp.empty() ? kInf : l2(wp.front(), joints_);
+        if (dist < best) best = dist, d.path = static_cast<int>(p);
+      }
+    }
+    d.motion = t.paths[static_cast<std::size_t>(d.path)].waypoints;
+  }
+  pending_ = r.action;
+  return d;
+}
+
+bool Executive::action_done() {
+  if (!pending_) return false;
+  std::optional<AbstractState> w = apply(cur_, *pending_);
+  pending_.reset();
+  if (!w) return false;
+  feed(*w);
+  return true;
+}
+
+}  // namespace rsc::rt

@@ -1,0 +1,233 @@
+// End-to-end: run `rsc` like a user and check what its outputs mean — exit codes, file
+// sets, formats, the table loaded by the runtime agreeing with the JSON, determinism
+// across runs and thread counts, refusal of damaged tables, no half-written files.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include "rsc/executive.hpp"
+#include "rsc/strategy_table.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Run rsc(const std::string& args) {
+  std::string cmd = std::string(RSC_BIN) + " " + args + " 2>&1";
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("rsc_e2e_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::map<std::string, std::string> dir_files(const fs::path& d) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(d)) m[e.path().filename().string()] = slurp(e.path());
+  return m;
+}
+
+const std::string kTiny = std::string(RSC_E2E_SCENES) + "/tiny.rscene";
+
+// One compile shared by the tests that only read its outputs.
+const fs::path& tiny_out() {
+  static fs::path d = [] {
+    fs::path dir = temp_dir("tiny");
+    Run r = rsc("compile " + kTiny + " -q -o " + dir.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    return dir;
+  }();
+  return d;
+}
+
+}  // namespace
+
+TEST(Cli, HelpAndUsage) {
+  EXPECT_EQ(rsc("--help").code, 0);
+  EXPECT_EQ(rsc("compile --help").code, 0);
+  Run r = rsc("frobnicate");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(rsc("compile").code, 2);
+}
+
+TEST(Cli, CheckExamples) {
+  for (const char* name : {"arch", "line"}) {
+    Run r = rsc(std::string("check ") + RSC_SOURCE_DIR + "/examples/" + name + ".rscene");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("is a valid scene"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, CheckReportsPlaceOfError) {
+  fs::path d = temp_dir("bad");
+  fs::create_directories(d);
+  std::string text = slurp(kTiny);
+  // Misspell a location in the task: the error must name file, line and column.
+  auto pos = text.find("at(w2, support_2)");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 17, "at(w2, suport_2)");
+  fs::path bad = d / "bad.rscene";
+  std::ofstream(bad) << text;
+  // The scene refers to files relative to its own directory: copy next to the original.
+  fs::path bad_here = fs::path(RSC_E2E_SCENES) / ("bad_" + std::to_string(::getpid()) + ".rscene");
+  fs::copy_file(bad, bad_here, fs::copy_options::overwrite_existing);
+  Run r = rsc("check " + bad_here.string());
+  fs::remove(bad_here);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find(bad_here.string() + ":"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("suport_2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("support_2"), std::string::npos) << "expected a did-you-mean hint:\n" << r.out;
+  EXPECT_NE(r.out.find('^'), std::string::npos) << r.out;
+}
+
+TEST(Cli, DfaCommand) {
+  Run r = rsc("dfa 'F a & G(b -> X c)'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("states:"), std::string::npos);
+  EXPECT_EQ(rsc("dfa 'F a' --accepts ';;a'").code, 0);
+  EXPECT_EQ(rsc("dfa 'F a' --accepts ';;'").code, 1);
+  Run j = rsc("dfa 'a U b' --format json");
+  ASSERT_EQ(j.code, 0) << j.out;
+  auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["format"], "rsc-dfa/1");
+  Run bad = rsc("dfa 'F (a & '");
+  EXPECT_EQ(bad.code, 1) << bad.out;
+  EXPECT_NE(bad.out.find('^'), std::string::npos) << bad.out;
+  Run svg = rsc("dfa 'G a' --format svg");
+  EXPECT_EQ(svg.code, 0);
+  EXPECT_NE(svg.out.find("<svg"), std::string::npos);
+}
+
+TEST(Compile, WritesEveryOutput) {
+  const fs::path& d = tiny_out();
+  for (const char* f : {"tiny.rstrat", "tiny.strategy.json", "tiny.abstraction.json", "tiny.dfa.json", "tiny.dfa.dot",
+                        "tiny.dfa.svg", "tiny.strategy.dot", "tiny.strategy.svg", "tiny.costmap.json", "tiny.costmap.dot",
+                        "tiny.costmap.svg", "tiny.report.txt"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left a temporary file: " << e.path();
+}
+
+TEST(Compile, TableAgreesWithStrategyJson) {
+  const fs::path& d = tiny_out();
+  rsc::rt::LoadResult lr = rsc::rt::load_table_file((d / "tiny.rstrat").string());
+  ASSERT_TRUE(lr.ok()) << lr.message;
+  auto js = nlohmann::json::parse(slurp(d / "tiny.strategy.json"));
+  EXPECT_EQ(js["format"], "rsc-strategy/1");
+  EXPECT_EQ(js["winning"].get<bool>(), lr.table.winning);
+  EXPECT_TRUE(lr.table.winning);
+  EXPECT_NEAR(js["value"].get<double>(), lr.table.value, 1e-9);
+  EXPECT_LE(lr.table.value, lr.table.budget);
+  ASSERT_EQ(js["rows"].size(), lr.table.rows.size());
+  for (std::size_t i = 0; i < lr.table.rows.size(); ++i) {
+    EXPECT_NEAR(js["rows"][i]["value"].get<double>(), lr.table.rows[i].value, 1e-9);
+    EXPECT_NEAR(js["rows"][i]["cost"].get<double>(), lr.table.rows[i].cost, 1e-9);
+    EXPECT_EQ(js["rows"][i]["action"].get<std::string>(), rsc::rt::action_name(lr.table, lr.table.rows[i].action));
+  }
+  // The nominal play of the runtime completes the task within the bound.
+  rsc::rt::Executive ex(lr.table);
+  ex.reset();
+  double spent = 0;
+  bool done = false;
+  for (int step = 0; step < 100 && !done; ++step) {
+    rsc::rt::Decision dec = ex.next();
+    if (dec.status == rsc::rt::DecisionStatus::Done) {
+      done = true;
+      break;
+    }
+    ASSERT_EQ(dec.status, rsc::rt::DecisionStatus::Ok) << dec.reason;
+    spent += dec.cost;
+    ex.action_done();
+  }
+  EXPECT_TRUE(done);
+  EXPECT_LE(spent, lr.table.value + 1e-9);
+  // The abstraction JSON is well formed and its initial state is v0.
+  auto abs = nlohmann::json::parse(slurp(d / "tiny.abstraction.json"));
+  EXPECT_EQ(abs["format"], "rsc-abstraction/1");
+  EXPECT_GT(abs["states"].size(), 0u);
+  auto dfa = nlohmann::json::parse(slurp(d / "tiny.dfa.json"));
+  EXPECT_EQ(dfa["format"], "rsc-dfa/1");
+}
+
+TEST(Compile, DeterministicAcrossRunsAndThreads) {
+  const fs::path& d1 = tiny_out();
+  fs::path d2 = temp_dir("tiny_j1");
+  Run r = rsc("compile " + kTiny + " -q -j 1 -o " + d2.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto a = dir_files(d1), b = dir_files(d2);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, content] : a) {
+    if (name == "tiny.report.txt") continue;  // timings
+    EXPECT_TRUE(b.count(name) && b[name] == content) << name << " differs between -j 2 and -j 1 runs";
+    EXPECT_EQ(content.find(d1.string()), std::string::npos) << name << " embeds the output directory";
+  }
+}
+
+TEST(Compile, NotWinningExplainsAndWritesNothing) {
+  fs::path d = temp_dir("losing");
+  Run r = rsc("compile " + kTiny + " -q -E 1 -o " + d.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("NOT WINNING"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "tiny.rstrat"));
+  Run w = rsc("compile " + kTiny + " -q -E 1 --allow-losing -o " + d.string());
+  EXPECT_EQ(w.code, 3) << w.out;
+  rsc::rt::LoadResult lr = rsc::rt::load_table_file((d / "tiny.rstrat").string());
+  ASSERT_TRUE(lr.ok()) << lr.message;
+  EXPECT_FALSE(lr.table.winning);
+}
+
+TEST(Show, AcceptsGoodRefusesDamaged) {
+  const fs::path& d = tiny_out();
+  Run ok = rsc("show " + (d / "tiny.rstrat").string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("tiny"), std::string::npos);
+  std::string bytes = slurp(d / "tiny.rstrat");
+  fs::path bad = temp_dir("damaged");
+  fs::create_directories(bad);
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x40);
+  std::ofstream(bad / "flipped.rstrat", std::ios::binary) << flipped;
+  std::ofstream(bad / "short.rstrat", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  for (const char* f : {"flipped.rstrat", "short.rstrat"}) {
+    Run r = rsc("show " + (bad / f).string());
+    EXPECT_EQ(r.code, 6) << f << "\n" << r.out;
+    EXPECT_NE(r.out.find("refused"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Explain, FromTable) {
+  Run r = rsc("explain " + (tiny_out() / "tiny.rstrat").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("task complete"), std::string::npos) << r.out;
+}

@@ -1,0 +1,29 @@
+# Runtime tests: loader/writer, executive (against an independently solved sample game),
+# C API, and the installed-package controller example.
+add_executable(rsc_runtime_tests test_table_io.cpp test_executive.cpp test_c_api.cpp)
+target_link_libraries(rsc_runtime_tests PRIVATE rsc_runtime GTest::gtest_main)
+target_include_directories(rsc_runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+rsc_warnings(rsc_runtime_tests)
+gtest_discover_tests(rsc_runtime_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(rsc_runtime_sample write_sample.cpp)
+target_link_libraries(rsc_runtime_sample PRIVATE rsc_runtime)
+target_include_directories(rsc_runtime_sample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+rsc_warnings(rsc_runtime_sample)
+
+set(_rsc_rt_flags "")
+if(RSC_SANITIZE)
+  set(_rsc_rt_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME runtime.installed_controller
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSRC_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+    -DSAMPLE=$<TARGET_FILE:rsc_runtime_sample> -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER} -DCXX_FLAGS=${_rsc_rt_flags}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(runtime.installed_controller PROPERTIES TIMEOUT 300)
+
+if(RSC_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,5 @@
+add_executable(sim_test sim_test.cpp)
+target_link_libraries(sim_test PRIVATE rsc_compiler GTest::gtest_main)
+target_compile_definitions(sim_test PRIVATE RSC_SIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+rsc_warnings(sim_test)
+gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

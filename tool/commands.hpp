@@ -1,0 +1,33 @@
+// Subcommands of `rsc` implemented in their own files (tool/explain.cpp, tool/simulate.cpp).
+// Each returns the process exit code (docs/exit-codes.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace rsc::tool {
+
+struct ExplainArgs {
+  std::string input;  ///< .rscene (recompiled in memory) or .rstrat
+  int depth = 3;
+};
+int cmd_explain(const ExplainArgs& args);
+
+struct SimulateArgs {
+  std::string input;        ///< .rscene (compiled in memory) or .rstrat (then --scene is needed)
+  std::string scene;        ///< the scene of a .rstrat, for geometry and collision checking
+  std::string human = "random";  ///< random | adversarial | scripted:FILE
+  int runs = 100;
+  std::uint64_t seed = 1;
+  std::string out;          ///< directory for the SVG/PNG figures (default: out/NAME/sim)
+  int threads = -1;
+  bool quiet = false;
+};
+void add_simulate_options(CLI::App& cmd, SimulateArgs& args);
+int cmd_simulate(const SimulateArgs& args);
+
+}  // namespace rsc::tool
