@@ -21,14 +21,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CmdResult {
   int code = -1;
   std::string out;  // stdout and stderr together
 };
 
-Run rsc(const std::string& args) {
+CmdResult run_rsc(const std::string& args) {
   std::string cmd = std::string(RSC_BIN) + " " + args + " 2>&1";
-  Run r;
+  CmdResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
   std::array<char, 4096> buf{};
@@ -64,7 +64,7 @@ const std::string kTiny = std::string(RSC_E2E_SCENES) + "/tiny.rscene";
 const fs::path& tiny_out() {
   static fs::path d = [] {
     fs::path dir = temp_dir("tiny");
-    Run r = rsc("compile " + kTiny + " -q -o " + dir.string());
+    CmdResult r = run_rsc("compile " + kTiny + " -q -o " + dir.string());
     EXPECT_EQ(r.code, 0) << r.out;
     return dir;
   }();
@@ -74,16 +74,16 @@ const fs::path& tiny_out() {
 }  // namespace
 
 TEST(Cli, HelpAndUsage) {
-  EXPECT_EQ(rsc("--help").code, 0);
-  EXPECT_EQ(rsc("compile --help").code, 0);
-  Run r = rsc("frobnicate");
+  EXPECT_EQ(run_rsc("--help").code, 0);
+  EXPECT_EQ(run_rsc("compile --help").code, 0);
+  CmdResult r = run_rsc("frobnicate");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_EQ(rsc("compile").code, 2);
+  EXPECT_EQ(run_rsc("compile").code, 2);
 }
 
 TEST(Cli, CheckExamples) {
   for (const char* name : {"arch", "line"}) {
-    Run r = rsc(std::string("check ") + RSC_SOURCE_DIR + "/examples/" + name + ".rscene");
+    CmdResult r = run_rsc(std::string("check ") + RSC_SOURCE_DIR + "/examples/" + name + ".rscene");
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("is a valid scene"), std::string::npos) << r.out;
   }
@@ -102,7 +102,7 @@ TEST(Cli, CheckReportsPlaceOfError) {
   // The scene refers to files relative to its own directory: copy next to the original.
   fs::path bad_here = fs::path(RSC_E2E_SCENES) / ("bad_" + std::to_string(::getpid()) + ".rscene");
   fs::copy_file(bad, bad_here, fs::copy_options::overwrite_existing);
-  Run r = rsc("check " + bad_here.string());
+  CmdResult r = run_rsc("check " + bad_here.string());
   fs::remove(bad_here);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find(bad_here.string() + ":"), std::string::npos) << r.out;
@@ -112,19 +112,19 @@ TEST(Cli, CheckReportsPlaceOfError) {
 }
 
 TEST(Cli, DfaCommand) {
-  Run r = rsc("dfa 'F a & G(b -> X c)'");
+  CmdResult r = run_rsc("dfa 'F a & G(b -> X c)'");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("states:"), std::string::npos);
-  EXPECT_EQ(rsc("dfa 'F a' --accepts ';;a'").code, 0);
-  EXPECT_EQ(rsc("dfa 'F a' --accepts ';;'").code, 1);
-  Run j = rsc("dfa 'a U b' --format json");
+  EXPECT_EQ(run_rsc("dfa 'F a' --accepts ';;a'").code, 0);
+  EXPECT_EQ(run_rsc("dfa 'F a' --accepts ';;'").code, 1);
+  CmdResult j = run_rsc("dfa 'a U b' --format json");
   ASSERT_EQ(j.code, 0) << j.out;
   auto doc = nlohmann::json::parse(j.out);
   EXPECT_EQ(doc["format"], "rsc-dfa/1");
-  Run bad = rsc("dfa 'F (a & '");
+  CmdResult bad = run_rsc("dfa 'F (a & '");
   EXPECT_EQ(bad.code, 1) << bad.out;
   EXPECT_NE(bad.out.find('^'), std::string::npos) << bad.out;
-  Run svg = rsc("dfa 'G a' --format svg");
+  CmdResult svg = run_rsc("dfa 'G a' --format svg");
   EXPECT_EQ(svg.code, 0);
   EXPECT_NE(svg.out.find("<svg"), std::string::npos);
 }
@@ -153,7 +153,11 @@ TEST(Compile, TableAgreesWithStrategyJson) {
   for (std::size_t i = 0; i < lr.table.rows.size(); ++i) {
     EXPECT_NEAR(js["rows"][i]["value"].get<double>(), lr.table.rows[i].value, 1e-9);
     EXPECT_NEAR(js["rows"][i]["cost"].get<double>(), lr.table.rows[i].cost, 1e-9);
-    EXPECT_EQ(js["rows"][i]["action"].get<std::string>(), rsc::rt::action_name(lr.table, lr.table.rows[i].action));
+    // strategy.json names grab/drop bare (DESIGN.md); the runtime's readable name adds
+    // the object/location. Same action either way.
+    std::string json_name = js["rows"][i]["action"].get<std::string>();
+    std::string rt_name = rsc::rt::action_name(lr.table, lr.table.rows[i].action);
+    EXPECT_TRUE(json_name == rt_name || rt_name.rfind(json_name + "(", 0) == 0) << json_name << " vs " << rt_name;
   }
   // The nominal play of the runtime completes the task within the bound.
   rsc::rt::Executive ex(lr.table);
@@ -183,7 +187,7 @@ TEST(Compile, TableAgreesWithStrategyJson) {
 TEST(Compile, DeterministicAcrossRunsAndThreads) {
   const fs::path& d1 = tiny_out();
   fs::path d2 = temp_dir("tiny_j1");
-  Run r = rsc("compile " + kTiny + " -q -j 1 -o " + d2.string());
+  CmdResult r = run_rsc("compile " + kTiny + " -q -j 1 -o " + d2.string());
   ASSERT_EQ(r.code, 0) << r.out;
   auto a = dir_files(d1), b = dir_files(d2);
   ASSERT_EQ(a.size(), b.size());
@@ -196,11 +200,11 @@ TEST(Compile, DeterministicAcrossRunsAndThreads) {
 
 TEST(Compile, NotWinningExplainsAndWritesNothing) {
   fs::path d = temp_dir("losing");
-  Run r = rsc("compile " + kTiny + " -q -E 1 -o " + d.string());
+  CmdResult r = run_rsc("compile " + kTiny + " -q -E 1 -o " + d.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("NOT WINNING"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "tiny.rstrat"));
-  Run w = rsc("compile " + kTiny + " -q -E 1 --allow-losing -o " + d.string());
+  CmdResult w = run_rsc("compile " + kTiny + " -q -E 1 --allow-losing -o " + d.string());
   EXPECT_EQ(w.code, 3) << w.out;
   rsc::rt::LoadResult lr = rsc::rt::load_table_file((d / "tiny.rstrat").string());
   ASSERT_TRUE(lr.ok()) << lr.message;
@@ -209,7 +213,7 @@ TEST(Compile, NotWinningExplainsAndWritesNothing) {
 
 TEST(Show, AcceptsGoodRefusesDamaged) {
   const fs::path& d = tiny_out();
-  Run ok = rsc("show " + (d / "tiny.rstrat").string());
+  CmdResult ok = run_rsc("show " + (d / "tiny.rstrat").string());
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("tiny"), std::string::npos);
   std::string bytes = slurp(d / "tiny.rstrat");
@@ -220,14 +224,14 @@ TEST(Show, AcceptsGoodRefusesDamaged) {
   std::ofstream(bad / "flipped.rstrat", std::ios::binary) << flipped;
   std::ofstream(bad / "short.rstrat", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
   for (const char* f : {"flipped.rstrat", "short.rstrat"}) {
-    Run r = rsc("show " + (bad / f).string());
+    CmdResult r = run_rsc("show " + (bad / f).string());
     EXPECT_EQ(r.code, 6) << f << "\n" << r.out;
     EXPECT_NE(r.out.find("refused"), std::string::npos) << r.out;
   }
 }
 
 TEST(Explain, FromTable) {
-  Run r = rsc("explain " + (tiny_out() / "tiny.rstrat").string());
+  CmdResult r = run_rsc("explain " + (tiny_out() / "tiny.rstrat").string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("task complete"), std::string::npos) << r.out;
 }
