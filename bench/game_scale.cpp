@@ -147,12 +147,14 @@ int run(const BenchConfig& c) {
   std::printf(
       "n=%d m=%d G=%d k=%d samples=%d | valid states %llu, explored states %llu, (v,q) pairs %llu, game nodes %llu, "
       "robot edges %llu, human edges %llu/layer | setup %.3fs explore %.3fs solve %.3fs total %.3fs | E_p %.3f, rows %zu | "
-      "peak RSS %.1f MiB\n",
+      "cpu %.3fs | peak RSS %.1f MiB\n",
       c.n, c.m, c.G, c.k, c.samples, static_cast<unsigned long long>(s.valid_states),
       static_cast<unsigned long long>(s.states), static_cast<unsigned long long>(s.product),
       static_cast<unsigned long long>(s.game_nodes), static_cast<unsigned long long>(s.robot_edges),
       static_cast<unsigned long long>(s.human_edges), std::chrono::duration<double>(t1 - t0).count(), s.explore_seconds,
       s.solve_seconds, std::chrono::duration<double>(t2 - t1).count(), sol->value, sol->rows.size(),
+      static_cast<double>(ru.ru_utime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec) +
+          static_cast<double>(ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_stime.tv_usec),
       static_cast<double>(ru.ru_maxrss) / 1024.0);
   std::fflush(stdout);
   return 0;

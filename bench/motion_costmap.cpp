@@ -1,11 +1,14 @@
 // Prints, per example scene and algorithm: roadmap sizes, collision checks per second, the
 // wall time of the costmap stage, and the density check (costs with 2x milestones).
 // Usage: rsc_bench_motion_costmap [--threads N] [--milestones N] [--no-density]
-//                                 [--algorithm start-goal|recursive] [SCENE...]
+//                                 [--algorithm start-goal|recursive] [--dump DIR] [SCENE...]
+// --dump writes DIR/<scene>.<algorithm>.costmap.json and .dot.
 // Default scenes: examples/arch.rscene examples/line.rscene; both algorithms.
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,7 @@ int main(int argc, char** argv) {
   int threads = 0;
   int milestones = 0;
   bool density = true;
+  std::string dump;
   std::vector<rsc::PlannerSpec::Algorithm> algorithms = {rsc::PlannerSpec::Algorithm::StartGoal,
                                                          rsc::PlannerSpec::Algorithm::Recursive};
   std::vector<std::string> scenes;
@@ -27,6 +31,8 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     } else if (a == "--milestones" && i + 1 < argc) {
       milestones = std::atoi(argv[++i]);
+    } else if (a == "--dump" && i + 1 < argc) {
+      dump = argv[++i];
     } else if (a == "--no-density") {
       density = false;
     } else if (a == "--algorithm" && i + 1 < argc) {
@@ -60,7 +66,9 @@ int main(int argc, char** argv) {
       opts.threads = threads;
       opts.stats = &stats;
       rsc::Diagnostics d;
+      const std::clock_t c0 = std::clock();
       auto cm = rsc::build_costmap(*scene, *world, d, opts);
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       if (!cm) {
         std::fprintf(stderr, "%s", d.render(sources).c_str());
         return 1;
@@ -71,11 +79,15 @@ int main(int argc, char** argv) {
                   alg == rsc::PlannerSpec::Algorithm::StartGoal ? "start-goal" : "recursive", scene->planner.milestones,
                   scene->planner.neighbors, scene->planner.resolution, threads);
       std::printf("%s", rsc::costmap_report(*cm, *scene, &stats).c_str());
-      for (const auto& s : stats.roadmaps)
-        std::printf("    %-22s pairs %zu, searches %zu, rounds %zu, edges checked %zu (valid %zu), re-checked %zu\n",
-                    s.name.c_str(), s.pairs, s.searches, s.rounds, s.edges_checked, s.edges_valid, s.edges_rechecked);
-      std::printf("  total: %zu collision checks in %.3f s = %.0f checks/s\n", checks, stats.seconds,
-                  stats.seconds > 0 ? static_cast<double>(checks) / stats.seconds : 0.0);
+      std::printf("  total: %zu collision checks in %.3f s wall (%.3f s CPU) = %.0f checks/s wall, %.0f per CPU second\n",
+                  checks, stats.seconds, cpu, stats.seconds > 0 ? static_cast<double>(checks) / stats.seconds : 0.0,
+                  cpu > 0 ? static_cast<double>(checks) / cpu : 0.0);
+      if (!dump.empty()) {
+        const std::string base = dump + "/" + scene->name + "." +
+                                 (alg == rsc::PlannerSpec::Algorithm::StartGoal ? "start-goal" : "recursive");
+        std::ofstream(base + ".costmap.json") << rsc::costmap_to_json(*cm, *scene);
+        std::ofstream(base + ".costmap.dot") << rsc::costmap_to_dot(*cm, *scene);
+      }
       if (density) {
         rsc::Diagnostics dd;
         auto dc = rsc::costmap_density_check(*scene, *world, *cm, dd, opts);

@@ -1,6 +1,7 @@
-// Parser for the LTLf syntax of DESIGN.md ("LTLf"). Precedence climbing with one function
-// per level; chains (a & b & ..., a U b U ...) and prefix operators are collected in loops,
-// so only parentheses recurse, and their nesting is bounded (FormulaManager::kMaxDepth).
+// Parser for the LTLf syntax of DESIGN.md ("LTLf"). An operator-precedence (shunting-yard)
+// parser with explicit stacks: nothing recurses, so no input can overflow the stack; chains
+// of &, | and -> are built n-ary in one constructor call (linear time on long chains);
+// nesting beyond FormulaManager::kMaxDepth is refused with an error.
 #include <cctype>
 #include <string>
 
@@ -37,15 +38,7 @@ class Parser {
     ParseResult res;
     try {
       if (tok_.kind == Tok::End) fail(tok_.begin, "empty formula", "write an LTLf formula, e.g. `F(a) & G(!b)`");
-      Formula f = parse_iff();
-      if (tok_.kind == Tok::RParen) {
-        fail(tok_.begin, "unexpected `)` without a matching `(`");
-      }
-      if (tok_.kind != Tok::End) {
-        fail(tok_.begin, "expected an operator or the end of the formula, found " + describe(tok_),
-             "binary operators are <->, ->, |, &, U, W, R");
-      }
-      res.formula = f;
+      res.formula = parse_all();
       res.atoms = std::move(atoms_);
     } catch (const ParseFailure&) {
       res.formula = Formula();
@@ -61,7 +54,6 @@ class Parser {
   SrcLoc origin_;
   Token tok_;
   std::size_t pos_ = 0;
-  std::uint32_t parens_ = 0;
   std::vector<AtomUse> atoms_;
 
   SrcLoc loc_at(std::size_t offset) const {
@@ -167,111 +159,184 @@ class Parser {
     }
   }
 
-  Formula parse_iff() {
-    const std::size_t start = tok_.begin;
-    Formula left = parse_implies();
-    while (tok_.kind == Tok::Iff) {
-      advance();
-      Formula right = parse_implies();
-      left = fm_.iff(left, right);
-      check_depth(left, start);
-    }
-    return left;
-  }
+  // --- shunting-yard core ---------------------------------------------------------------
 
-  Formula parse_implies() {
-    const std::size_t start = tok_.begin;
-    std::vector<Formula> parts{parse_or()};
-    while (tok_.kind == Tok::Implies) {
-      advance();
-      parts.push_back(parse_or());
-    }
-    Formula r = parts.back();
-    for (std::size_t i = parts.size() - 1; i-- > 0;) {
-      r = fm_.implies(parts[i], r);
-      check_depth(r, start);
-    }
-    return r;
-  }
+  struct Operand {
+    Formula f;
+    std::size_t begin;  // offset where the subformula starts
+  };
+  struct Op {
+    Tok kind;
+    std::size_t begin;  // offset of the operator (or of the parenthesis)
+  };
 
-  Formula parse_or() {
-    const std::size_t start = tok_.begin;
-    std::vector<Formula> parts{parse_and()};
-    while (tok_.kind == Tok::Or) {
-      advance();
-      parts.push_back(parse_and());
+  static int precedence(Tok k) {
+    switch (k) {
+      case Tok::Iff: return 1;
+      case Tok::Implies: return 2;
+      case Tok::Or: return 3;
+      case Tok::And: return 4;
+      case Tok::Until:
+      case Tok::WeakUntil: return 5;
+      case Tok::Release: return 6;
+      case Tok::Not:
+      case Tok::Next:
+      case Tok::WeakNext:
+      case Tok::Eventually:
+      case Tok::Always: return 7;
+      case Tok::End:
+      case Tok::Ident:
+      case Tok::LParen:
+      case Tok::RParen:
+      case Tok::Comma:
+      case Tok::True:
+      case Tok::False:
+      case Tok::Bad: return 0;
     }
-    if (parts.size() == 1) return parts[0];
-    Formula r = fm_.lor(std::move(parts));
-    check_depth(r, start);
-    return r;
+    return 0;
   }
-
-  Formula parse_and() {
-    const std::size_t start = tok_.begin;
-    std::vector<Formula> parts{parse_until()};
-    while (tok_.kind == Tok::And) {
-      advance();
-      parts.push_back(parse_until());
-    }
-    if (parts.size() == 1) return parts[0];
-    Formula r = fm_.land(std::move(parts));
-    check_depth(r, start);
-    return r;
+  static bool is_binary(Tok k) {
+    return k == Tok::Iff || k == Tok::Implies || k == Tok::Or || k == Tok::And || k == Tok::Until ||
+           k == Tok::WeakUntil || k == Tok::Release;
   }
-
-  Formula parse_until() {
-    const std::size_t start = tok_.begin;
-    std::vector<Formula> parts{parse_release()};
-    std::vector<Tok> ops;
-    while (tok_.kind == Tok::Until || tok_.kind == Tok::WeakUntil) {
-      ops.push_back(tok_.kind);
-      advance();
-      parts.push_back(parse_release());
-    }
-    Formula r = parts.back();
-    for (std::size_t i = parts.size() - 1; i-- > 0;) {
-      r = ops[i] == Tok::Until ? fm_.until(parts[i], r) : fm_.weak_until(parts[i], r);
-      check_depth(r, start);
-    }
-    return r;
+  static bool is_prefix(Tok k) {
+    return k == Tok::Not || k == Tok::Next || k == Tok::WeakNext || k == Tok::Eventually || k == Tok::Always;
   }
+  // Chains of these are collected and built in one call.
+  static bool is_chain(Tok k) { return k == Tok::And || k == Tok::Or || k == Tok::Implies; }
 
-  Formula parse_release() {
-    const std::size_t start = tok_.begin;
-    std::vector<Formula> parts{parse_unary()};
-    while (tok_.kind == Tok::Release) {
-      advance();
-      parts.push_back(parse_unary());
-    }
-    Formula r = parts.back();
-    for (std::size_t i = parts.size() - 1; i-- > 0;) {
-      r = fm_.release(parts[i], r);
-      check_depth(r, start);
-    }
-    return r;
-  }
+  std::vector<Operand> vals_;
+  std::vector<Op> ops_;
 
-  Formula parse_unary() {
-    std::vector<Token> prefix;
-    while (tok_.kind == Tok::Not || tok_.kind == Tok::Next || tok_.kind == Tok::WeakNext ||
-           tok_.kind == Tok::Eventually || tok_.kind == Tok::Always) {
-      prefix.push_back(tok_);
-      advance();
+  // Applies the operator on top of the stack (a whole chain for & | ->).
+  void reduce() {
+    const Op op = ops_.back();
+    if (is_prefix(op.kind)) {
+      ops_.pop_back();
+      Operand& x = vals_.back();
+      if (op.kind == Tok::Not) x.f = fm_.lnot(x.f);
+      if (op.kind == Tok::Next) x.f = fm_.next(x.f);
+      if (op.kind == Tok::WeakNext) x.f = fm_.weak_next(x.f);
+      if (op.kind == Tok::Eventually) x.f = fm_.eventually(x.f);
+      if (op.kind == Tok::Always) x.f = fm_.always(x.f);
+      x.begin = op.begin;
+      check_depth(x.f, x.begin);
+      return;
     }
-    Formula r = parse_primary();
-    for (std::size_t i = prefix.size(); i-- > 0;) {
-      switch (prefix[i].kind) {
-        case Tok::Not: r = fm_.lnot(r); break;
-        case Tok::Next: r = fm_.next(r); break;
-        case Tok::WeakNext: r = fm_.weak_next(r); break;
-        case Tok::Eventually: r = fm_.eventually(r); break;
-        case Tok::Always: r = fm_.always(r); break;
-        default: break;
+    if (is_chain(op.kind)) {
+      std::size_t k = 0;
+      while (k < ops_.size() && ops_[ops_.size() - 1 - k].kind == op.kind) ++k;
+      ops_.resize(ops_.size() - k);
+      const std::size_t first = vals_.size() - (k + 1);
+      std::vector<Formula> parts;
+      parts.reserve(k + 1);
+      for (std::size_t i = first; i < vals_.size(); ++i) parts.push_back(vals_[i].f);
+      Formula r;
+      if (op.kind == Tok::And) {
+        r = fm_.land(std::move(parts));
+      } else if (op.kind == Tok::Or) {
+        r = fm_.lor(std::move(parts));
+      } else {
+        // a1 -> a2 -> ... -> an  =  !a1 | !a2 | ... | an  (right associative)
+        for (std::size_t i = 0; i + 1 < parts.size(); ++i) parts[i] = fm_.lnot(parts[i]);
+        r = fm_.lor(std::move(parts));
       }
-      check_depth(r, prefix[i].begin);
+      const std::size_t begin = vals_[first].begin;
+      vals_.resize(first);
+      vals_.push_back({r, begin});
+      check_depth(r, begin);
+      return;
     }
-    return r;
+    ops_.pop_back();
+    Operand rhs = vals_.back();
+    vals_.pop_back();
+    Operand& lhs = vals_.back();
+    if (op.kind == Tok::Iff) lhs.f = fm_.iff(lhs.f, rhs.f);
+    if (op.kind == Tok::Until) lhs.f = fm_.until(lhs.f, rhs.f);
+    if (op.kind == Tok::WeakUntil) lhs.f = fm_.weak_until(lhs.f, rhs.f);
+    if (op.kind == Tok::Release) lhs.f = fm_.release(lhs.f, rhs.f);
+    check_depth(lhs.f, lhs.begin);
+  }
+
+  // Reduces operators that bind at least as tightly as a binary `k` about to be pushed.
+  void reduce_for(Tok k) {
+    const int p = precedence(k);
+    while (!ops_.empty() && ops_.back().kind != Tok::LParen) {
+      const Tok t = ops_.back().kind;
+      const int q = precedence(t);
+      // Only <-> is left associative; chains and right-associative operators wait.
+      if (q > p || (q == p && t == Tok::Iff)) {
+        reduce();
+      } else {
+        break;
+      }
+    }
+  }
+
+  const Op* innermost_paren() const {
+    for (std::size_t i = ops_.size(); i-- > 0;) {
+      if (ops_[i].kind == Tok::LParen) return &ops_[i];
+    }
+    return nullptr;
+  }
+
+  Formula parse_all() {
+    bool want_operand = true;
+    std::size_t parens = 0;
+    while (true) {
+      if (want_operand) {
+        if (is_prefix(tok_.kind)) {
+          ops_.push_back({tok_.kind, tok_.begin});
+          advance();
+          continue;
+        }
+        if (tok_.kind == Tok::LParen) {
+          if (++parens > FormulaManager::kMaxDepth) {
+            fail(tok_.begin, "parentheses nested too deeply (more than " +
+                                 std::to_string(FormulaManager::kMaxDepth) + " levels)",
+                 "split the task into smaller parts");
+          }
+          ops_.push_back({Tok::LParen, tok_.begin});
+          advance();
+          if (tok_.kind == Tok::RParen) fail(tok_.begin, "expected a formula inside `()`, found `)`");
+          continue;
+        }
+        const std::size_t begin = tok_.begin;
+        Formula f = parse_primary();
+        vals_.push_back({f, begin});
+        want_operand = false;
+        continue;
+      }
+      // An operator, `)` or the end is expected.
+      if (is_binary(tok_.kind)) {
+        reduce_for(tok_.kind);
+        ops_.push_back({tok_.kind, tok_.begin});
+        advance();
+        want_operand = true;
+        continue;
+      }
+      if (tok_.kind == Tok::RParen) {
+        while (!ops_.empty() && ops_.back().kind != Tok::LParen) reduce();
+        if (ops_.empty()) fail(tok_.begin, "unexpected `)` without a matching `(`");
+        ops_.pop_back();
+        --parens;
+        advance();
+        continue;
+      }
+      if (tok_.kind == Tok::End) {
+        if (const Op* open = innermost_paren()) {
+          fail(open->begin, "unbalanced parenthesis: this `(` is never closed", "add `)` at the end of the formula");
+        }
+        while (!ops_.empty()) reduce();
+        return vals_.back().f;
+      }
+      if (const Op* open = innermost_paren()) {
+        fail(tok_.begin, "expected `)` or an operator, found " + describe(tok_),
+             "the parenthesis it should close opens at column " + std::to_string(loc_at(open->begin).col));
+      }
+      fail(tok_.begin, "expected an operator or the end of the formula, found " + describe(tok_),
+           "binary operators are <->, ->, |, &, U, W, R");
+    }
   }
 
   std::string expect_name(const char* what, const Token& open) {
@@ -292,28 +357,6 @@ class Parser {
     switch (tok_.kind) {
       case Tok::True: advance(); return fm_.tt();
       case Tok::False: advance(); return fm_.ff();
-      case Tok::LParen: {
-        const Token open = tok_;
-        if (++parens_ > FormulaManager::kMaxDepth) {
-          fail(open.begin, "parentheses nested too deeply (more than " +
-                               std::to_string(FormulaManager::kMaxDepth) + " levels)");
-        }
-        advance();
-        if (tok_.kind == Tok::RParen) fail(tok_.begin, "expected a formula inside `()`, found `)`");
-        Formula f = parse_iff();
-        if (tok_.kind != Tok::RParen) {
-          if (tok_.kind == Tok::End) {
-            fail(open.begin, "unbalanced parenthesis: this `(` is never closed",
-                 "add `)` at the end of the formula");
-          }
-          fail(tok_.begin, "expected `)` or an operator, found " + describe(tok_),
-               "the parenthesis it should close opens at column " +
-                   std::to_string(loc_at(open.begin).col));
-        }
-        advance();
-        --parens_;
-        return f;
-      }
       case Tok::Ident: {
         const Token id = tok_;
         std::string word(text_.substr(id.begin, id.end - id.begin));
@@ -363,14 +406,18 @@ class Parser {
       case Tok::Or:
       case Tok::Implies:
       case Tok::Iff:
-        fail(tok_.begin, "expected a formula before the binary operator " + describe(tok_));
+        fail(tok_.begin, "expected a formula before the binary operator " + describe(tok_),
+             tok_.kind == Tok::Until || tok_.kind == Tok::WeakUntil || tok_.kind == Tok::Release
+                 ? "X, WX, F, G, U, W and R are operators and cannot name atoms"
+                 : "");
       case Tok::Comma: fail(tok_.begin, "expected a formula, found `,`");
+      case Tok::LParen:  // handled by parse_all
       case Tok::Not:
       case Tok::Next:
       case Tok::WeakNext:
       case Tok::Eventually:
       case Tok::Always:
-        break;  // handled by parse_unary
+        break;  // handled by parse_all
     }
     fail(tok_.begin, "expected a formula, found " + describe(tok_));
   }

@@ -61,6 +61,9 @@ struct Location {
   Pose pose;               ///< pose of an object's frame when it stands here
   double tolerance = 0.02; ///< m: an object whose origin is within this counts as here
   double angle_tolerance = 0.2; ///< rad, rotation about the vertical
+  /// Locations this one rests on (extension of DESIGN.md, docs/architecture.md): an object
+  /// can stand here only while each of them holds an object. Indices into Scene::locations.
+  std::vector<int> supported_by;
   SrcLoc loc;
 };
 

@@ -2,7 +2,8 @@
 // Every problem becomes a Diagnostic with the place of the offending key or value; all of
 // them are collected and sorted. The walk is driven by the schema, never by the input's
 // shape, so aliases, cycles and deep nesting cannot make it recurse without bound; the raw
-// text is pre-scanned for nesting depth before yaml-cpp (which recurses) sees it.
+// text is pre-scanned for nesting depth (lang/yaml_depth.hpp) before yaml-cpp, which
+// recurses once per level, sees it.
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
@@ -18,6 +19,7 @@
 
 #include "lang/pose.hpp"
 #include "lang/scene.hpp"
+#include "lang/yaml_depth.hpp"
 
 namespace rsc {
 
@@ -118,82 +120,6 @@ struct Fields {
   }
 };
 
-/// Result of the raw-text nesting pre-scan.
-struct DepthScan {
-  int depth = 0;
-  int line = 0;  ///< 1-based line where `depth` was first exceeded (or reached)
-  int col = 0;
-};
-
-/// Estimates how deeply YAML collections nest, without parsing: block indentation levels
-/// (each `- ` sequence marker counts as one), plus flow brackets. Quotes and comments are
-/// skipped. Over-estimates slightly, which is fine for refusing absurd inputs.
-DepthScan scan_depth(std::string_view text, int limit) {
-  DepthScan out;
-  std::vector<std::size_t> indents;
-  int flow = 0;
-  std::size_t pos = 0;
-  int line_no = 0;
-  while (pos <= text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    ++line_no;
-    std::size_t i = 0;
-    if (flow == 0) {
-      while (i < line.size() && line[i] == ' ') ++i;
-      bool blank = i >= line.size() || line[i] == '#' || line[i] == '\r';
-      if (!blank) {
-        std::vector<std::size_t> cols{i};
-        while (i + 1 < line.size() && line[i] == '-' && (line[i + 1] == ' ' || line[i + 1] == '\t')) {
-          i += 2;
-          while (i < line.size() && line[i] == ' ') ++i;
-          cols.push_back(i);
-        }
-        while (!indents.empty() && indents.back() >= cols.front()) indents.pop_back();
-        for (std::size_t c : cols)
-          if (indents.empty() || c > indents.back()) indents.push_back(c);
-      }
-    }
-    char in_quote = 0;
-    for (; i < line.size(); ++i) {
-      char c = line[i];
-      if (in_quote) {
-        if (c == '\\' && in_quote == '"') ++i;
-        else if (c == in_quote) in_quote = 0;
-        continue;
-      }
-      if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) break;
-      if ((c == '"' || c == '\'') && (i == 0 || std::string_view(" \t[{,:").find(line[i - 1]) != std::string_view::npos))
-        in_quote = c;
-      else if (c == '[' || c == '{') {
-        ++flow;
-        int d = static_cast<int>(indents.size()) + flow;
-        if (d > out.depth) {
-          out.depth = d;
-          if (d > limit && out.line == 0) {
-            out.line = line_no;
-            out.col = static_cast<int>(i) + 1;
-          }
-        }
-      } else if ((c == ']' || c == '}') && flow > 0) {
-        --flow;
-      }
-    }
-    int d = static_cast<int>(indents.size()) + flow;
-    if (d > out.depth) {
-      out.depth = d;
-      if (d > limit && out.line == 0) {
-        out.line = line_no;
-        out.col = indents.empty() ? 1 : static_cast<int>(indents.back()) + 1;
-      }
-    }
-    if (end == text.size()) break;
-    pos = end + 1;
-  }
-  return out;
-}
-
 /// Collects console_bridge messages (urdfdom's logging) instead of printing them.
 class CaptureLog : public console_bridge::OutputHandler {
  public:
@@ -282,7 +208,8 @@ class Loader {
 
   // ---- structure ----------------------------------------------------------------------------
   std::optional<Fields> map(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
-                            const std::vector<std::string>& allowed, const std::vector<std::string>& required);
+                            const std::vector<std::string>& allowed, const std::vector<std::string>& required,
+                            const std::string& missing_hint = {});
   std::optional<std::vector<YAML::Node>> list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
 
   // ---- values -------------------------------------------------------------------------------
@@ -321,16 +248,14 @@ class Loader {
   FormulaManager& fm_;
   const LoadOptions& opts_;
   std::vector<std::size_t> line_starts_;
-  bool robot_ok_ = false;
   /// Grasp `classes` entries, checked once objects are known.
   std::vector<std::pair<std::string, SrcLoc>> grasp_refs_;
-  std::vector<SrcLoc> object_at_locs_;
-  std::vector<std::pair<std::string, SrcLoc>> object_at_names_;
   SrcLoc joint_weights_loc_;
 };
 
 std::optional<Fields> Loader::map(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
-                                  const std::vector<std::string>& allowed, const std::vector<std::string>& required) {
+                                  const std::vector<std::string>& allowed, const std::vector<std::string>& required,
+                                  const std::string& missing_hint) {
   if (!n.IsMap()) {
     std::string hint;
     if (!required.empty()) hint = "expected keys: " + backticked_list(allowed);
@@ -376,7 +301,7 @@ std::optional<Fields> Loader::map(const YAML::Node& n, const SrcLoc& ctx, std::s
       missing.pop_back();
       keys = join(missing) + " and " + keys;
     }
-    error(ctx, std::string(what) + " is missing the required key" + (several ? "s " : " ") + keys);
+    error(ctx, std::string(what) + " is missing the required key" + (several ? "s " : " ") + keys, missing_hint);
   }
   return f;
 }
@@ -579,7 +504,6 @@ std::optional<std::string> Loader::file_path(const YAML::Node& n, const SrcLoc& 
 }
 
 std::optional<Shape> Loader::shape(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
-  static const std::vector<std::string> kinds = {"box", "cylinder", "capsule", "sphere", "mesh"};
   auto f = map(n, ctx, what, {"box", "cylinder", "capsule", "sphere", "mesh", "scale"}, {});
   if (!f) return std::nullopt;
   std::vector<const Entry*> given;
@@ -765,7 +689,6 @@ void Loader::robot(const Entry& e, Scene& s) {
       }
     }
   }
-  robot_ok_ = ok && urdf_ok;
   if (urdf_ok && opts_.check_files) check_urdf(s, urdf_loc, joint_locs, home_locs, ee_loc, coll_locs);
 }
 
@@ -786,7 +709,6 @@ void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcL
   if (!model) {
     std::string why = capture.errors.empty() ? "" : ": " + capture.errors.front();
     error(urdf_loc, "cannot load the URDF" + why, "check that the file is a valid URDF robot description");
-    robot_ok_ = false;
     return;
   }
   std::vector<std::string> links, joints;
@@ -797,7 +719,6 @@ void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcL
     std::string h = did_you_mean(s.robot.ee_link, links);
     error(ee_loc, "the URDF has no link " + quote(s.robot.ee_link),
           h.empty() ? "its links are " + backticked_list(links) : h);
-    robot_ok_ = false;
   }
   // Joints that move the end-effector link, base to tip.
   std::vector<std::string> chain;
@@ -815,12 +736,10 @@ void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcL
     if (!j) {
       std::string h = did_you_mean(jn, joints);
       error(jl, "the URDF has no joint " + quote(jn), h.empty() ? "its joints are " + backticked_list(joints) : h);
-      robot_ok_ = false;
       continue;
     }
     if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::PRISMATIC) {
       error(jl, "joint " + quote(jn) + " is not movable (planning joints are revolute, continuous or prismatic)");
-      robot_ok_ = false;
       continue;
     }
     if (link) {
@@ -828,14 +747,12 @@ void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcL
       if (pos == chain.end()) {
         error(jl, "joint " + quote(jn) + " does not move the end-effector link " + quote(s.robot.ee_link),
               "planning joints must lie on the chain from the URDF root to `ee_link`");
-        robot_ok_ = false;
         continue;
       }
       int index = static_cast<int>(pos - chain.begin());
       if (index < last_index) {
         error(jl, "joint " + quote(jn) + " comes before " + quote(last_name) + " in the kinematic chain",
               "list the planning joints from base to tip");
-        robot_ok_ = false;
       }
       last_index = index;
       last_name = jn;
@@ -850,7 +767,6 @@ void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcL
               "home value " + num(v) + " of joint " + quote(jn) + " is outside its limits [" + num(lo) + ", " +
                   num(hi) + "]",
               "the URDF's <limit lower=... upper=...> of the joint bound it");
-        robot_ok_ = false;
       }
     }
   }
@@ -862,7 +778,6 @@ void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcL
       std::string h = did_you_mean(ln, links);
       error(side == 0 ? collision_locs[i].first : collision_locs[i].second, "the URDF has no link " + quote(ln),
             h.empty() ? "its links are " + backticked_list(links) : h);
-      robot_ok_ = false;
     }
   }
 }
@@ -910,13 +825,19 @@ void Loader::world(const Entry& e, Scene& s) {
 }
 
 void Loader::locations(const Entry& e, Scene& s) {
+  struct SupportRef {
+    std::size_t index;
+    YAML::Node key, value;
+    bool named;
+  };
+  std::vector<SupportRef> support_refs;
   SrcLoc kl = loc(e.key_node);
   auto items = list(e.value, kl, "`locations`");
   if (!items) return;
   std::map<std::string, SrcLoc> seen;
   for (const YAML::Node& i : *items) {
     SrcLoc il = vloc(i, kl);
-    auto f = map(i, il, entry_what(i, "location"), {"name", "pose", "tolerance", "angle_tolerance"}, {"name", "pose"});
+    auto f = map(i, il, entry_what(i, "location"), {"name", "pose", "tolerance", "angle_tolerance", "supported_by"}, {"name", "pose"});
     if (!f) continue;
     Location l;
     l.loc = il;
@@ -942,8 +863,55 @@ void Loader::locations(const Entry& e, Scene& s) {
     if (const Entry* t = f->find("angle_tolerance")) {
       if (auto v = number(t->value, loc(t->key_node), "`angle_tolerance`", Sign::Positive)) l.angle_tolerance = *v;
     }
+    if (const Entry* sb = f->find("supported_by")) support_refs.push_back({s.locations.size(), sb->key_node, sb->value, named});
     // Keep every named location (even with errors elsewhere) so references resolve.
     if (named) s.locations.push_back(std::move(l));
+  }
+  // `supported_by` names locations, possibly declared later: resolve after the list.
+  std::vector<std::string> names;
+  for (const Location& l : s.locations) names.push_back(l.name);
+  for (const SupportRef& r : support_refs) {
+    if (!r.named) continue;
+    Location& l = s.locations[r.index];
+    SrcLoc sl = loc(r.key);
+    auto items = list(r.value, sl, "`supported_by`");
+    if (!items) continue;
+    for (const YAML::Node& n : *items) {
+      SrcLoc nl = vloc(n, sl);
+      auto v = name(n, nl, "location name");
+      if (!v) continue;
+      auto it = std::find(names.begin(), names.end(), *v);
+      if (it == names.end()) {
+        std::string h = did_you_mean(*v, names);
+        error(nl, "unknown location " + quote(*v) + " in `supported_by`",
+              h.empty() ? "the locations are " + backticked_list(names) : h);
+        continue;
+      }
+      int idx = static_cast<int>(it - names.begin());
+      if (idx == static_cast<int>(r.index)) {
+        error(nl, "location " + quote(l.name) + " cannot rest on itself", "list the locations below it");
+        continue;
+      }
+      if (std::find(l.supported_by.begin(), l.supported_by.end(), idx) == l.supported_by.end()) l.supported_by.push_back(idx);
+    }
+    std::sort(l.supported_by.begin(), l.supported_by.end());
+  }
+  // No cycles: a location cannot (indirectly) rest on itself.
+  for (std::size_t start = 0; start < s.locations.size(); ++start) {
+    std::vector<int> stack(s.locations[start].supported_by.begin(), s.locations[start].supported_by.end());
+    std::vector<char> seen_loc(s.locations.size(), 0);
+    bool cycle = false;
+    while (!stack.empty() && !cycle) {
+      int x = stack.back();
+      stack.pop_back();
+      if (x == static_cast<int>(start)) cycle = true;
+      if (seen_loc[static_cast<std::size_t>(x)]) continue;
+      seen_loc[static_cast<std::size_t>(x)] = 1;
+      for (int y : s.locations[static_cast<std::size_t>(x)].supported_by) stack.push_back(y);
+    }
+    if (cycle)
+      error(s.locations[start].loc, "location " + quote(s.locations[start].name) + " rests on itself through `supported_by`",
+            "`supported_by` must not form a cycle");
   }
 }
 
@@ -1049,6 +1017,17 @@ void Loader::objects(const Entry& e, Scene& s) {
     // Keep every named object (even with errors elsewhere) so references resolve.
     (void)have_shape;
     if (named) s.objects.push_back(std::move(o));
+  }
+  // An object cannot start on a location whose supports are empty (`supported_by`).
+  for (const Object& o : s.objects) {
+    if (o.initial < 0) continue;
+    for (int sup : s.locations[static_cast<std::size_t>(o.initial)].supported_by) {
+      bool held = std::any_of(s.objects.begin(), s.objects.end(), [&](const Object& x) { return x.initial == sup; });
+      if (!held)
+        error(o.loc, "object " + quote(o.name) + " starts at " + quote(s.locations[static_cast<std::size_t>(o.initial)].name) +
+                         ", which rests on " + quote(s.locations[static_cast<std::size_t>(sup)].name) + ", but nothing starts there",
+              "start an object at " + quote(s.locations[static_cast<std::size_t>(sup)].name) + " or move this one");
+    }
   }
   // A class named like another object would make `at(X, L)` mean two things.
   for (const ClassRef& r : class_refs) {
@@ -1389,10 +1368,10 @@ std::optional<Scene> Loader::run() {
           "a scene is a short YAML file; check that this is the right file");
     return std::nullopt;
   }
-  DepthScan depth = scan_depth(text_, opts_.max_depth);
+  const YamlDepth depth = scan_yaml_depth(text_, opts_.max_depth);
   if (depth.depth > opts_.max_depth) {
     error({file_, depth.line, depth.col},
-          "the scene nests more than " + std::to_string(opts_.max_depth) + " levels deep",
+          "the scene nests too deeply (the limit is " + std::to_string(opts_.max_depth) + " levels)",
           "a scene needs only a few levels of nesting; check the brackets and indentation");
     return std::nullopt;
   }
@@ -1429,7 +1408,8 @@ std::optional<Scene> Loader::run() {
   }
   static const std::vector<std::string> sections = {"rscene", "name",   "robot",  "world", "objects", "locations",
                                                     "else",   "grasps", "costs", "task",  "planner"};
-  auto f = map(root, SrcLoc{file_, 0, 0}, "the scene", sections, {"rscene", "robot", "objects", "locations", "grasps", "task"});
+  auto f = map(root, SrcLoc{file_, 0, 0}, "the scene", sections, {"rscene", "robot", "objects", "locations", "grasps", "task"},
+               "a scene has the sections `rscene: 1`, `robot`, `objects`, `locations`, `grasps` and `task`; see docs/rscene.md");
   if (!f) return std::nullopt;
   fs::path p(file_);
   s.name = p.stem().string();

@@ -133,9 +133,16 @@ std::string describe_scene(const Scene& s) {
     }
   }
   o << "locations (" << s.locations.size() << "):\n";
-  for (const Location& l : s.locations)
+  for (const Location& l : s.locations) {
     o << "  " << l.name << ": " << pose(l.pose) << " +- " << num(l.tolerance) << " m, " << num(l.angle_tolerance)
-      << " rad\n";
+      << " rad";
+    if (!l.supported_by.empty()) {
+      std::vector<std::string> sup;
+      for (int x : l.supported_by) sup.push_back(s.locations[static_cast<std::size_t>(x)].name);
+      o << ", rests on " << join(sup);
+    }
+    o << "\n";
+  }
   if (s.else_region) {
     const ElseRegion& e = *s.else_region;
     o << "else: " << num(e.size[0]) << " x " << num(e.size[1]) << " m at " << pose(e.pose) << ", " << e.samples

@@ -158,7 +158,9 @@ int cmd_simulate(const SimulateArgs& args) {
   if (args.quiet) {
     std::string s = rep->text;
     std::size_t at = s.find("summary: ");
-    std::cout << (at == std::string::npos ? s : s.substr(at));
+    if (at != std::string::npos) s = s.substr(at);
+    std::size_t play = s.find("play of run 1:");
+    std::cout << (play == std::string::npos ? s : s.substr(0, play));
   } else {
     std::cout << rep->text;
   }

@@ -253,11 +253,12 @@ void simplify_cover(std::vector<Cube>& cubes, const std::vector<Cube>& others, s
 
 std::string guard_to_string(const std::vector<Cube>& cubes, const std::vector<std::string>& atoms) {
   if (cubes.empty()) return "false";
-  std::size_t len = 0;
+  std::size_t len = 0;  // exact length of the text below
   for (const Cube& c : cubes) {
-    len += 5;
+    const auto lits = static_cast<std::size_t>(std::popcount(c.care));
+    len += (cubes.size() > 1 && lits > 1 ? 2 : 0) + (lits > 0 ? 3 * (lits - 1) : 4) + 3;
     for (std::size_t i = 0; i < atoms.size(); ++i) {
-      if ((c.care >> i) & 1u) len += atoms[i].size() + 4;
+      if ((c.care >> i) & 1u) len += atoms[i].size() + (((c.value >> i) & 1u) == 0 ? 1 : 0);
     }
   }
   std::string out;
@@ -328,6 +329,11 @@ Dfa build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOption
       if (state_of(n) != kUnset) continue;
       if (delta.size() >= opts.max_states) {
         diags.error({}, "the DFA has more than " + std::to_string(opts.max_states) + " states; giving up");
+        return Dfa{};
+      }
+      if (P.bdd.size() > opts.max_bdd_nodes) {
+        diags.error({}, "the DFA construction exceeds " + std::to_string(opts.max_bdd_nodes) +
+                            " BDD nodes (after " + std::to_string(delta.size()) + " states); giving up");
         return Dfa{};
       }
       state_of(n) = static_cast<std::uint32_t>(delta.size());

@@ -49,6 +49,9 @@ struct Dfa {
 
 struct DfaOptions {
   std::size_t max_states = 1u << 20;  ///< refuse beyond this (error in diags)
+  /// Refuse when the construction's BDDs exceed this many nodes (bounds time and memory,
+  /// ~50 bytes a node); the 3376-state row of cases.tsv needs about 42 thousand.
+  std::size_t max_bdd_nodes = 1u << 22;
 };
 
 /// Builds the minimal DFA of `f`. On failure (too many atoms/states) returns a Dfa with

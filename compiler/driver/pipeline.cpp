@@ -280,10 +280,12 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
   }
   out.add(stem + ".dfa.json", dfa_to_json(c->dfa));
   std::string dfa_dot = dfa_to_dot(c->dfa, scene.name + " task");
-  std::string strat_dot = strategy_to_dot(sol);
+  std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes);
   if (opts.svg) {
     add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
-    add_svg(out, stem + ".strategy.svg", strat_dot, diags);
+    // Graphviz's layout is superlinear: the picture shows the first nodes of the strategy
+    // graph (breadth-first from the start), the DOT file has all of them up to the cap.
+    add_svg(out, stem + ".strategy.svg", strategy_to_dot(sol, opts.max_svg_nodes), diags);
   }
   out.add(stem + ".dfa.dot", std::move(dfa_dot));
   out.add(stem + ".strategy.dot", std::move(strat_dot));

@@ -45,12 +45,28 @@ struct Abstraction::Raw {
 Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa)
     : Abstraction(scene, costmap, dfa, *std::make_unique<Diagnostics>()) {}
 
+bool Abstraction::supports_hold(const Raw& r, int object, int new_loc) const {
+  if (!has_supports_) return true;
+  auto occupied = [&](int l) {
+    int o = r.occ[static_cast<std::size_t>(l)];
+    if (o == object) return new_loc == l;  // the moving object leaves (or stays at) l
+    return o != -1 || (new_loc == l && object >= 0);
+  };
+  for (int l = 0; l < m_; ++l) {
+    if (!occupied(l)) continue;
+    for (int sup : scene_->locations[static_cast<std::size_t>(l)].supported_by)
+      if (!occupied(sup)) return false;
+  }
+  return true;
+}
+
 Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa, Diagnostics& diags)
     : scene_(&scene), costmap_(&costmap), dfa_(&dfa) {
   n_ = static_cast<int>(scene.objects.size());
   m_ = static_cast<int>(scene.locations.size());
   g_ = static_cast<int>(scene.grasps.size());
   p_ = static_cast<int>(costmap.num_positions);
+  for (const Location& l : scene.locations) has_supports_ = has_supports_ || !l.supported_by.empty();
   const SrcLoc where{scene.path, 0, 0};
   bool bad = false;
   if (n_ > kMaxObjects || m_ > kMaxLocations) {
@@ -199,6 +215,11 @@ bool Abstraction::valid(const AbsState& s) const {
     if (v > m_) ++held;
   }
   if (held > 1) return false;
+  for (int l = 0; l < m_; ++l) {
+    if (!seen[static_cast<std::size_t>(l)]) continue;
+    for (int sup : scene_->locations[static_cast<std::size_t>(l)].supported_by)
+      if (!seen[static_cast<std::size_t>(sup)]) return false;  // rests on an empty location
+  }
   switch (s.ee.kind) {
     case EndEffector::Kind::Home: return held == 0;
     case EndEffector::Kind::Else: return true;
@@ -308,7 +329,15 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
     if (r.ee == 0) {
       starts.assign(1, Costmap::home_endpoint());
     } else if (r.ee == 1) {
-      starts = free_else_starts_;
+      // The hand is wherever a human left it: any pre-grasp configuration, except those
+      // that would overlap an object standing at a location in this state.
+      starts.clear();
+      for (std::uint32_t ep : free_else_starts_) {
+        bool possible = true;
+        if (ep < cm.endpoint_blockers.size())
+          for (std::uint32_t l : cm.endpoint_blockers[ep]) possible = possible && r.occ[l] == -1;
+        if (possible) starts.push_back(ep);
+      }
     } else {
       const int j = (r.ee - 2 - m_) / g_;
       const int gj = (r.ee - 2 - m_) % g_;
@@ -345,7 +374,7 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
           feasible = feasible && cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
         }
       }
-      if (feasible && scene_->costs.grasp < kInf) {
+      if (feasible && scene_->costs.grasp < kInf && supports_hold(r, i, m_ + 1 + g)) {
         e = RobotEdge{};
         e.action = {RobotAction::Kind::Grab, i, g, -1};
         e.cost = scene_->costs.grasp;
@@ -385,7 +414,7 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
       const int l = r.ee - 2;
       if (r.occ[l] == -1 &&
           cm.place_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g)) &&
-          scene_->costs.place < kInf) {
+          scene_->costs.place < kInf && supports_hold(r, i, l)) {
         e = RobotEdge{};
         e.action = {RobotAction::Kind::Drop, i, g, l};
         e.cost = scene_->costs.place;
@@ -408,6 +437,7 @@ void Abstraction::human_actions(StateId s, std::vector<HumanEdge>& out) const {
     for (int t = -1; t < m_; ++t) {
       if (t >= 0 && r.occ[t] != -1) continue;  // occupied (also excludes t == loc_i)
       const int nl = t < 0 ? m_ : t;
+      if (!supports_hold(r, i, nl)) continue;  // would leave something resting on nothing
       out.push_back({i, t, successor(s, r, i, nl, ee_at_i ? 1 : r.ee), label_raw(r, i, nl)});
     }
   }

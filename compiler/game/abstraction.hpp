@@ -132,7 +132,9 @@ class Abstraction {
   [[nodiscard]] AbsState decode(StateId s) const;
   [[nodiscard]] StateId encode(const AbsState& s) const;
   /// Validity (DESIGN.md): no two objects at one location, at most one in the hand, ee
-  /// consistent with the hand.
+  /// consistent with the hand; and (extension, docs/architecture.md) every occupied
+  /// location's `supported_by` locations are occupied. Actions whose successor would break
+  /// the support rule are not enabled, for the robot and the human alike.
   [[nodiscard]] bool valid(const AbsState& s) const;
   /// Number of valid states (combinatorial count, saturating at UINT64_MAX).
   [[nodiscard]] std::uint64_t count_valid_states() const;
@@ -187,6 +189,9 @@ class Abstraction {
                                 const std::vector<std::uint32_t>& goals, int object, const Raw& raw,
                                 RobotEdge* edge) const;
   [[nodiscard]] bool rule_satisfied(const CostRule& rule, int object, const Raw& raw) const;
+  // Whether every occupied location's `supported_by` locations are occupied after object
+  // `object` moves to loc value `new_loc` (a location, ELSE or HAND) in `raw`.
+  [[nodiscard]] bool supports_hold(const Raw& raw, int object, int new_loc) const;
 
   const Scene* scene_ = nullptr;
   const Costmap* costmap_ = nullptr;
@@ -196,6 +201,7 @@ class Abstraction {
   std::uint64_t loc_radix_ = 0, ee_radix_ = 0;
   std::vector<std::uint64_t> loc_pow_;      // ee_radix * loc_radix^i
   std::vector<std::uint8_t> applies_;       // [i*G+g]
+  bool has_supports_ = false;               // some location has `supported_by`
   std::vector<AtomDef> atoms_;
   std::vector<std::string> unmatched_;
   std::vector<std::uint32_t> free_else_starts_;  // every existing pre-grasp endpoint

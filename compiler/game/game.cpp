@@ -59,17 +59,24 @@ GameOptions GameOptions::from_scene(const Scene& scene) {
   return o;
 }
 
-std::int64_t GameSolution::find(StateId s, std::uint32_t q) const {
-  if (table_.empty()) return -1;
-  const std::size_t mask = table_.size() - 1;
-  const std::uint64_t h = mix(s, q);
+std::int64_t GameSolution::find_block(std::uint64_t lp, std::uint32_t q) const {
+  if (block_table_.empty()) return -1;
+  const std::size_t mask = block_table_.size() - 1;
+  const std::uint64_t h = mix(lp, q);
   const std::uint64_t tag = h >> 32;
   for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
-    const std::uint64_t e = table_[slot];
+    const std::uint64_t e = block_table_[slot];
     if (e == 0) return -1;
     const std::uint32_t i = static_cast<std::uint32_t>(e) - 1;
-    if ((e >> 32) == tag && key_state_[i] == s && key_q_[i] == q) return static_cast<std::int64_t>(i);
+    if ((e >> 32) == tag && block_lp_[i] == lp && block_q_[i] == q) return static_cast<std::int64_t>(i);
   }
+}
+
+std::int64_t GameSolution::find(StateId s, std::uint32_t q) const {
+  const std::int64_t b = find_block(s / ee_radix_, q);
+  if (b < 0) return -1;
+  const std::uint32_t e = slots_[static_cast<std::size_t>(b) * ee_radix_ + s % ee_radix_];
+  return e == 0 ? -1 : static_cast<std::int64_t>(e - 1);
 }
 
 bool GameSolution::accepting(std::uint32_t q) const {
@@ -132,8 +139,10 @@ class GameBuilder {
   void spoil();
 
  private:
-  std::uint32_t intern(StateId s, std::uint32_t q);
-  void grow();
+  std::uint32_t block(std::uint64_t lp, std::uint32_t q);
+  std::uint32_t pair_in(std::uint32_t b, std::uint32_t ee);
+  void grow_blocks();
+  void human_targets(std::uint32_t b, StateId v);
   std::uint32_t step(std::uint32_t q, std::uint64_t letter);
   [[nodiscard]] bool accepting(std::uint32_t q) const { return q < dfa_.accepting.size() && dfa_.accepting[q] != 0; }
 
@@ -155,41 +164,88 @@ class GameBuilder {
   };
   std::vector<Rev> rev_;
   std::vector<std::uint64_t> rev_begin_;
-  // Forward human edges (CSR by pair).
-  std::vector<std::uint64_t> hum_begin_;
-  std::vector<std::uint32_t> hum_succ_;
+  std::uint32_t start_ = 0;  // index of the start pair
+  // Human moves per block (the same for every end-effector value of the block): target
+  // block and moved object, [hb_begin_[b], hb_begin_[b] + hb_count_[b]).
+  struct HumanTarget {
+    std::uint32_t block;
+    std::uint32_t object;
+  };
+  std::vector<std::uint64_t> hb_begin_;
+  std::vector<std::uint32_t> hb_count_;
+  std::vector<HumanTarget> hb_;
+  static constexpr std::uint64_t kNotYet = ~std::uint64_t{0};
+  // The object whose grasp pre-image an end-effector value is (AT(i, g)), or -1.
+  [[nodiscard]] int at_object(std::uint32_t ee) const {
+    const int m = abs_.num_locations();
+    return static_cast<int>(ee) >= 2 + m ? (static_cast<int>(ee) - 2 - m) / abs_.num_grasps() : -1;
+  }
+  // End-effector value after moving `object` with the hand at `ee`.
+  [[nodiscard]] std::uint32_t ee_after_move(std::uint32_t ee, std::uint32_t object) const {
+    return at_object(ee) == static_cast<int>(object) ? 1u : ee;
+  }
+  std::uint64_t human_edges_ = 0;
 };
 
-void GameBuilder::grow() {
-  std::vector<std::uint64_t>& t = sol_.table_;
+void GameBuilder::grow_blocks() {
+  std::vector<std::uint64_t>& t = sol_.block_table_;
   const std::size_t size = t.empty() ? 1024 : t.size() * 2;
   t.assign(size, 0);
   const std::size_t mask = size - 1;
-  for (std::size_t i = 0; i < sol_.key_state_.size(); ++i) {
-    const std::uint64_t h = mix(sol_.key_state_[i], sol_.key_q_[i]);
+  for (std::size_t i = 0; i < sol_.block_lp_.size(); ++i) {
+    const std::uint64_t h = mix(sol_.block_lp_[i], sol_.block_q_[i]);
     std::size_t slot = h & mask;
     while (t[slot] != 0) slot = (slot + 1) & mask;
     t[slot] = ((h >> 32) << 32) | static_cast<std::uint64_t>(i + 1);
   }
 }
 
-std::uint32_t GameBuilder::intern(StateId s, std::uint32_t q) {
-  if ((sol_.key_state_.size() + 1) * 2 > sol_.table_.size()) grow();
-  std::vector<std::uint64_t>& t = sol_.table_;
+std::uint32_t GameBuilder::block(std::uint64_t lp, std::uint32_t q) {
+  if ((sol_.block_lp_.size() + 1) * 2 > sol_.block_table_.size()) grow_blocks();
+  std::vector<std::uint64_t>& t = sol_.block_table_;
   const std::size_t mask = t.size() - 1;
-  const std::uint64_t h = mix(s, q);
+  const std::uint64_t h = mix(lp, q);
   const std::uint64_t tag = h >> 32;
   std::size_t slot = h & mask;
   for (;; slot = (slot + 1) & mask) {
     const std::uint64_t e = t[slot];
     if (e == 0) break;
     const std::uint32_t i = static_cast<std::uint32_t>(e) - 1;
-    if ((e >> 32) == tag && sol_.key_state_[i] == s && sol_.key_q_[i] == q) return i;
+    if ((e >> 32) == tag && sol_.block_lp_[i] == lp && sol_.block_q_[i] == q) return i;
   }
-  sol_.key_state_.push_back(s);
-  sol_.key_q_.push_back(q);
-  t[slot] = (tag << 32) | static_cast<std::uint64_t>(sol_.key_state_.size());
-  return static_cast<std::uint32_t>(sol_.key_state_.size() - 1);
+  sol_.block_lp_.push_back(lp);
+  sol_.block_q_.push_back(q);
+  sol_.slots_.resize(sol_.slots_.size() + sol_.ee_radix_, 0);
+  hb_begin_.push_back(kNotYet);
+  hb_count_.push_back(0);
+  t[slot] = (tag << 32) | static_cast<std::uint64_t>(sol_.block_lp_.size());
+  return static_cast<std::uint32_t>(sol_.block_lp_.size() - 1);
+}
+
+std::uint32_t GameBuilder::pair_in(std::uint32_t b, std::uint32_t ee) {
+  std::uint32_t& slot = sol_.slots_[static_cast<std::size_t>(b) * sol_.ee_radix_ + ee];
+  if (slot == 0) {
+    sol_.key_state_.push_back(sol_.block_lp_[b] * sol_.ee_radix_ + ee);
+    sol_.key_q_.push_back(sol_.block_q_[b]);
+    sol_.pair_block_.push_back(b);
+    slot = static_cast<std::uint32_t>(sol_.key_state_.size());
+  }
+  return slot - 1;
+}
+
+void GameBuilder::human_targets(std::uint32_t b, StateId v) {
+  if (hb_begin_[b] != kNotYet) return;
+  std::vector<HumanEdge> hedges;
+  abs_.human_actions(v, hedges);
+  const std::uint32_t q = sol_.block_q_[b];
+  std::vector<HumanTarget> out;
+  out.reserve(hedges.size());
+  for (const HumanEdge& e : hedges) {
+    out.push_back({block(e.to / sol_.ee_radix_, step(q, e.label)), static_cast<std::uint32_t>(e.object)});
+  }
+  hb_begin_[b] = hb_.size();
+  hb_count_[b] = static_cast<std::uint32_t>(out.size());
+  hb_.insert(hb_.end(), out.begin(), out.end());
 }
 
 std::uint32_t GameBuilder::step(std::uint32_t q, std::uint64_t letter) {
@@ -205,43 +261,54 @@ bool GameBuilder::explore(Diagnostics& diags) {
   const int k = opts_.human_moves;
   const std::uint64_t per_pair = static_cast<std::uint64_t>(k + 1) * 2;
   step_cache_.assign(dfa_.num_states, {});
+  sol_.ee_radix_ = static_cast<std::uint64_t>(2 + abs_.num_locations() + abs_.num_objects() * abs_.num_grasps());
+  const std::uint64_t R = sol_.ee_radix_;
   const StateId v0 = abs_.initial();
   const std::uint32_t q0 = dfa_step(dfa_, dfa_.initial, abs_.label(v0));
   sol_.start_state = v0;
   sol_.start_q = q0;
+  std::vector<Fwd> fwd;
   // Reservations are virtual until touched: size them for the whole estimate (capped).
   {
     const std::uint64_t est_pairs = std::min<std::uint64_t>(opts_.max_game_nodes / per_pair + 1, 1u << 26);
     const std::uint64_t est = std::min<std::uint64_t>(est_pairs, abs_.count_valid_states() * dfa_.num_states);
     sol_.key_state_.reserve(est);
     sol_.key_q_.reserve(est);
-    hum_begin_.reserve(est + 1);
-    std::size_t slots = 1024;
-    while (slots < 2 * est + 2) slots *= 2;
-    sol_.table_.assign(slots, 0);
+    sol_.pair_block_.reserve(est);
+    const auto n_obj = static_cast<std::uint64_t>(abs_.num_objects());
+    const auto n_loc = static_cast<std::uint64_t>(abs_.num_locations());
+    const std::uint64_t cap = std::uint64_t{1} << 28;  // elements
+    fwd.reserve(std::min(cap, est * (n_obj * static_cast<std::uint64_t>(abs_.num_grasps()) + n_loc + 1)));
   }
-  intern(v0, q0);
+  pair_in(block(v0 / R, q0), static_cast<std::uint32_t>(v0 % R));
   std::vector<RobotEdge> redges;
-  std::vector<HumanEdge> hedges;
-  std::vector<Fwd> fwd;
-  hum_begin_.push_back(0);
   std::vector<std::uint64_t> fwd_begin{0};
   for (std::size_t x = 0; x < sol_.key_state_.size(); ++x) {
     const StateId v = sol_.key_state_[x];
     const std::uint32_t q = sol_.key_q_[x];
+    const std::uint32_t b = sol_.pair_block_[x];
+    const std::uint64_t lp = v / R;
     if (!accepting(q)) {
       abs_.robot_actions(v, redges);
       for (std::size_t a = 0; a < redges.size(); ++a) {
         const RobotEdge& e = redges[a];
-        fwd.push_back({intern(e.to, step(q, e.label)), static_cast<std::uint16_t>(a), e.cost});
+        const std::uint32_t q2 = step(q, e.label);
+        const std::uint64_t lp2 = e.to / R;
+        const std::uint32_t b2 = (lp2 == lp && q2 == q) ? b : block(lp2, q2);
+        fwd.push_back({pair_in(b2, static_cast<std::uint32_t>(e.to % R)), static_cast<std::uint16_t>(a), e.cost});
       }
       if (k > 0) {
-        abs_.human_actions(v, hedges);
-        for (const HumanEdge& e : hedges) hum_succ_.push_back(intern(e.to, step(q, e.label)));
+        human_targets(b, v);
+        const auto ee = static_cast<std::uint32_t>(v % R);
+        const std::uint64_t hb = hb_begin_[b];
+        for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
+          const HumanTarget t = hb_[hb + j];
+          pair_in(t.block, ee_after_move(ee, t.object));
+        }
+        human_edges_ += hb_count_[b];
       }
     }
     fwd_begin.push_back(fwd.size());
-    hum_begin_.push_back(hum_succ_.size());
     if (sol_.key_state_.size() * per_pair > opts_.max_game_nodes) {
       diags.error({}, "game: the explored game exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
                           " nodes (more than " + std::to_string(sol_.key_state_.size()) + " (state, DFA state) pairs x " +
@@ -251,16 +318,43 @@ bool GameBuilder::explore(Diagnostics& diags) {
     }
   }
   const std::size_t n = sol_.key_state_.size();
+  // Renumber the pairs block by block, end-effector values in order: the robot motions of
+  // a state change only its end-effector digit, so their successors get nearby indices,
+  // which keeps the propagation's memory accesses local.
+  std::vector<std::uint32_t> perm(n);
+  {
+    std::vector<StateId> ks;
+    std::vector<std::uint32_t> kq, kb;
+    ks.reserve(n);
+    kq.reserve(n);
+    kb.reserve(n);
+    for (std::size_t bi = 0; bi < sol_.block_lp_.size(); ++bi) {
+      for (std::uint64_t ee = 0; ee < R; ++ee) {
+        std::uint32_t& slot = sol_.slots_[bi * R + ee];
+        if (slot == 0) continue;
+        const std::uint32_t old = slot - 1;
+        perm[old] = static_cast<std::uint32_t>(ks.size());
+        ks.push_back(sol_.key_state_[old]);
+        kq.push_back(sol_.key_q_[old]);
+        kb.push_back(static_cast<std::uint32_t>(bi));
+        slot = static_cast<std::uint32_t>(ks.size());
+      }
+    }
+    sol_.key_state_ = std::move(ks);
+    sol_.key_q_ = std::move(kq);
+    sol_.pair_block_ = std::move(kb);
+  }
+  start_ = perm[0];
   // Reverse robot edges by counting sort on the successor.
   rev_begin_.assign(n + 1, 0);
-  for (const Fwd& f : fwd) ++rev_begin_[f.succ + 1];
+  for (const Fwd& f : fwd) ++rev_begin_[perm[f.succ] + 1];
   for (std::size_t i = 0; i < n; ++i) rev_begin_[i + 1] += rev_begin_[i];
   rev_.resize(fwd.size());
   {
     std::vector<std::uint64_t> fill(rev_begin_.begin(), rev_begin_.end() - 1);
     for (std::size_t x = 0; x < n; ++x) {
       for (std::uint64_t e = fwd_begin[x]; e < fwd_begin[x + 1]; ++e) {
-        rev_[fill[fwd[e].succ]++] = {static_cast<std::uint32_t>(x), fwd[e].action, fwd[e].cost};
+        rev_[fill[perm[fwd[e].succ]]++] = {perm[x], fwd[e].action, fwd[e].cost};
       }
     }
   }
@@ -270,7 +364,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
   st.product = n;
   st.game_nodes = n * per_pair;
   st.robot_edges = robot_edges;
-  st.human_edges = hum_succ_.size();
+  st.human_edges = human_edges_;
   std::vector<StateId> states(sol_.key_state_);
   std::sort(states.begin(), states.end());
   st.states = static_cast<std::uint64_t>(std::unique(states.begin(), states.end()) - states.begin());
@@ -283,11 +377,12 @@ void GameBuilder::solve() {
   sol_.robot_val_.assign(k + 1, {});  // filled per layer below
   sol_.human_val_.assign(k + 1, {});
   sol_.choice_.assign(k + 1, {});
-  std::vector<double> best_move(n);
   // Per pair within the current layer: robot value, choice, settled bits (bit 0 robot,
   // bit 1 human), packed for locality.
   struct Node {
-    double r;
+    double r;      // robot value (candidate until settled)
+    double m;      // best human move into layer h-1 (-inf: none)
+    double hv;     // human value once known
     std::uint16_t choice;
     std::uint8_t settled;
   };
@@ -306,25 +401,29 @@ void GameBuilder::solve() {
   };
   std::uint64_t finite = 0;
   for (int h = 0; h <= k; ++h) {
-    std::vector<double>& H = sol_.human_val_[h];
-    H.assign(n, kInfinity);
-    node.assign(n, Node{kInfinity, kNone, 0});
+    node.assign(n, Node{kInfinity, -kInfinity, kInfinity, kNone, 0});
     // Best human move into the finished layer h-1 (-inf: none).
     for (std::size_t x = 0; x < n; ++x) {
       double m = -kInfinity;
-      if (h > 0) {
+      const std::uint32_t b = sol_.pair_block_[x];
+      if (h > 0 && hb_begin_[b] != kNotYet) {
         const std::vector<double>& Hp = sol_.human_val_[h - 1];
-        for (std::uint64_t e = hum_begin_[x]; e < hum_begin_[x + 1]; ++e) m = std::max(m, Hp[hum_succ_[e]]);
+        const auto ee = static_cast<std::uint32_t>(sol_.key_state_[x] % sol_.ee_radix_);
+        const std::uint64_t hb = hb_begin_[b];
+        for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
+          const HumanTarget t = hb_[hb + j];
+          const std::uint32_t y = sol_.slots_[static_cast<std::size_t>(t.block) * sol_.ee_radix_ + ee_after_move(ee, t.object)] - 1;
+          m = std::max(m, Hp[y]);
+        }
       }
-      best_move[x] = m;
+      node[x].m = m;
     }
     std::vector<Entry> storage;
     storage.reserve(n);
     std::priority_queue<Entry, std::vector<Entry>, Later> pq(Later{}, std::move(storage));
     for (std::size_t x = 0; x < n; ++x) {
       if (accepting(sol_.key_q_[x])) {
-        node[x] = Node{0, kNone, 1};  // robot settled; human pushed
-        H[x] = 0;
+        node[x] = Node{0, -kInfinity, 0, kNone, 1};  // robot settled; human pushed
         pq.push({0.0, static_cast<std::uint32_t>(x), 1});
       }
     }
@@ -336,16 +435,16 @@ void GameBuilder::solve() {
       if (top.human == 0) {
         if ((nx.settled & 1u) != 0 || top.value != nx.r) continue;
         nx.settled |= 1u;
-        const double hv = std::max(nx.r, best_move[x]);
+        const double hv = std::max(nx.r, nx.m);
         if (hv < kInfinity) {
-          H[x] = hv;
+          nx.hv = hv;
           pq.push({hv, x, 1});
         }
       } else {
         if ((nx.settled & 2u) != 0) continue;
         nx.settled |= 2u;
         ++finite;
-        const double d = H[x];
+        const double d = nx.hv;
         for (std::uint64_t r = rev_begin_[x]; r < rev_begin_[x + 1]; ++r) {
           const Rev& re = rev_[r];
           Node& ny = node[re.pred];
@@ -362,17 +461,20 @@ void GameBuilder::solve() {
     }
     // Robot nodes never settled keep R = inf and no choice.
     std::vector<double>& R = sol_.robot_val_[h];
+    std::vector<double>& H = sol_.human_val_[h];
     std::vector<std::uint16_t>& C = sol_.choice_[h];
     R.resize(n);
+    H.resize(n);
     C.resize(n);
     for (std::size_t x = 0; x < n; ++x) {
       const bool ok = (node[x].settled & 1u) != 0;
       R[x] = ok ? node[x].r : kInfinity;
+      H[x] = (node[x].settled & 2u) != 0 ? node[x].hv : kInfinity;
       C[x] = (ok && !accepting(sol_.key_q_[x])) ? node[x].choice : kNone;
     }
   }
   sol_.stats.settled = finite;
-  sol_.value = sol_.human_val_[k][0];
+  sol_.value = sol_.human_val_[k][start_];
   sol_.winning = sol_.value <= opts_.budget;
 }
 
@@ -380,8 +482,8 @@ void GameBuilder::extract_rows() {
   const int k = opts_.human_moves;
   const std::size_t n = sol_.key_state_.size();
   std::vector<std::vector<std::uint8_t>> seen(k + 1, std::vector<std::uint8_t>(n, 0));  // bit0 human, bit1 robot
-  std::vector<std::pair<std::uint32_t, int>> stack{{0u, k}};
-  seen[k][0] |= 1u;
+  std::vector<std::pair<std::uint32_t, int>> stack{{start_, k}};
+  seen[k][start_] |= 1u;
   std::vector<HumanEdge> hedges;
   while (!stack.empty()) {
     const auto [x, h] = stack.back();
@@ -524,14 +626,14 @@ void GameBuilder::spoil() {
     q = row->next_q;
   }
   // Reason.
-  const double v0 = sol_.human_val_[0][0];
+  const double v0 = sol_.human_val_[0][start_];
   if (sol_.value == kInfinity) {
     if (v0 == kInfinity) {
       sol_.reason = "no sequence of robot actions can reach an accepting DFA state from the initial state " +
                     abs_.state_name(sol_.start_state) + ", even without human moves";
     } else {
       int need = 1;
-      while (need <= k && sol_.human_val_[need][0] < kInfinity) ++need;
+      while (need <= k && sol_.human_val_[need][start_] < kInfinity) ++need;
       sol_.reason = "the human can block the task with " + std::to_string(need) + " move(s) (k = " +
                     std::to_string(k) + "); without human moves it would cost " + num(v0);
     }

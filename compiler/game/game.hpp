@@ -28,8 +28,9 @@ struct GameOptions {
   int human_moves = 0;   ///< k
   double budget = 0;     ///< E
   /// Resource limit: refuse when the estimate |valid states| x |DFA states| x (k+1) x 2
-  /// exceeds this, and stop if the explored game grows beyond it.
-  std::uint64_t max_game_nodes = 400'000'000;
+  /// exceeds this, and stop if the explored game grows beyond it. Memory is roughly 45 bytes
+  /// per node (measured: 27 M nodes, 1.2 GiB), so the default stays below about 7 GiB.
+  std::uint64_t max_game_nodes = 150'000'000;
   /// Longest spoiling play reported (steps).
   int max_spoil_steps = 200;
   /// Options from the scene's task (k and E).
@@ -54,6 +55,7 @@ struct StrategyRow {
 
 /// One step of a spoiling play.
 struct PlayStep {
+  /// HumanPass is not emitted at present: a Robot step after a Robot step means the human passed.
   enum class Kind : std::uint8_t { HumanMove, HumanPass, Robot, Blocked, Accepted };
   Kind kind = Kind::HumanPass;
   StateId state = 0;    ///< state before the step
@@ -110,11 +112,18 @@ class GameSolution {
  private:
   friend class GameBuilder;
   const Abstraction* abs_ = nullptr;
-  // Explored (v, q) pairs in discovery order, with an open-addressing index on them.
-  std::vector<StateId> key_state_;
-  std::vector<std::uint32_t> key_q_;
-  // slot -> (hash tag << 32) | (pair index + 1), 0 = empty; size a power of 2
-  std::vector<std::uint64_t> table_;
+  // Explored (v, q) pairs. They are grouped in blocks: a block is (loc part, q), the loc
+  // part being the state code without its end-effector digit (code / ee radix); a block
+  // holds one slot per end-effector value. Blocks are found by an open-addressing hash.
+  std::uint64_t ee_radix_ = 1;
+  std::vector<StateId> key_state_;           // per pair
+  std::vector<std::uint32_t> key_q_;         // per pair
+  std::vector<std::uint32_t> pair_block_;    // per pair
+  std::vector<std::uint64_t> block_lp_;      // per block: loc part
+  std::vector<std::uint32_t> block_q_;       // per block
+  std::vector<std::uint32_t> slots_;         // [block * ee_radix + ee] -> pair index + 1, 0 = none
+  std::vector<std::uint64_t> block_table_;   // (hash tag << 32) | (block + 1), 0 = empty
+  [[nodiscard]] std::int64_t find_block(std::uint64_t lp, std::uint32_t q) const;
   std::vector<std::vector<double>> robot_val_;     // [h][pair]
   std::vector<std::vector<double>> human_val_;     // [h][pair]
   std::vector<std::vector<std::uint16_t>> choice_;  // [h][pair]: index into robot_actions, 0xffff none

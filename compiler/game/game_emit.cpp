@@ -139,21 +139,9 @@ std::string strategy_to_json(const GameSolution& sol) {
     row["action"] = abs.action_name(r.action);
     row["cost"] = r.cost;
     row["value"] = num_or_null(r.value);
-    row["next"] = r.next;
-    Json w = Json::array();
-    if (r.argmax >= 0) {
-      const WitnessPair& p = r.witnesses[static_cast<std::size_t>(r.argmax)];
-      if (p.path != WitnessPair::kNoPath) w.push_back(p.path);
-    }
-    for (std::size_t i = 0; i < r.witnesses.size(); ++i) {
-      if (static_cast<int>(i) == r.argmax || r.witnesses[i].path == WitnessPair::kNoPath) continue;
-      w.push_back(r.witnesses[i].path);
-    }
-    row["witness"] = w;
     rows.push_back(row);
   }
   j["rows"] = rows;
-  if (!sol.winning) j["reason"] = sol.reason;
   return j.dump(1) + "\n";
 }
 
@@ -275,8 +263,8 @@ struct Explainer {
     abs.human_actions(s, hedges);
     for (const HumanEdge& e : hedges) {
       const std::uint32_t q2 = sol.step(q, e.to);
-      line(indent, "if the human moves " + abs.action_text(e) + " (worst case from there " +
-                       num(sol.human_value(e.to, q2, h - 1)) + "):");
+      line(indent, "if the human moves " + abs.action_text(e) + " (then at most " +
+                       num(sol.human_value(e.to, q2, h - 1)) + " to finish):");
       human(e.to, q2, h - 1, depth, indent + 1);
     }
   }
@@ -289,7 +277,7 @@ struct Explainer {
       return;
     }
     line(indent, "robot " + abs.action_name(row->action) + " — " + abs.action_text(row->action) + ", cost " + num(row->cost) +
-                     " (guaranteed remaining " + num(row->value) + ") -> " + abs.state_name(row->next));
+                     " (at most " + num(row->value) + " from here) -> " + abs.state_name(row->next));
     human(row->next, row->next_q, h, depth - 1, indent + 1);
   }
 };

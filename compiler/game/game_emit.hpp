@@ -20,9 +20,8 @@ std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnosti
                                                std::uint64_t max_states = 100'000,
                                                bool force = false);
 
-/// rsc-strategy/1: value (null when infinite), budget, winning, human_moves, rows.
-/// Rows additionally carry "next" (state after the action) and "witness" (path ids of the
-/// chosen rule per GetCost pair; the argmax pair first).
+/// rsc-strategy/1 exactly as DESIGN.md: format, value (null when infinite), budget,
+/// winning, human_moves, rows {state, q, h, action, cost, value} (value null when infinite).
 std::string strategy_to_json(const GameSolution& sol);
 
 /// The reachable part of the strategy graph: ROBOT nodes (boxes) and HUMAN nodes

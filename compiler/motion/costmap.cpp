@@ -8,6 +8,7 @@ void Costmap::allocate(std::size_t num_objects) {
   place_ok.assign(flags, 0);
   pregrasp.assign(static_cast<std::size_t>(num_positions) * num_grasps, std::nullopt);
   rules.assign(roadmaps.size() * endpoints() * endpoints(), {});
+  endpoint_blockers.assign(endpoints(), {});
   paths.clear();
 }
 

@@ -64,6 +64,12 @@ struct Costmap {
   std::vector<std::uint8_t> grasp_ok;
   std::vector<std::uint8_t> place_ok;
 
+  /// Locations (indices < num_locations) whose object-shaped obstacle collides with the
+  /// free-hand configuration of endpoint e, at [e]; sorted. The abstraction uses it to leave
+  /// out, from the free hand's ELSE start set, configurations the hand cannot be in while
+  /// an object stands at such a location (docs/architecture.md).
+  std::vector<std::vector<std::uint32_t>> endpoint_blockers;
+
   /// Rules of roadmap r from endpoint a to endpoint b at [(r*E + a)*E + b], E = endpoints();
   /// an empty list means no path.
   std::vector<std::vector<CostRule>> rules;

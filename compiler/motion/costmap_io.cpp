@@ -86,6 +86,16 @@ std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
   o += ",\"planner\":{\"milestones\":" + std::to_string(scene.planner.milestones) +
        ",\"neighbors\":" + std::to_string(scene.planner.neighbors) + ",\"seed\":" + std::to_string(scene.planner.seed) +
        ",\"resolution\":" + num(scene.planner.resolution) + "}";
+  {
+    const char* metric = "L2";
+    switch (scene.costs.metric) {
+      case CostSpec::Metric::L2: metric = "L2"; break;
+      case CostSpec::Metric::L1: metric = "L1"; break;
+      case CostSpec::Metric::Max: metric = "Max"; break;
+    }
+    o += ",\"costs\":{\"per_radian\":" + num(scene.costs.per_radian) + ",\"metric\":" + quote(metric) +
+         ",\"joint_weights\":" + config_json(scene.costs.joint_weights) + "}";
+  }
   o += ",\"dof\":" + std::to_string(cm.dof) + ",\"home\":" + config_json(cm.home);
   o += ",\"positions\":[";
   for (std::uint32_t p = 0; p < cm.num_positions; ++p) { o += (p ? "," : ""); o += quote(position_name(cm, &scene, p)); }
@@ -220,7 +230,7 @@ std::string costmap_report(const Costmap& cm, const Scene& scene, const CostmapS
   std::string o;
   char buf[256];
   const std::uint32_t E = cm.endpoints();
-  o += std::string("costmap (") + algorithm_name(cm.algorithm) + "): " + std::to_string(cm.num_positions) +
+  o += std::string("costmap (") + algorithm_name(cm.algorithm) + "; edges are k-nearest candidates, checked lazily): " + std::to_string(cm.num_positions) +
        " positions (" + std::to_string(cm.num_locations) + " locations), " + std::to_string(cm.num_grasps) +
        " grasps, " + std::to_string(cm.roadmaps.size()) + " roadmaps, " + std::to_string(cm.paths.size()) +
        " witness paths\n";
@@ -242,6 +252,11 @@ std::string costmap_report(const Costmap& cm, const Scene& scene, const CostmapS
     o += buf;
     if (stats && r < stats->roadmaps.size()) {
       const auto& s = stats->roadmaps[r];
+      std::snprintf(buf, sizeof buf,
+                    "    %zu pairs planned, %zu searches in %zu rounds; edges checked lazily: %zu (%zu valid), "
+                    "witness edges re-checked: %zu\n",
+                    s.pairs, s.searches, s.rounds, s.edges_checked, s.edges_valid, s.edges_rechecked);
+      o += buf;
       if (!s.unreachable.empty()) {
         o += "    unreachable:";
         for (std::size_t i = 0; i < s.unreachable.size(); ++i) { o += (i ? ", " : " "); o += s.unreachable[i]; }

@@ -63,6 +63,24 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
   cm.allocate(scene.objects.size());
   world.compute_grasps(cm, diags);
   if (cm.home.size() != cm.dof) cm.home = world.home();
+  {
+    // Which locations' obstacles each free-hand endpoint configuration collides with.
+    auto checker = world.make_checker();
+    checker->clear_attached();
+    std::vector<std::uint32_t> locations;
+    for (std::uint32_t l = 0; l < cm.num_locations; ++l) locations.push_back(l);
+    cm.endpoint_blockers.assign(cm.endpoints(), {});
+    for (std::uint32_t p = 0; p < cm.num_positions; ++p)
+      for (std::uint32_t g = 0; g < cm.num_grasps; ++g) {
+        const auto& cfg = cm.pregrasp[p * cm.num_grasps + g];
+        if (!cfg) continue;
+        std::vector<std::uint32_t> hit = checker->colliding_positions(cfg->data(), locations);
+        std::sort(hit.begin(), hit.end());
+        // An endpoint at a location is where the hand grasps the object standing there.
+        hit.erase(std::remove(hit.begin(), hit.end(), p), hit.end());
+        cm.endpoint_blockers[cm.endpoint(p, g)] = std::move(hit);
+      }
+  }
 
   const int threads = motion::resolve_threads(opts.threads > 0 ? opts.threads : scene.planner.threads);
   const motion::CostMetric metric = motion::CostMetric::from(scene.costs);

@@ -42,8 +42,9 @@ struct CostmapOptions {
   /// Worker threads; 0 = use the scene's planner.threads (0 there = hardware concurrency).
   /// Results are identical for any thread count.
   int threads = 0;
-  /// Called (from the calling thread only) as work advances: stage is "roadmap <name>" or
-  /// "rules", done/total count milestones or endpoint pairs. May be empty.
+  /// Called (from the calling thread only) as work advances: stage is "roadmap <name>"
+  /// (done/total = milestones sampled) or "rules <name>" (done/total = endpoint pairs
+  /// finished). May be empty.
   std::function<void(std::string_view stage, std::size_t done, std::size_t total)> progress;
   /// Roadmap size multiplier (the density check uses 2); 1 = the scene's planner.milestones.
   int milestone_factor = 1;

@@ -342,6 +342,10 @@ Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<
     for (std::uint32_t v = 0; v < n; ++v)
       for (std::uint32_t u : nbh[v])
         if (u != v) cand.emplace_back(std::min(u, v), std::max(u, v));
+    // Endpoints are also joined to each other: the straight motion between two endpoints is
+    // the cheapest possible one, and checking it lazily costs nothing unless it is used.
+    for (std::uint32_t u = 0; u < num_endpoint_vertices; ++u)
+      for (std::uint32_t v = u + 1; v < num_endpoint_vertices; ++v) cand.emplace_back(u, v);
     std::sort(cand.begin(), cand.end());
     cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
   }

@@ -90,7 +90,8 @@ struct Roadmap {
 /// Builds a PRM (Kavraki et al. 1996) with OMPL's sampler and nearest neighbours: the valid
 /// `endpoints` first (paper Alg. 2 line 2: L+ and home are milestones), then seeded
 /// uniform valid samples up to `milestones` vertices; each vertex is joined to its k
-/// nearest (by the cost metric; 2k for endpoints). Edges are not checked here.
+/// nearest (by the cost metric; 2k for endpoints), and every endpoint to every other
+/// endpoint. Edges are not checked here.
 /// Deterministic for a given seed, whatever the thread count.
 Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<Config>>& endpoints,
                       const RoadmapParams& params);

@@ -10,6 +10,9 @@
 #include <thread>
 #include <tuple>
 
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+
 #include "compiler/motion/roadmap.hpp"
 #include "rsc/executive.hpp"
 
@@ -252,7 +255,10 @@ class Runner {
 
   // --- the run
   void event(SimEvent::Kind k, std::string text) { run_.play.push_back({k, std::move(text)}); }
-  void issue(SimIssue k, std::string detail) { run_.issues.push_back({k, std::move(detail)}); }
+  void issue(SimIssue k, std::string detail) {
+    if (run_.guarantee_lost && k != SimIssue::Unguaranteed) detail += " (the guarantee was already lost)";
+    run_.issues.push_back({k, std::move(detail)});
+  }
   bool observe(const std::string& after);
   bool human_move(int i, int target, const Eigen::Isometry3d& f, const std::string& how);
   void human_turn(int step);
@@ -348,6 +354,18 @@ void Runner::random_turn() {
   for (std::uint32_t l = 0; l < L_; ++l)
     if (static_cast<int>(l) != here && !location_occupied(l, i)) targets.push_back(static_cast<int>(l));
   if (scene_.else_region) targets.push_back(-1);
+  // Physically possible moves only: nothing may be left resting on an empty location
+  // (`supported_by`, docs/architecture.md) — the same rule the game's human obeys.
+  auto supports_hold = [&](int tg) {
+    auto occupied_after = [&](std::uint32_t l) { return static_cast<int>(l) == tg || location_occupied(l, i); };
+    for (std::uint32_t l = 0; l < L_; ++l) {
+      if (!occupied_after(l)) continue;
+      for (int sup : scene_.locations[l].supported_by)
+        if (!occupied_after(static_cast<std::uint32_t>(sup))) return false;
+    }
+    return true;
+  };
+  targets.erase(std::remove_if(targets.begin(), targets.end(), [&](int tg) { return !supports_hold(tg); }), targets.end());
   if (targets.empty()) return;
   const int tg = targets[static_cast<std::size_t>(rng_.below(targets.size()))];
   Eigen::Isometry3d f;
@@ -546,7 +564,7 @@ bool Runner::execute(const rt::Decision& d) {
       w_.grasp = static_cast<int>(a.grasp);
       w_.frame[a.object] = held_frame(w_.q, i, w_.grasp);
       run_.cost += scene_.costs.grasp;
-      event(SimEvent::Kind::Robot, d.name + " " + name + " cost " + fmt(scene_.costs.grasp) + " (total " + fmt(run_.cost) + ")");
+      event(SimEvent::Kind::Robot, d.name + " cost " + fmt(scene_.costs.grasp) + " (total " + fmt(run_.cost) + ")");
       return true;
     }
     case rt::ActionKind::Drop: {
@@ -560,7 +578,7 @@ bool Runner::execute(const rt::Decision& d) {
       w_.held = -1;
       w_.grasp = -1;
       run_.cost += scene_.costs.place;
-      event(SimEvent::Kind::Robot, d.name + " " + name + " cost " + fmt(scene_.costs.place) + " (total " + fmt(run_.cost) + ")");
+      event(SimEvent::Kind::Robot, d.name + " cost " + fmt(scene_.costs.place) + " (total " + fmt(run_.cost) + ")");
       return true;
     }
   }
@@ -696,7 +714,17 @@ std::vector<Eigen::Vector3d> shape_points(const Shape& s) {
     case Shape::Kind::Sphere:
       ring(s.radius, 0);
       break;
-    case Shape::Kind::Mesh: break;  // drawn as a marker at its pose
+    case Shape::Kind::Mesh: {  // every vertex (the footprint is their hull); a marker if unreadable
+      Assimp::Importer importer;
+      const aiScene* sc = importer.ReadFile(s.mesh, 0);
+      if (!sc) break;
+      for (unsigned m = 0; m < sc->mNumMeshes; ++m)
+        for (unsigned v = 0; v < sc->mMeshes[m]->mNumVertices; ++v) {
+          const aiVector3D& a = sc->mMeshes[m]->mVertices[v];
+          pts.emplace_back(a.x * s.scale[0], a.y * s.scale[1], a.z * s.scale[2]);
+        }
+      break;
+    }
   }
   return pts;
 }
@@ -809,7 +837,7 @@ std::string scene_svg(const Scene& scene, const World& world, const SimRun* firs
 
   Svg s(std::max(W, 320.0), H);
   s.text({8, 18}, scene.name + " from above (x right, y up; 1 m = " + fmt(scale, 0) + " px)" +
-                      (first ? ": TCP trace of run 1" : ""), "font-size=\"13\"");
+                      (first ? "; objects at their start, TCP trace of run 1" : ""), "font-size=\"13\"");
   for (const auto& [n, h] : obstacles) {
     s.polygon(pxs(h), "fill=\"#d9d9d9\" fill-opacity=\"0.6\" stroke=\"#888\"");
     Xy c{0, 0};
@@ -835,6 +863,23 @@ std::string scene_svg(const Scene& scene, const World& world, const SimRun* firs
       s.line({q.x - 4, q.y + 4}, {q.x + 4, q.y - 4}, "stroke=\"#c9a227\" stroke-width=\"2\"");
       s.text(q, "s" + std::to_string(p - world.num_locations()), "fill=\"#8a6d00\" dx=\"6\" dy=\"-4\" font-size=\"9\"");
     }
+  }
+  // Objects at their initial poses.
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    Eigen::Isometry3d f;
+    if (o.initial >= 0) f = world.position_pose(static_cast<std::uint32_t>(o.initial));
+    else if (o.else_pose) f = iso(*o.else_pose);
+    else continue;
+    const Eigen::Isometry3d c = world.object_shape_pose(static_cast<int>(i), f);
+    std::vector<Xy> pts;
+    for (const Eigen::Vector3d& p : shape_points(o.shape)) {
+      const Eigen::Vector3d w = c * p;
+      pts.push_back({w.x(), w.y()});
+    }
+    if (pts.size() < 3) continue;
+    s.polygon(pxs(hull(pts)), "fill=\"#6c757d\" fill-opacity=\"0.35\" stroke=\"#343a40\"");
+    s.text(px({c.translation().x(), c.translation().y()}), o.name, "fill=\"#343a40\" dx=\"-9\" dy=\"-9\" font-size=\"9\"");
   }
   s.circle(px({base.x(), base.y()}), 6, "fill=\"#333\"");
   s.text(px({base.x(), base.y()}), "robot base", "fill=\"#333\" dx=\"8\" dy=\"12\"");
@@ -900,9 +945,8 @@ std::string human_text(const SimOptions& o, std::uint32_t k) {
 std::string play_text(const SimRun& run) {
   std::string s;
   for (const SimEvent& e : run.play) {
-    const char* tag = e.kind == SimEvent::Kind::Human ? "human" : e.kind == SimEvent::Kind::Robot ? "robot" : "note ";
-    (void)tag;
-    s += "      " + e.text + "\n";
+    const char* tag = e.kind == SimEvent::Kind::Human ? "" : e.kind == SimEvent::Kind::Robot ? "robot " : "note: ";
+    s += std::string("      ") + tag + e.text + "\n";
   }
   return s;
 }
@@ -933,9 +977,13 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   r << "human: " << human_text(o, t.human_moves) << "\n";
   r << "runs: " << n << " (seed " << o.seed << ", at most " << o.max_steps << " robot actions each)\n";
   r << "completed: " << completed << " / " << n << "\n";
-  r << "cost per completed run: mean " << fmt(cmean) << ", worst " << fmt(cworst) << " vs E_p " << fmt(t.value);
-  if (t.value > 0 && std::isfinite(t.value)) r << " (worst = " << fmt(100 * cworst / t.value, 1) << "% of E_p)";
-  r << "\n";
+  if (completed) {
+    r << "cost per completed run: mean " << fmt(cmean) << ", worst " << fmt(cworst) << " vs E_p " << fmt(t.value);
+    if (t.value > 0 && std::isfinite(t.value)) r << " (worst = " << fmt(100 * cworst / t.value, 1) << "% of E_p)";
+    r << "\n";
+  } else {
+    r << "cost per completed run: no run completed (E_p " << fmt(t.value) << ")\n";
+  }
   r << "human moves per run: mean " << fmt(hmean, 2) << ", max " << hmax << "\n";
   r << "robot actions per run: mean " << fmt(amean, 2) << ", max " << actions_max << "\n";
   if (lost) r << "runs where the executive said not guaranteed: " << lost << "\n";
@@ -961,6 +1009,7 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   }
   if (shown > o.max_violations_shown)
     r << "(" << (shown - o.max_violations_shown) << " more runs with violations not shown)\n";
+  if (!rep.runs.empty()) r << "play of run 1:\n" << play_text(rep.runs.front());
   int off_shown = 0;
   for (std::size_t i = 0; i < n && off_shown < 3; ++i) {
     const SimRun& run = rep.runs[i];

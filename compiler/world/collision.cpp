@@ -25,6 +25,8 @@ CollisionChecker::CollisionChecker(const World& world) : impl_(std::make_unique<
       c.positions[p].back().computeAABB();
     }
   for (const Geometry& g : w.shape_geoms) c.attached_objs.emplace_back(g);
+  c.segs.resize(w.links.size());
+  for (std::size_t l = 0; l < w.links.size(); ++l) c.segs[l].resize(w.links[l].parts.size());
   c.active.assign(w.position_shapes.size(), 0);
 }
 
@@ -60,8 +62,13 @@ void CollisionChecker::Impl::update(const double* q) {
   for (std::size_t l = 0; l < robot.size(); ++l) {
     const auto& parts = w->links[l].parts;
     for (std::size_t k = 0; k < parts.size(); ++k) {
-      robot[l][k].setTransform(poses[l] * parts[k].offset);
+      const Eigen::Isometry3d t = poses[l] * parts[k].offset;
+      robot[l][k].setTransform(t);
       robot[l][k].computeAABB();
+      if (parts[k].core != Part::Core::None) {
+        const Eigen::Vector3d half = t.linear().col(2) * parts[k].core_half;
+        segs[l][k] = {t.translation() - half, t.translation() + half};
+      }
     }
   }
   if (attached_shape >= 0) {
@@ -70,6 +77,74 @@ void CollisionChecker::Impl::update(const double* q) {
     o.setTransform(attached_offset * tcp * w->grasp_frame[static_cast<std::size_t>(attached_grasp)].inverse());
     o.computeAABB();
   }
+}
+
+/// Closest points of segments p1q1 and p2q2 (Ericson, Real-Time Collision Detection 5.1.9):
+/// returns the squared distance, the parameters s, t and whether each was clamped to an end.
+double segment_distance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                         const Eigen::Vector3d& q2, bool& clamped1, bool& clamped2) {
+  constexpr double eps = 1e-12;
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  clamped1 = clamped2 = true;
+  if (a <= eps && e <= eps) return r.squaredNorm();
+  if (a <= eps) {
+    t = f / e;
+    clamped2 = t <= 0 || t >= 1;
+    t = std::clamp(t, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = -c / a;
+      clamped1 = s <= 0 || s >= 1;
+      s = std::clamp(s, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > eps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      } else {
+        clamped2 = false;
+      }
+      clamped1 = s <= 0 || s >= 1;
+      clamped2 = clamped2 || t <= 0 || t >= 1;
+    }
+  }
+  return (p1 + d1 * s - (p2 + d2 * t)).squaredNorm();
+}
+
+int core_test(const Part& pa, const Segment& sa, const Part& pb, const Segment& sb) {
+  if (pa.core == Part::Core::None || pb.core == Part::Core::None) return -1;
+  // Each part lies within `radius` of its segment, so a segment distance above the sum of the
+  // radii separates them. Below it, they overlap if every cylinder's closest point is inside
+  // its segment: the connecting line is then perpendicular to that axis, and its points near
+  // the cylinder are inside it.
+  bool c1 = false, c2 = false;
+  const double d2 = segment_distance2(sa.first, sa.second, sb.first, sb.second, c1, c2);
+  const double rr = pa.core_radius + pb.core_radius;
+  if (d2 > rr * rr * (1 + 1e-9)) return 0;
+  const bool ok1 = pa.core == Part::Core::Capsule || !c1;
+  const bool ok2 = pb.core == Part::Core::Capsule || !c2;
+  if (ok1 && ok2 && d2 < rr * rr * (1 - 1e-9)) return 1;
+  return -1;
+}
+
+bool CollisionChecker::Impl::parts_hit(std::size_t la, std::size_t ka, std::size_t lb, std::size_t kb) {
+  const auto& oa = robot[la][ka];
+  const auto& ob = robot[lb][kb];
+  if (!oa.getAABB().overlap(ob.getAABB())) return false;
+  const int fast = core_test(w->links[la].parts[ka], segs[la][ka], w->links[lb].parts[kb], segs[lb][kb]);
+  if (fast >= 0) {
+    ++fast_decisions;
+    return fast == 1;
+  }
+  return collide(oa, ob);
 }
 
 bool CollisionChecker::Impl::robot_hits(const fcl::CollisionObjectd& o, bool include_root) {
@@ -83,10 +158,12 @@ bool CollisionChecker::Impl::robot_hits(const fcl::CollisionObjectd& o, bool inc
 
 bool CollisionChecker::Impl::free(bool with_active) {
   // self-collision
-  for (const auto& [a, b] : w->self_pairs)
-    for (const auto& pa : robot[static_cast<std::size_t>(a)])
-      for (const auto& pb : robot[static_cast<std::size_t>(b)])
-        if (collide(pa, pb)) return false;
+  for (const auto& [a, b] : w->self_pairs) {
+    const auto la = static_cast<std::size_t>(a), lb = static_cast<std::size_t>(b);
+    for (std::size_t ka = 0; ka < robot[la].size(); ++ka)
+      for (std::size_t kb = 0; kb < robot[lb].size(); ++kb)
+        if (parts_hit(la, ka, lb, kb)) return false;
+  }
   if (attached_shape >= 0) {
     const auto& o = attached_objs[static_cast<std::size_t>(attached_shape)];
     for (std::size_t l = 0; l < robot.size(); ++l) {

@@ -62,8 +62,11 @@ std::string describe_world(const World& world) {
   out << "  self-collision pairs checked: " << w.self_pairs.size() << "\n";
   out << "world: " << w.obstacles.size() << " static obstacles\n";
   for (const Part& p : w.obstacles) out << "    " << p.description << "\n";
-  out << "positions: " << w.num_locations << " locations, " << (w.positions.size() - w.num_locations)
-      << " Else samples\n";
+  out << "positions: " << w.num_locations << " locations";
+  if (w.opts.compute_grasps)
+    out << ", " << (w.positions.size() - w.num_locations) << " Else samples\n";
+  else
+    out << " (Else samples, pre-grasps and primitives not computed)\n";
   return out.str();
 }
 

@@ -14,7 +14,10 @@ namespace rsc {
 
 namespace {
 
-using Model = fcl::BVHModel<fcl::OBBRSSd>;
+// OBB rather than OBBRSS: FCL computes the bounding volume of a primitive in an OBB tree in
+// closed form, while for OBBRSS it fits one by eigen decomposition on every query (measured:
+// several times slower robot-vs-mesh checks).
+using Model = fcl::BVHModel<fcl::OBBd>;
 
 void collect(const aiScene* sc, const aiNode* node, const aiMatrix4x4& parent, const std::array<double, 3>& scale,
              std::vector<fcl::Vector3d>& verts, std::vector<fcl::Triangle>& tris) {

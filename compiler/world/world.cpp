@@ -563,6 +563,11 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
       }
       part.geom = make_geometry(shape, diags, &part.triangles);
       if (!part.geom) continue;
+      if (shape.kind == Shape::Kind::Cylinder || shape.kind == Shape::Kind::Sphere) {
+        part.core = shape.kind == Shape::Kind::Cylinder ? Part::Core::Cylinder : Part::Core::Capsule;
+        part.core_radius = shape.radius;
+        part.core_half = shape.kind == Shape::Kind::Cylinder ? shape.length / 2 : 0.0;
+      }
       part.is_mesh = shape.kind == Shape::Kind::Mesh;
       part.description = describe_shape(shape);
       if (part.is_mesh) part.description += " (" + std::to_string(part.triangles) + " triangles)";
@@ -763,6 +768,38 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
     }
   }
 
+  // A home configuration in collision makes every motion from it impossible: say why.
+  {
+    std::vector<Eigen::Isometry3d> poses;
+    w.link_poses(w.home.data(), poses);
+    auto object = [&](std::size_t l, const Part& part) {
+      fcl::CollisionObjectd o(part.geom, poses[l] * part.offset);
+      o.computeAABB();
+      return o;
+    };
+    std::vector<std::string> hits;
+    for (const auto& [a, b] : w.self_pairs)
+      for (const Part& pa : w.links[static_cast<std::size_t>(a)].parts)
+        for (const Part& pb : w.links[static_cast<std::size_t>(b)].parts)
+          if (collide(object(static_cast<std::size_t>(a), pa), object(static_cast<std::size_t>(b), pb)))
+            hits.push_back("`" + w.links[static_cast<std::size_t>(a)].name + "` with `" + w.links[static_cast<std::size_t>(b)].name + "`");
+    for (std::size_t l = 0; l < w.links.size(); ++l) {
+      if (!w.link_vs_static[l]) continue;
+      for (const Part& part : w.links[l].parts)
+        for (std::size_t o = 0; o < w.obstacles.size(); ++o) {
+          fcl::CollisionObjectd b(w.obstacles[o].geom, w.obstacles[o].offset);
+          b.computeAABB();
+          if (collide(object(l, part), b)) hits.push_back("`" + w.links[l].name + "` with obstacle `" + scene.world[o].name + "`");
+        }
+    }
+    if (!hits.empty()) {
+      std::string list;
+      for (std::size_t k = 0; k < hits.size(); ++k) list += (k ? ", " : "") + hits[k];
+      diags.warning(rloc, "the home configuration is in collision: " + list,
+                    "links that always overlap can be listed in `allowed_collisions`");
+    }
+  }
+
   // Positions: the locations, then the Else samples.
   for (const Location& l : scene.locations) w.positions.push_back(to_iso(l.pose));
   w.num_locations = static_cast<std::uint32_t>(w.positions.size());
@@ -808,6 +845,38 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
     std::mt19937_64 rng(scene.planner.seed ^ 0x9e3779b97f4a7c15ull);
     int kept = 0, draws = 0;
     auto checker = world->make_checker();
+    // A sample is kept only if no pre-grasp (= pre-place) configuration at it, with the hand
+    // free or holding any object its grasp applies to, collides with an object standing at
+    // another position, and no other position's such configuration collides with an object
+    // standing at it. Otherwise the hand "somewhere else" (DESIGN.md: every pre-grasp
+    // configuration) could only leave under the condition that another Else sample is
+    // empty, which never holds once two objects are in Else.
+    auto blocks_other_positions = [&](std::uint32_t p) {
+      update_position_shapes(w);
+      auto ck = world->make_checker();
+      std::vector<std::uint32_t> others;
+      for (std::uint32_t q = 0; q < w.positions.size(); ++q)
+        if (q != p) others.push_back(q);
+      const std::vector<std::uint32_t> only_p{p};
+      auto collides = [&](std::uint32_t at, int g, const std::vector<std::uint32_t>& candidates) {
+        const auto& cfg = w.pregrasp[at * G + static_cast<std::size_t>(g)];
+        if (!cfg) return false;
+        ck->clear_attached();
+        if (!ck->colliding_positions(cfg->data(), candidates).empty()) return true;
+        for (int sh = 0; sh < static_cast<int>(w.shapes.size()); ++sh) {
+          if (!world->shape_grasp_applies(sh, g)) continue;
+          ck->set_attached(sh, g);
+          if (!ck->colliding_positions(cfg->data(), candidates).empty()) return true;
+        }
+        return false;
+      };
+      for (int g = 0; g < static_cast<int>(G); ++g) {
+        if (collides(p, g, others)) return true;
+        for (std::uint32_t q : others)
+          if (collides(q, g, only_p)) return true;
+      }
+      return false;
+    };
     while (kept < er.samples && draws < opts.else_max_draws) {
       ++draws;
       const double u = (unit(rng) - 0.5) * er.size[0], v = (unit(rng) - 0.5) * er.size[1];
@@ -825,7 +894,7 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
       const auto p = static_cast<std::uint32_t>(w.positions.size() - 1);
       // The checker was made for fewer positions; only static geometry is used here.
       compute_position(*world, w, *checker, p);
-      if (every_object_graspable(w, p)) {
+      if (every_object_graspable(w, p) && !blocks_other_positions(p)) {
         ++kept;
       } else {
         w.positions.pop_back();

@@ -17,7 +17,9 @@
 // * Position p of L+: position_pose(p) is the pose of an object's frame standing there.
 //
 // Changes after first publication are listed here:
-//   01:50 UTC  added WorldOptions::pregrasp_lift (pre-grasps are raised 1 cm off the surface).
+//   01:50 UTC  added WorldOptions::pregrasp_lift (pre-grasps are raised 1 cm off the surface)
+//              and CollisionChecker::set_attached_offset (additions only).
+//   02:30 UTC  World::build also warns when the home configuration is in collision.
 #pragma once
 
 #include <cstdint>
@@ -58,7 +60,13 @@ class World {
   /// object shapes; then (unless opts.compute_grasps is false) computes the canonical
   /// pre-grasp configurations, GRASP/PLACE feasibility and samples the Else positions.
   /// Errors (unreadable URDF or mesh, unknown link/joint, home outside limits) go to `diags`
-  /// and give nullptr. Never prints.
+  /// and give nullptr; warnings (home in collision, robot base touching an obstacle, unknown
+  /// allowed-collision links) go to `diags` too. Never prints.
+  /// Else samples (paper Alg. 1 line 4) are drawn uniformly on the Else rectangle from an
+  /// engine seeded by planner.seed; a draw is kept when it is at least min_separation from
+  /// every location and every kept sample, every object standing there is clear of the static
+  /// obstacles, and every object has a grasp whose GRASP/PLACE is feasible there. Drawing
+  /// stops at `samples` kept or opts.else_max_draws draws (then a warning).
   static std::unique_ptr<World> build(const Scene& scene, Diagnostics& diags, const WorldOptions& opts = {});
   ~World();
   World(const World&) = delete;

@@ -21,6 +21,11 @@ struct Part {
   std::string description;  ///< "cylinder r 0.06 l 0.425", "mesh gripper.stl (36 triangles)"
   bool is_mesh = false;
   std::size_t triangles = 0;
+  /// A cylinder, capsule or sphere is a radius around a segment along its z axis (the
+  /// "core", half length `core_half`): pairs of such parts are tested without FCL when the
+  /// segment distance decides (collision.cpp).
+  enum class Core : std::uint8_t { None, Cylinder, Capsule } core = Core::None;
+  double core_radius = 0, core_half = 0;
 };
 
 struct LinkInfo {
@@ -103,6 +108,8 @@ struct World::Impl {
   }
 };
 
+using Segment = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
+
 /// Internal checker state (compiler/world/collision.cpp).
 struct CollisionChecker::Impl {
   const World::Impl* w = nullptr;
@@ -119,6 +126,12 @@ struct CollisionChecker::Impl {
   bool check_positions = true;
   std::uint64_t checks = 0;
   std::vector<Eigen::Isometry3d> poses;
+  /// World end points of the core segment of every robot part ([link][part]).
+  std::vector<std::vector<Segment>> segs;
+  std::uint64_t fast_decisions = 0;
+
+  /// Robot part pair collision, using the core segments when they decide.
+  bool parts_hit(std::size_t la, std::size_t ka, std::size_t lb, std::size_t kb);
 
   /// Moves the robot and the held object to q.
   void update(const double* q);
@@ -129,6 +142,13 @@ struct CollisionChecker::Impl {
   bool robot_hits(const fcl::CollisionObjectd& o, bool include_root);
 };
 
+/// Squared distance of segments p1q1, p2q2; `clamped` tells whether each closest point is an
+/// end point (Ericson, Real-Time Collision Detection 5.1.9).
+double segment_distance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                         const Eigen::Vector3d& q2, bool& clamped1, bool& clamped2);
+/// Exact collision decision of two cored parts from their world segments: 1 collide, 0 free,
+/// -1 undecided (ask FCL).
+int core_test(const Part& pa, const Segment& sa, const Part& pb, const Segment& sb);
 /// Collision test with an AABB pre-check.
 bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b);
 /// FCL geometry of a scene shape (meshes loaded with assimp); errors go to diags.

@@ -67,7 +67,14 @@ int main(int argc, char** argv) {
   rsc::rt::AbstractState world = ex.state();  // what the sensors would report
   for (int step = 0; step < 100; ++step) {
     for (const HumanMove& m : script) {
-      if (m.step != step || world.loc[m.object] > t.locations.size()) continue;
+      if (m.step != step) continue;
+      bool occupied = false;  // a human cannot put an object where another one stands
+      for (std::uint32_t j = 0; j < world.loc.size(); ++j)
+        occupied = occupied || (j != m.object && m.place < t.locations.size() && world.loc[j] == m.place);
+      if (world.loc[m.object] > t.locations.size() || occupied) {
+        std::printf("step %d: human move of %s skipped (held, or target occupied)\n", step, t.objects[m.object].c_str());
+        continue;
+      }
       world.loc[m.object] = m.place;
       if (world.ee.kind == rsc::rt::EeKind::At && world.ee.object == m.object) world.ee = rsc::rt::Ee::elsewhere();
       std::vector<int> locs(world.loc.begin(), world.loc.end());

@@ -235,3 +235,29 @@ TEST(Explain, FromTable) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("task complete"), std::string::npos) << r.out;
 }
+
+// Issue 7: each example compiled twice, with 1 and 2 threads: every output byte for byte
+// the same (only the report's timings may differ), none embeds the output directory.
+class ExampleDeterminism : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ExampleDeterminism, SameBytesAcrossRunsAndThreads) {
+  const std::string name = GetParam();
+  const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/" + name + ".rscene";
+  fs::path d1 = temp_dir(name + "_a"), d2 = temp_dir(name + "_b");
+  CmdResult a = run_rsc("compile " + scene + " -q --allow-losing -j 2 -o " + d1.string());
+  CmdResult b = run_rsc("compile " + scene + " -q --allow-losing -j 1 -o " + d2.string());
+  ASSERT_TRUE(a.code == 0 || a.code == 3) << a.out;
+  ASSERT_EQ(a.code, b.code) << b.out;
+  auto fa = dir_files(d1), fb = dir_files(d2);
+  ASSERT_EQ(fa.size(), fb.size());
+  ASSERT_TRUE(fa.count(name + ".rstrat")) << "no table written";
+  for (const auto& [file, content] : fa) {
+    if (file == name + ".report.txt") continue;
+    EXPECT_TRUE(fb.count(file) && fb[file] == content) << file << " differs between -j 2 and -j 1";
+    EXPECT_EQ(content.find(d1.string()), std::string::npos) << file << " embeds the output directory";
+  }
+  fs::remove_all(d1);
+  fs::remove_all(d2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, ExampleDeterminism, ::testing::Values("arch", "line"));

@@ -9,6 +9,8 @@ endif()
 set(RSC_FUZZ_SANITIZERS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 # Instrument the code under test for coverage (libFuzzer's main comes from the targets).
 target_compile_options(rsc_lang PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+# ... so everything linking it needs the sanitizer runtimes.
+target_link_options(rsc_lang INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
 
 foreach(t scene ltlf)
   add_executable(fuzz_${t} fuzz_${t}.cpp)

@@ -1,21 +1,66 @@
 // libFuzzer target: the .rscene loader on arbitrary bytes (no file checks). Besides not
 // crashing, the loader must return a scene exactly when it reported no error, and both
-// the summary and the rendered diagnostics must be producible.
+// the summary and the rendered diagnostics must be producible. It also checks the depth
+// pre-scan (lang/yaml_depth.hpp) against the depth yaml-cpp's own parser reaches: the
+// estimate must never be lower, or deep input could overflow yaml-cpp's recursion.
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 #include "lang/scene.hpp"
 #include "lang/summary.hpp"
+#include "lang/yaml_depth.hpp"
+
+namespace {
+
+/// Maximum collection nesting of the first YAML document, as yaml-cpp parses it.
+class DepthCounter : public YAML::EventHandler {
+ public:
+  int depth = 0, max_depth = 0;
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    max_depth = std::max(max_depth, ++depth);
+  }
+  void OnSequenceEnd() override { --depth; }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    max_depth = std::max(max_depth, ++depth);
+  }
+  void OnMapEnd() override { --depth; }
+};
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  rsc::FormulaManager fm;
-  rsc::Diagnostics diags;
-  rsc::SourceMap sources;
   rsc::LoadOptions opts;
   opts.check_files = false;
   opts.max_file_bytes = 1u << 20;
+
+  const rsc::YamlDepth est = rsc::scan_yaml_depth(text, opts.max_depth);
+  if (est.depth <= opts.max_depth) {
+    DepthCounter counter;
+    try {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      parser.HandleNextDocument(counter);
+    } catch (const YAML::Exception&) {
+      // The depth reached before the error still counts.
+    }
+    if (counter.max_depth > est.depth) __builtin_trap();
+  }
+
+  rsc::FormulaManager fm;
+  rsc::Diagnostics diags;
+  rsc::SourceMap sources;
   auto scene = rsc::load_scene_text(text, "fuzz.rscene", "/nonexistent", fm, diags, sources, opts);
   if (scene.has_value() == diags.has_errors()) __builtin_trap();
   if (scene) {

@@ -31,7 +31,7 @@ for t in "${targets[@]}"; do
     tail -n 40 "$log"
     status=1
   fi
-  grep -E '^#[0-9]+ +DONE' "$log" | tail -n 1 || true
+  grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -n 1 || true
   grep -E '^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)' "$log" || true
 done
 exit $status

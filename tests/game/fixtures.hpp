@@ -1,6 +1,7 @@
 // Hand-made scenes, costmaps and DFAs for the game tests (no motion planning, no LTLf).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>

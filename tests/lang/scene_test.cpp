@@ -314,7 +314,7 @@ TEST(Robustness, DeepNestingAndSizeAreRefused) {
   load(b, deep);
   EXPECT_FALSE(b.scene);
   ASSERT_EQ(b.diags.error_count(), 1u);
-  EXPECT_NE(b.diags.items()[0].message.find("levels deep"), std::string::npos);
+  EXPECT_NE(b.diags.items()[0].message.find("nests too deeply"), std::string::npos);
   Loaded c;
   LoadOptions small;
   small.max_file_bytes = 64;

@@ -250,6 +250,29 @@ TEST(DfaProperties, SmallRandomDfasAreMinimalCompleteAndBfsNumbered) {
   }
 }
 
+TEST(DfaProperties, FormulasNearTheDepthLimitGoThroughThePipeline) {
+  FormulaManager fm;
+  std::string text;
+  for (int i = 0; i < 600; ++i) text += "X ";
+  text += "(a U !(b U !c))";
+  Diagnostics d;
+  Formula f = parse_ltlf(text, fm, d).formula;
+  ASSERT_FALSE(f.is_null()) << (d.empty() ? "" : d.items()[0].message);
+  EXPECT_EQ(parse_ok(fm, to_string(f)), f);
+  Formula g = fm.lnot(f);
+  Dfa df = dfa_of(fm, f);
+  Dfa dg = dfa_of(fm, g);
+  EXPECT_GT(df.num_states, 600u);
+  std::mt19937 rng(1);
+  for (int i = 0; i < 20; ++i) {
+    Trace tr(600);
+    Trace tail = test::random_trace(rng, {"a", "b", "c"}, 4);
+    tr.insert(tr.end(), tail.begin(), tail.end());
+    EXPECT_EQ(df.accepts(letters_of(df, tr)), evaluate(f, tr));
+    EXPECT_NE(df.accepts(letters_of(df, tr)), dg.accepts(letters_of(dg, tr)));
+  }
+}
+
 TEST(DfaProperties, OutputDoesNotDependOnTheManagersHistory) {
   const std::string text = "F(a & X b) & G(c -> WX(!a U b))";
   FormulaManager fresh;
@@ -314,6 +337,21 @@ TEST(DfaApi, StateLimitIsAnError) {
   Dfa dfa = build_dfa(parse_ok(fm, "(((G(p1) & F(p2)) & F(p3)) & F(p4)) & F(p5)"), fm, d, opts);
   EXPECT_EQ(dfa.num_states, 0u);
   EXPECT_TRUE(d.has_errors());
+}
+
+TEST(DfaApi, ExponentialFormulaIsRefusedQuickly) {
+  // "c exactly 40 steps after every b": the DFA must remember 40 positions (2^40 states).
+  FormulaManager fm;
+  std::string text = "G(b -> ";
+  for (int i = 0; i < 40; ++i) text += "WX ";
+  text += "c)";
+  Diagnostics d;
+  DfaOptions opts;
+  opts.max_bdd_nodes = 200000;
+  Dfa dfa = build_dfa(parse_ok(fm, text), fm, d, opts);
+  EXPECT_EQ(dfa.num_states, 0u);
+  ASSERT_TRUE(d.has_errors());
+  EXPECT_NE(d.items()[0].message.find("BDD nodes"), std::string::npos) << d.items()[0].message;
 }
 
 TEST(DfaEmit, JsonFollowsRscDfa1) {

@@ -234,6 +234,36 @@ TEST(LtlfParse, DeepNestingIsAnErrorNotACrash) {
   EXPECT_EQ(parse_ok(fm, nested), fm.atom("a"));
 }
 
+// Random token soup: the parser either succeeds or reports exactly one error inside the
+// text, and a success prints and re-parses to the same formula.
+TEST(LtlfParse, RandomInputNeverCrashes) {
+  static const char* pieces[] = {"a", "b", "at(", "holding(", ",", ")", "(", "!", "&", "&&", "|", "->", "<->", "<",
+                                 "-", "X", "X[!]", "WX", "F", "G", "U", "W", "R", "true", "false", " ", "\n", "$", "\xc3\xa9"};
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<std::size_t> pick(0, std::size(pieces) - 1);
+  std::uniform_int_distribution<int> len(0, 30);
+  int ok = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string text;
+    for (int k = len(rng); k > 0; --k) text += pieces[pick(rng)];
+    FormulaManager fm;
+    Diagnostics d;
+    ParseResult r = parse_ltlf(text, fm, d, SrcLoc{"f", 1, 1});
+    if (r.formula.is_null()) {
+      ASSERT_EQ(d.error_count(), 1u) << text;
+      EXPECT_GE(d.items()[0].loc.line, 1);
+      EXPECT_GE(d.items()[0].loc.col, 1);
+      EXPECT_LE(d.items()[0].loc.col, static_cast<int>(text.size()) + 1);
+      EXPECT_FALSE(d.items()[0].message.empty());
+    } else {
+      ++ok;
+      EXPECT_TRUE(d.empty());
+      EXPECT_EQ(parse_ok(fm, to_string(r.formula)), r.formula) << text;
+    }
+  }
+  EXPECT_GT(ok, 30);
+}
+
 TEST(LtlfEval, FiniteTraceSemantics) {
   FormulaManager fm;
   Trace t = {{"a"}, {"a", "b"}, {}};

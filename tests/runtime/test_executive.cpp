@@ -358,3 +358,57 @@ TEST(Gamma, ContinuousEpisodeFollowsTheStrategy) {
 
 }  // namespace
 }  // namespace rsc::rt
+
+namespace rsc::rt {
+namespace {
+
+// Drives an executive along a route of the sample game (events from its start).
+void drive(Executive& ex, const std::vector<sample::Event>& route) {
+  AbstractState truth = ex.state();
+  for (const auto& e : route) {
+    if (e.human) {
+      truth.loc[e.object] = e.target;
+      if (truth.ee.kind == EeKind::At && truth.ee.object == e.object) truth.ee = Ee::elsewhere();
+    } else {
+      (void)ex.next();
+      truth = *ex.apply(truth, e.action);
+    }
+    ASSERT_TRUE(ex.observe_state(truth).ok);
+  }
+}
+
+TEST(Executive, MissingRowFallsBackToNearestH) {
+  const auto& g = game();
+  // a node (s, q, h) with a route whose table also has a row at h + 1 for the same (s, q)
+  for (const auto& [key, route] : g.route) {
+    const auto [s, q, h] = key;
+    const Row* lo = row_of(g.t, g.all[s], q, h);
+    const Row* hi = row_of(g.t, g.all[s], q, h + 1);
+    if (!lo || !hi || !g.route.count({s, q, h + 1})) continue;
+    // remove the exact row: the executive must answer the h + 1 row, still guaranteed
+    StrategyTable t = g.t;
+    t.rows.erase(t.rows.begin() + (lo - g.t.rows.data()));
+    Executive ex(t);
+    drive(ex, route);
+    ASSERT_EQ(ex.human_moves(), t.human_moves - h);
+    Decision d = ex.next();
+    EXPECT_EQ(d.match, RowMatch::HigherH);
+    EXPECT_EQ(d.status, DecisionStatus::Ok);
+    EXPECT_TRUE(d.action == hi->action);
+    EXPECT_EQ(d.value, hi->value);
+    // keep only the lower row: answering it for h + 1 is not guaranteed
+    StrategyTable t2 = g.t;
+    t2.rows.erase(t2.rows.begin() + (hi - g.t.rows.data()));
+    Executive ex2(t2);
+    drive(ex2, g.route.at({s, q, h + 1}));
+    Decision d2 = ex2.next();
+    EXPECT_EQ(d2.match, RowMatch::LowerH);
+    EXPECT_EQ(d2.status, DecisionStatus::NotGuaranteed);
+    EXPECT_FALSE(d2.reason.empty());
+    return;
+  }
+  FAIL() << "no node with rows at h and h + 1";
+}
+
+}  // namespace
+}  // namespace rsc::rt

@@ -72,7 +72,9 @@ TEST_F(SimTest, RandomHumanNoViolations) {
     bool off = false;
     for (const SimIssueRecord& i : run.issues) off = off || i.kind == SimIssue::OffSampleElse;
     EXPECT_TRUE(run.completed || off) << r.text;
-    if (run.completed) EXPECT_LE(run.cost, r.bound + 1e-6);
+    if (run.completed) {
+      EXPECT_LE(run.cost, r.bound + 1e-6);
+    }
     EXPECT_FALSE(run.guarantee_lost);
   }
   EXPECT_GT(moved, 20);  // the human did interfere
@@ -175,6 +177,24 @@ TEST_F(SimTest, Deterministic) {
   SimReport d = run(o);
   EXPECT_NE(a.cost_svg, d.cost_svg);  // the seed matters
   EXPECT_NE(a.scene_svg.find("<polyline"), std::string::npos);  // the first run's TCP trace
+}
+
+TEST_F(SimTest, CollisionWithAnObjectOffTheSamplesIsDetected) {
+  // o2 is put (off the Else samples, so the abstraction only knows "o2 in Else") exactly
+  // where the finger stands at the pre-grasp of o1 at l1 (TCP 0.075 m short of l1 along x).
+  Diagnostics diags;
+  auto script = parse_human_script("before 1: move o2 else 0.375 0\n", "s.txt", *compiled_->scene, diags);
+  ASSERT_TRUE(script);
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Scripted;
+  o.human.script = *script;
+  SimReport r = run(o);
+  const std::string play = r.text;
+  if (play.find("robot transit(o1,side)") == std::string::npos) GTEST_SKIP() << "the strategy fetched o2 first: " << play;
+  EXPECT_GE(count(r, SimIssue::Collision), 1) << play;
+  EXPECT_NE(play.find("collides with o2"), std::string::npos) << play;
+  EXPECT_GE(r.violations, 1);
 }
 
 TEST_F(SimTest, CostOverBoundIsDetected) {

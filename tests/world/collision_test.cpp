@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "compiler/world/world_impl.hpp"
 #include "tests/world/test_util.hpp"
@@ -291,6 +292,48 @@ TEST(Checker, MotionThroughAnObstacle) {
   EXPECT_FALSE(c->motion_valid(w->home().data(), b.data(), 0.01));
   c->set_objects({});
   EXPECT_TRUE(c->motion_valid(w->home().data(), b.data(), 0.01));
+}
+
+}  // namespace
+}  // namespace rsc
+
+namespace rsc {
+namespace {
+
+// The checker's segment shortcut for cylinder/sphere pairs must agree with FCL wherever it
+// decides (random poses, many near contacts).
+TEST(Shapes, CoreShortcutAgreesWithFcl) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Diagnostics d;
+  int decided = 0, total = 0;
+  for (int t = 0; t < 4000; ++t) {
+    Part parts[2];
+    Segment segs[2];
+    fcl::CollisionObjectd* objs[2];
+    std::unique_ptr<fcl::CollisionObjectd> hold[2];
+    for (int k = 0; k < 2; ++k) {
+      const bool sph = u(rng) > 0.6;
+      Shape s = sph ? sphere(0.03 + 0.03 * std::abs(u(rng))) : cylinder(0.03 + 0.03 * std::abs(u(rng)), 0.05 + 0.2 * std::abs(u(rng)));
+      parts[k].geom = make_geometry(s, d);
+      parts[k].core = sph ? Part::Core::Capsule : Part::Core::Cylinder;
+      parts[k].core_radius = s.radius;
+      parts[k].core_half = sph ? 0 : s.length / 2;
+      Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
+      const Eigen::Isometry3d pose = at(0.15 * u(rng), 0.15 * u(rng), 0.15 * u(rng), q.normalized().toRotationMatrix());
+      hold[k] = std::make_unique<fcl::CollisionObjectd>(parts[k].geom, pose);
+      hold[k]->computeAABB();
+      objs[k] = hold[k].get();
+      const Eigen::Vector3d h = pose.linear().col(2) * parts[k].core_half;
+      segs[k] = {pose.translation() - h, pose.translation() + h};
+    }
+    const int fast = core_test(parts[0], segs[0], parts[1], segs[1]);
+    ++total;
+    if (fast < 0) continue;
+    ++decided;
+    EXPECT_EQ(fast == 1, collide(*objs[0], *objs[1])) << "trial " << t;
+  }
+  EXPECT_GT(decided, total / 2);
 }
 
 }  // namespace

@@ -213,5 +213,22 @@ TEST(World, BuildErrors) {
   EXPECT_TRUE(d3.has_errors());
 }
 
+TEST(World, HomeInCollisionIsReported) {
+  Scene s = test::ur5_scene();
+  s.robot.allowed_collisions.clear();  // the wrist housings overlap at home without these
+  Diagnostics d;
+  WorldOptions o;
+  o.compute_grasps = false;
+  auto w = World::build(s, d, o);
+  ASSERT_TRUE(w);
+  ASSERT_FALSE(d.empty());
+  EXPECT_EQ(d.items()[0].severity, Severity::Warning);
+  EXPECT_NE(d.items()[0].message.find("home configuration is in collision"), std::string::npos);
+  EXPECT_FALSE(w->make_checker()->valid(w->home()));
+  Diagnostics d2;
+  auto w2 = World::build(test::ur5_scene(), d2, o);
+  EXPECT_TRUE(d2.empty()) << d2.render({});
+}
+
 }  // namespace
 }  // namespace rsc

@@ -3,10 +3,10 @@
   UR5 with a simple parallel gripper, written for rsc (collision geometry only).
 
   Joint origins are those of the public UR5 description; the kinematics equal the UR5 DH
-  form (d1 0.089159, a2 -0.425, a3 -0.39225, d4 0.10915, d5 0.09465, d6 0.0823) up to
-  constant frames:  T_base_link->tool0(q) = Rz(pi) * T_DH(q) * Rz(pi/2)... see
-  tests/world/kinematics_test.cpp for the exact constants it checks (DH base frame =
-  base_link turned by pi about z; tool0 = DH flange frame up to a rotation about its z).
+  form (d1 0.089159, a2 -0.425, a3 -0.39225, d4 0.10915, d5 0.09465, d6 0.0823) up to a
+  constant base frame:  T_base_link->tool0(q) = Rz(pi) * T_DH(q)  (the DH base frame is
+  base_link turned by pi about z; tool0 IS the DH flange frame), with the same joint values;
+  tests/world/kinematics_test.cpp checks this to 1e-9.
 
   Frames: tool0 is the flange: z out of the flange (rpy (-pi/2, 0, 0) from wrist_3_link).
   gripper_link = tool0. The fingers close along tool0's x; their inner faces are 0.054 m

@@ -1,0 +1,125 @@
+// The depth pre-scan must never report less nesting than yaml-cpp's parser reaches
+// (an independent oracle: yaml-cpp's own event stream), on ordinary and on tricky YAML.
+#include <gtest/gtest.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lang/yaml_depth.hpp"
+
+namespace rsc {
+namespace {
+
+class DepthCounter : public YAML::EventHandler {
+ public:
+  int depth = 0, max_depth = 0;
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    max_depth = std::max(max_depth, ++depth);
+  }
+  void OnSequenceEnd() override { --depth; }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    max_depth = std::max(max_depth, ++depth);
+  }
+  void OnMapEnd() override { --depth; }
+};
+
+int yaml_cpp_depth(const std::string& text) {
+  DepthCounter c;
+  try {
+    std::istringstream in(text);
+    YAML::Parser p(in);
+    p.HandleNextDocument(c);
+  } catch (const YAML::Exception&) {
+  }
+  return c.max_depth;
+}
+
+void expect_bound(const std::string& text) {
+  const int real = yaml_cpp_depth(text);
+  const YamlDepth est = scan_yaml_depth(text, 1000);
+  EXPECT_GE(est.depth, real) << "text:\n" << text;
+  EXPECT_LE(est.depth, 2 * real + 4) << "far too pessimistic for:\n" << text;
+}
+
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+TEST(YamlDepth, BoundsOrdinaryYaml) {
+  expect_bound("a: 1\n");
+  expect_bound("a:\n  b:\n    c: [1, {d: [2]}]\n");
+  expect_bound("- - - a\n");
+  expect_bound("a:\n- b:\n  - c:\n    - d\n");
+  expect_bound("k: |\n  [[[ \"\n  ]]]\nm: [[[1]]]\n");
+  expect_bound("k: >-\n   text ' with [ quote\nm: {a: [b, [c]]}\n");
+  expect_bound("- |\n text\n- [[x]]\n");
+  expect_bound("--- [[a]]\n");
+  expect_bound("%YAML 1.2\n---\na: [b]\n");
+  expect_bound("a: b # comment [[[[\nc: [[d]]\n");
+}
+
+TEST(YamlDepth, QuotesThatHideOrShowBrackets) {
+  // Closing brackets inside quoted scalars are text: yaml-cpp still nests.
+  expect_bound(repeat("[ \"]\", ", 30) + repeat("]", 30) + "\n");
+  expect_bound(repeat("[ ']', ", 30) + repeat("]", 30) + "\n");
+  expect_bound(repeat("[ 'it''s ]', ", 30) + repeat("]", 30) + "\n");
+  expect_bound(repeat("[ \"\\\" ]\", ", 30) + repeat("]", 30) + "\n");
+  // A quote inside a plain scalar is text, and does not hide what follows.
+  expect_bound(repeat("[ x ', ']', ", 30) + repeat("]", 30) + "\n");
+  expect_bound(repeat("[a:'b', ", 30) + repeat("]", 30) + "\n");
+  // JSON-like: a quote right after `:` opens a quoted scalar.
+  expect_bound(repeat("{\"a\":\"]\", b: ", 30) + "c" + repeat("}", 30) + "\n");
+  // Multi-line quoted scalars and flow collections.
+  expect_bound(repeat("[ \"\n]\n\", ", 20) + repeat("]", 20) + "\n");
+  expect_bound(repeat("[\n x\n ', ']',\n", 20) + repeat("]", 20) + "\n");
+  expect_bound("a: x\n  'y\nb: [[[c]]]\n");
+}
+
+TEST(YamlDepth, YamlCppQuirks) {
+  // yaml-cpp turns every entry of a flow sequence left open at the end into a map key,
+  // so an unclosed `[` can stand for two levels; explicit `: ` entries nest too.
+  expect_bound("[[[[[[[[b\n");
+  expect_bound("a: [[b, [c\n");
+  expect_bound("[a: [b: [c: d]]]\n");
+  expect_bound("# x\n:  urdf: robot2.urdf\n");
+  expect_bound("? a\n: - b\n  - c: d\n");
+  // A plain scalar at the column of its map is an entry, not text continuing a scalar.
+  expect_bound("k:\nv w\n:  u:::: {x\n");
+}
+
+TEST(YamlDepth, DeepBlockNesting) {
+  std::string s;
+  for (int i = 0; i < 40; ++i) s += std::string(static_cast<std::size_t>(i) * 2, ' ') + "k:\n";
+  s += std::string(80, ' ') + "v\n";
+  expect_bound(s);
+  const YamlDepth est = scan_yaml_depth(s, 10);
+  EXPECT_GT(est.depth, 10);
+  EXPECT_EQ(est.line, 11);
+}
+
+TEST(YamlDepth, GoldenScenesAreBounded) {
+  for (const auto& e : std::filesystem::directory_iterator(RSC_GOLDEN_LANG_DIR)) {
+    if (e.path().extension() != ".rscene") continue;
+    std::ifstream in(e.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string t = ss.str();
+    const YamlDepth est = scan_yaml_depth(t, 64);
+    if (est.depth > 64) continue;  // refused before parsing
+    EXPECT_GE(est.depth, yaml_cpp_depth(t)) << e.path();
+  }
+}
+
+}  // namespace
+}  // namespace rsc
