@@ -1,37 +1,45 @@
 #!/usr/bin/env bash
 # Fresh machine to a full test run: installs packages, builds (Release), runs every test
-# with CTest. With --full (what CI runs) it then also
-#   * rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs the whole suite;
-#   * builds the libFuzzer targets with clang and runs each for a bounded time.
-# Extra arguments go to ctest.
+# with CTest. Options:
+#   --fuzz  then build the libFuzzer targets with clang and run each for a bounded time
+#           (what CI runs: .ci/run);
+#   --full  --fuzz, and before it a rebuild with AddressSanitizer + UndefinedBehaviorSanitizer
+#           running the whole suite again.
+# Other arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 full=0
+fuzz=0
 args=()
 for a in "$@"; do
-  if [ "$a" = "--full" ]; then full=1; else args+=("$a"); fi
+  case "$a" in
+    --full) full=1; fuzz=1 ;;
+    --fuzz) fuzz=1 ;;
+    *) args+=("$a") ;;
+  esac
 done
 JOBS=${RSC_JOBS:-$(nproc)}
 t0=$(date +%s)
 bash scripts/setup.sh
 bash scripts/build.sh
 echo "== tests (Release)"
-(cd "${RSC_BUILD_DIR:-build}" && ctest --output-on-failure -j "$JOBS" "${args[@]}")
+(cd "${RSC_BUILD_DIR:-build}" && ctest --output-on-failure -j "$JOBS" -E '^fuzz\.' "${args[@]}")
 echo "== release build and tests took $(( $(date +%s) - t0 )) s"
-[ $full -eq 1 ] || exit 0
-
+if [ $full -eq 1 ]; then
 t1=$(date +%s)
 echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 RSC_BUILD_DIR=build-asan bash scripts/build.sh -DRSC_SANITIZE=ON -DRSC_BUILD_BENCH=OFF
 (cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
    ctest --output-on-failure -j "$JOBS" -E '^fuzz\.' "${args[@]}")
 echo "== sanitizer build and tests took $(( $(date +%s) - t1 )) s"
+fi
+[ $fuzz -eq 1 ] || exit 0
 
 t2=$(date +%s)
 echo "== fuzzing (libFuzzer, bounded)"
 gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRSC_FUZZ=ON \
   -DRSC_BUILD_BENCH=OFF > /dev/null
-cmake --build build-fuzz -j "$JOBS" --target fuzz_scene fuzz_ltlf fuzz_rstrat
+cmake --build build-fuzz -j "$JOBS" --target fuzz_scene fuzz_ltlf fuzz_rstrat rsc_runtime_sample
 (cd build-fuzz && ctest --output-on-failure -R '^fuzz\.')
 echo "== fuzzing took $(( $(date +%s) - t2 )) s"
