@@ -4,6 +4,7 @@
 #include <assimp/scene.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -126,7 +127,7 @@ std::string describe_shape(const Shape& s) {
     case Shape::Kind::Capsule:
       return "capsule r " + fmt(s.radius) + " l " + fmt(s.length);
     case Shape::Kind::Mesh:
-      return "mesh " + s.mesh;
+      return "mesh " + std::filesystem::path(s.mesh).filename().string();  // no machine-specific paths
   }
   return {};
 }
