@@ -29,8 +29,12 @@ std::optional<std::string> render_svg(const std::string& dot, std::string* error
     ~Cleanup() { gv_errors = nullptr; }
   } cleanup;
 
-  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContext(), gvFreeContext);
-  if (!gvc) {
+  // One context for the whole process, never freed: Graphviz 2.43 keeps a global text-span
+  // cache (pango plugin) that points into the context's memory, so freeing a context and
+  // creating another one reads freed memory on the next layout (found by AddressSanitizer).
+  static GVC_t* const context = gvContext();
+  GVC_t* gvc = context;
+  if (gvc == nullptr) {
     if (error) *error = "could not create a Graphviz context";
     return std::nullopt;
   }
@@ -40,13 +44,13 @@ std::optional<std::string> render_svg(const std::string& dot, std::string* error
     return std::nullopt;
   }
   std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(g, agclose);
-  if (gvLayout(gvc.get(), g, "dot") != 0) {
+  if (gvLayout(gvc, g, "dot") != 0) {
     if (error) *error = "Graphviz layout failed: " + errors;
     return std::nullopt;
   }
   char* data = nullptr;
   unsigned int length = 0;
-  int rc = gvRenderData(gvc.get(), g, "svg", &data, &length);
+  int rc = gvRenderData(gvc, g, "svg", &data, &length);
   std::optional<std::string> out;
   if (rc == 0 && data != nullptr) {
     out = std::string(data, length);
@@ -54,7 +58,7 @@ std::optional<std::string> render_svg(const std::string& dot, std::string* error
     *error = "Graphviz could not render SVG: " + errors;
   }
   if (data != nullptr) gvFreeRenderData(data);
-  gvFreeLayout(gvc.get(), g);
+  gvFreeLayout(gvc, g);
   return out;
 }
 
