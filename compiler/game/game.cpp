@@ -20,7 +20,14 @@ std::uint64_t mix(StateId s, std::uint32_t q) {
   return h;
 }
 
-std::string num(double v) {
+
+constexpr std::uint16_t kNone = 0xffff;
+
+}  // namespace
+
+std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter) { return dfa.step(q, letter); }
+
+std::string format_value(double v) {
   if (v == kInfinity) return "inf";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3f", v);
@@ -29,27 +36,6 @@ std::string num(double v) {
   if (!s.empty() && s.back() == '.') s.pop_back();
   if (s == "-0") s = "0";
   return s;
-}
-
-constexpr std::uint16_t kNone = 0xffff;
-
-}  // namespace
-
-std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter) {
-  std::size_t b = 0;
-  std::size_t e = dfa.edges.size();
-  if (dfa.edge_begin.size() > q + 1) {
-    b = dfa.edge_begin[q];
-    e = dfa.edge_begin[q + 1];
-  }
-  for (std::size_t k = b; k < e; ++k) {
-    const DfaEdge& ed = dfa.edges[k];
-    if (ed.src != q) continue;
-    for (const Cube& c : ed.cubes) {
-      if (c.matches(letter)) return ed.dst;
-    }
-  }
-  return q;  // incomplete DFA: stay (never happens for a complete one)
 }
 
 GameOptions GameOptions::from_scene(const Scene& scene) {
@@ -538,7 +524,7 @@ void GameBuilder::spoil() {
       s.q = q;
       s.h = h;
       s.total = total;
-      s.text = "task complete in " + abs_.state_name(v) + ", total cost " + num(total);
+      s.text = "task complete in " + abs_.state_name(v) + ", total cost " + format_value(total);
       push(std::move(s));
       break;
     }
@@ -616,9 +602,9 @@ void GameBuilder::spoil() {
     s.cost = row->cost;
     total += row->cost;
     s.total = total;
-    s.text = "robot " + abs_.action_name(row->action) + " cost " + num(row->cost) + " (total " + num(total) + ")";
+    s.text = "robot " + abs_.action_name(row->action) + " cost " + format_value(row->cost) + " (total " + format_value(total) + ")";
     if (!budget_noted && total > opts_.budget) {
-      s.text += ": budget E = " + num(opts_.budget) + " exceeded";
+      s.text += ": budget E = " + format_value(opts_.budget) + " exceeded";
       budget_noted = true;
     }
     push(std::move(s));
@@ -635,11 +621,11 @@ void GameBuilder::spoil() {
       int need = 1;
       while (need <= k && sol_.human_val_[need][start_] < kInfinity) ++need;
       sol_.reason = "the human can block the task with " + std::to_string(need) + " move(s) (k = " +
-                    std::to_string(k) + "); without human moves it would cost " + num(v0);
+                    std::to_string(k) + "); without human moves it would cost " + format_value(v0);
     }
   } else {
-    sol_.reason = "the human can force cost " + num(sol_.value) + " > E = " + num(opts_.budget) +
-                  " (without human moves: " + num(v0) + ")";
+    sol_.reason = "the human can force cost " + format_value(sol_.value) + " > E = " + format_value(opts_.budget) +
+                  " (without human moves: " + format_value(v0) + ")";
   }
 }
 

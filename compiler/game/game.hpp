@@ -136,7 +136,10 @@ class GameSolution {
 std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions& opts,
                                        Diagnostics& diags);
 
-/// The DFA successor of q on `letter` (cube matching; same as Dfa::step).
+/// A value or cost for people: at most 3 decimals, trailing zeros dropped, "inf".
+[[nodiscard]] std::string format_value(double v);
+
+/// The DFA successor of q on `letter` (Dfa::step).
 [[nodiscard]] std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter);
 
 }  // namespace rsc

@@ -20,16 +20,6 @@ Json num_or_null(double v) {
   return v;
 }
 
-std::string num(double v) {
-  if (v == kInfinity) return "inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  std::string s = buf;
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  if (s == "-0") s = "0";
-  return s;
-}
 
 std::string dot_escape(const std::string& s) {
   std::string out;
@@ -179,7 +169,7 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
     if (sol.accepting(n.q)) nodes << ", style=filled, fillcolor=\"#c8f0c8\"";
     else if (!n.human) nodes << ", style=filled, fillcolor=\"#dde8ff\"";
     nodes << ", label=\"" << dot_escape(abs.state_name(n.s)) << "\\nq=" << n.q << " h=" << n.h
-          << (n.human ? " human" : " robot") << "\\nvalue " << num(val) << "\"];\n";
+          << (n.human ? " human" : " robot") << "\\nvalue " << format_value(val) << "\"];\n";
     return static_cast<std::int64_t>(i);
   };
   get({sol.start_state, sol.start_q, sol.human_moves, true});
@@ -208,14 +198,14 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
       const std::int64_t t = get({row->next, row->next_q, n.h, true});
       if (t >= 0) {
         edges << "  n" << from << " -> n" << t << " [style=bold, color=\"#2040a0\", label=\""
-              << dot_escape(abs.action_name(row->action)) << " " << num(row->cost) << "\"];\n";
+              << dot_escape(abs.action_name(row->action)) << " " << format_value(row->cost) << "\"];\n";
       }
     }
   }
   std::ostringstream out;
   out << "digraph strategy {\n  rankdir=LR;\n  node [fontname=\"Helvetica\", fontsize=10];\n"
       << "  edge [fontname=\"Helvetica\", fontsize=9];\n"
-      << "  label=\"strategy: value " << num(sol.value) << ", budget " << num(sol.budget) << ", k = " << sol.human_moves
+      << "  label=\"strategy: value " << format_value(sol.value) << ", budget " << format_value(sol.budget) << ", k = " << sol.human_moves
       << (sol.winning ? ", winning" : ", NOT winning") << "\";\n";
   out << nodes.str() << edges.str();
   if (truncated) out << "  truncated [shape=note, label=\"truncated at " << max_nodes << " nodes\"];\n";
@@ -250,7 +240,7 @@ struct Explainer {
       return;
     }
     if (depth <= 0) {
-      line(indent, "... (value " + num(sol.human_value(s, q, h)) + ")");
+      line(indent, "... (value " + format_value(sol.human_value(s, q, h)) + ")");
       return;
     }
     if (h == 0) {
@@ -264,7 +254,7 @@ struct Explainer {
     for (const HumanEdge& e : hedges) {
       const std::uint32_t q2 = sol.step(q, e.to);
       line(indent, "if the human moves " + abs.action_text(e) + " (then at most " +
-                       num(sol.human_value(e.to, q2, h - 1)) + " to finish):");
+                       format_value(sol.human_value(e.to, q2, h - 1)) + " to finish):");
       human(e.to, q2, h - 1, depth, indent + 1);
     }
   }
@@ -276,8 +266,8 @@ struct Explainer {
       line(indent, "the robot has no action that guarantees the task from " + abs.state_name(s));
       return;
     }
-    line(indent, "robot " + abs.action_name(row->action) + " — " + abs.action_text(row->action) + ", cost " + num(row->cost) +
-                     " (at most " + num(row->value) + " from here) -> " + abs.state_name(row->next));
+    line(indent, "robot " + abs.action_name(row->action) + " — " + abs.action_text(row->action) + ", cost " + format_value(row->cost) +
+                     " (at most " + format_value(row->value) + " from here) -> " + abs.state_name(row->next));
     human(row->next, row->next_q, h, depth - 1, indent + 1);
   }
 };
@@ -294,7 +284,7 @@ std::string spoil_text(const GameSolution& sol) {
 
 std::string explain_strategy(const GameSolution& sol, int depth) {
   Explainer ex{sol, sol.abstraction(), {}, 0, false};
-  ex.out << "value E_p = " << num(sol.value) << ", budget E = " << num(sol.budget) << ", human moves k = " << sol.human_moves
+  ex.out << "value E_p = " << format_value(sol.value) << ", budget E = " << format_value(sol.budget) << ", human moves k = " << sol.human_moves
          << ": " << (sol.winning ? "winning" : "NOT winning") << "\n";
   if (!sol.winning) {
     ex.out << "why: " << sol.reason << "\n";
