@@ -2,7 +2,14 @@
 // built on the fly and solved layer by layer with a Dijkstra-style propagation.
 #include "compiler/game/game.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdlib>
+#include <cstring>
+#include <new>
 #include <chrono>
 #include <cstdio>
 #include <queue>
@@ -21,7 +28,118 @@ std::uint64_t mix(StateId s, std::uint32_t q) {
 }
 
 
+// Allocator for the solver's large arrays (edges, per-node records): blocks of 2 MiB or
+// more are 2 MiB-aligned and advised as transparent huge pages, which cuts the page faults
+// of first touch (measured: they were a third of the exploration time at 5 objects /
+// 7 locations). Smaller blocks come from operator new. The advice is only a hint.
+template <class T>
+struct BigAlloc {
+  using value_type = T;
+  static constexpr std::size_t kHuge = std::size_t{1} << 21;
+  BigAlloc() = default;
+  template <class U>
+  BigAlloc(const BigAlloc<U>& /*other*/) {}  // NOLINT(google-explicit-constructor)
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHuge) return static_cast<T*>(::operator new(bytes));
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+    ::madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) {
+    if (n * sizeof(T) < kHuge) {
+      ::operator delete(p);
+    } else {
+      std::free(p);
+    }
+  }
+  template <class U>
+  bool operator==(const BigAlloc<U>& /*other*/) const {
+    return true;
+  }
+};
+template <class T>
+using BigVector = std::vector<T, BigAlloc<T>>;
+
 constexpr std::uint16_t kNone = 0xffff;
+
+// The priority queue of the layered propagation: pops entries in increasing
+// (value, human, x) order, exactly as a binary heap on that order would, and accepts only
+// values >= the last popped (true of the propagation: costs are >= 0 and max(r, M) >= r).
+// A radix heap on the bit patterns of the non-negative doubles (their order is the
+// numeric order); bucket 0 holds the entries whose value equals the last popped value and
+// is kept as a binary heap on (human, x), so ties leave in the documented order.
+class MonotoneQueue {
+ public:
+  struct Entry {
+    std::uint64_t key;  // bit pattern of the value
+    std::uint32_t x;
+    std::uint8_t human;  // 0 = ROBOT node, 1 = HUMAN node
+    [[nodiscard]] double value() const {
+      double v;
+      std::memcpy(&v, &key, sizeof v);
+      return v;
+    }
+  };
+
+  void reset() {
+    for (auto& b : bucket_) b.clear();
+    last_ = 0;
+    size_ = 0;
+  }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+
+  void push(double value, std::uint32_t x, std::uint8_t human) {
+    std::uint64_t key;
+    std::memcpy(&key, &value, sizeof key);
+    key &= ~(std::uint64_t{1} << 63);  // -0.0 -> +0.0
+    const Entry e{key, x, human};
+    const int b = index(key);
+    bucket_[static_cast<std::size_t>(b)].push_back(e);
+    if (b == 0) std::push_heap(bucket_[0].begin(), bucket_[0].end(), TieLater{});
+    ++size_;
+  }
+
+  Entry pop() {
+    if (bucket_[0].empty()) {
+      std::size_t i = 1;
+      while (bucket_[i].empty()) ++i;
+      std::uint64_t lo = ~std::uint64_t{0};
+      for (const Entry& e : bucket_[i]) lo = std::min(lo, e.key);
+      last_ = lo;
+      std::vector<Entry> moving;
+      moving.swap(bucket_[i]);
+      for (const Entry& e : moving) bucket_[static_cast<std::size_t>(index(e.key))].push_back(e);
+      moving.clear();
+      bucket_[i].swap(moving);  // keep the capacity
+      std::make_heap(bucket_[0].begin(), bucket_[0].end(), TieLater{});
+    }
+    std::pop_heap(bucket_[0].begin(), bucket_[0].end(), TieLater{});
+    const Entry e = bucket_[0].back();
+    bucket_[0].pop_back();
+    --size_;
+    return e;
+  }
+
+ private:
+  struct TieLater {
+    bool operator()(const Entry& a, const Entry& b) const {
+      if (a.human != b.human) return a.human > b.human;
+      return a.x > b.x;
+    }
+  };
+  [[nodiscard]] int index(std::uint64_t key) const {
+    const std::uint64_t d = key ^ last_;
+    return d == 0 ? 0 : 64 - std::countl_zero(d);
+  }
+  std::array<std::vector<Entry>, 65> bucket_;
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
+};
 
 }  // namespace
 
@@ -148,8 +266,10 @@ class GameBuilder {
     std::uint16_t action;
     double cost;
   };
-  std::vector<Rev> rev_;
-  std::vector<std::uint64_t> rev_begin_;
+  BigVector<Rev> rev_;
+  // After the renumbering, the pairs of block b are [block_first_[b], block_first_[b + 1]).
+  std::vector<std::uint32_t> block_first_;
+  BigVector<std::uint64_t> rev_begin_;
   std::uint32_t start_ = 0;  // index of the start pair
   // Human moves per block (the same for every end-effector value of the block): target
   // block and moved object, [hb_begin_[b], hb_begin_[b] + hb_count_[b]).
@@ -253,7 +373,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
   const std::uint32_t q0 = dfa_step(dfa_, dfa_.initial, abs_.label(v0));
   sol_.start_state = v0;
   sol_.start_q = q0;
-  std::vector<Fwd> fwd;
+  BigVector<Fwd> fwd;
   // Reservations are virtual until touched: size them for the whole estimate (capped).
   {
     const std::uint64_t est_pairs = std::min<std::uint64_t>(opts_.max_game_nodes / per_pair + 1, 1u << 26);
@@ -268,7 +388,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
   }
   pair_in(block(v0 / R, q0), static_cast<std::uint32_t>(v0 % R));
   std::vector<RobotEdge> redges;
-  std::vector<std::uint64_t> fwd_begin{0};
+  BigVector<std::uint64_t> fwd_begin{0};
   for (std::size_t x = 0; x < sol_.key_state_.size(); ++x) {
     const StateId v = sol_.key_state_[x];
     const std::uint32_t q = sol_.key_q_[x];
@@ -314,7 +434,9 @@ bool GameBuilder::explore(Diagnostics& diags) {
     ks.reserve(n);
     kq.reserve(n);
     kb.reserve(n);
+    block_first_.assign(sol_.block_lp_.size() + 1, 0);
     for (std::size_t bi = 0; bi < sol_.block_lp_.size(); ++bi) {
+      block_first_[bi] = static_cast<std::uint32_t>(ks.size());
       for (std::uint64_t ee = 0; ee < R; ++ee) {
         std::uint32_t& slot = sol_.slots_[bi * R + ee];
         if (slot == 0) continue;
@@ -326,6 +448,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
         slot = static_cast<std::uint32_t>(ks.size());
       }
     }
+    block_first_.back() = static_cast<std::uint32_t>(ks.size());
     sol_.key_state_ = std::move(ks);
     sol_.key_q_ = std::move(kq);
     sol_.pair_block_ = std::move(kb);
@@ -345,7 +468,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
     }
   }
   const std::size_t robot_edges = fwd.size();
-  std::vector<Fwd>().swap(fwd);
+  BigVector<Fwd>().swap(fwd);
   GameStats& st = sol_.stats;
   st.product = n;
   st.game_nodes = n * per_pair;
@@ -367,70 +490,59 @@ void GameBuilder::solve() {
   // bit 1 human), packed for locality.
   struct Node {
     double r;      // robot value (candidate until settled)
-    double m;      // best human move into layer h-1 (-inf: none)
-    double hv;     // human value once known
+    double m;      // best human move into layer h-1 (-inf: none); HUMAN value = max(r, m)
     std::uint16_t choice;
     std::uint8_t settled;
   };
-  std::vector<Node> node;
-  struct Entry {
-    double value;
-    std::uint32_t x;
-    std::uint8_t human;  // 0 = ROBOT node, 1 = HUMAN node
-  };
-  struct Later {
-    bool operator()(const Entry& a, const Entry& b) const {
-      if (a.value != b.value) return a.value > b.value;
-      if (a.human != b.human) return a.human > b.human;
-      return a.x > b.x;
-    }
-  };
+  BigVector<Node> node;
+  MonotoneQueue pq;
   std::uint64_t finite = 0;
   for (int h = 0; h <= k; ++h) {
-    node.assign(n, Node{kInfinity, -kInfinity, kInfinity, kNone, 0});
-    // Best human move into the finished layer h-1 (-inf: none).
-    for (std::size_t x = 0; x < n; ++x) {
-      double m = -kInfinity;
-      const std::uint32_t b = sol_.pair_block_[x];
-      if (h > 0 && hb_begin_[b] != kNotYet) {
-        const std::vector<double>& Hp = sol_.human_val_[h - 1];
-        const auto ee = static_cast<std::uint32_t>(sol_.key_state_[x] % sol_.ee_radix_);
+    node.assign(n, Node{kInfinity, -kInfinity, kNone, 0});
+    // Best human move into the finished layer h-1 (-inf: none). Block by block, one human
+    // target at a time: the pairs of a block and those of a target block are contiguous.
+    if (h > 0) {
+      const std::vector<double>& Hp = sol_.human_val_[h - 1];
+      const std::uint64_t R = sol_.ee_radix_;
+      for (std::size_t b = 0; b + 1 < block_first_.size(); ++b) {
+        if (hb_begin_[b] == kNotYet) continue;
+        const std::uint32_t lo = block_first_[b];
+        const std::uint32_t hi = block_first_[b + 1];
         const std::uint64_t hb = hb_begin_[b];
         for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
           const HumanTarget t = hb_[hb + j];
-          const std::uint32_t y = sol_.slots_[static_cast<std::size_t>(t.block) * sol_.ee_radix_ + ee_after_move(ee, t.object)] - 1;
-          m = std::max(m, Hp[y]);
+          const std::uint32_t* target = &sol_.slots_[static_cast<std::size_t>(t.block) * R];
+          for (std::uint32_t x = lo; x < hi; ++x) {
+            const auto ee = static_cast<std::uint32_t>(sol_.key_state_[x] % R);
+            const double hy = Hp[target[ee_after_move(ee, t.object)] - 1];
+            if (hy > node[x].m) node[x].m = hy;
+          }
         }
       }
-      node[x].m = m;
     }
-    std::vector<Entry> storage;
-    storage.reserve(n);
-    std::priority_queue<Entry, std::vector<Entry>, Later> pq(Later{}, std::move(storage));
+    pq.reset();
     for (std::size_t x = 0; x < n; ++x) {
       if (accepting(sol_.key_q_[x])) {
-        node[x] = Node{0, -kInfinity, 0, kNone, 1};  // robot settled; human pushed
-        pq.push({0.0, static_cast<std::uint32_t>(x), 1});
+        node[x] = Node{0, -kInfinity, kNone, 1};  // robot settled; human pushed
+        pq.push(0.0, static_cast<std::uint32_t>(x), 1);
       }
     }
     while (!pq.empty()) {
-      const Entry top = pq.top();
-      pq.pop();
+      const MonotoneQueue::Entry top = pq.pop();
       const std::uint32_t x = top.x;
       Node& nx = node[x];
       if (top.human == 0) {
-        if ((nx.settled & 1u) != 0 || top.value != nx.r) continue;
+        if ((nx.settled & 1u) != 0 || top.value() != nx.r) continue;
         nx.settled |= 1u;
         const double hv = std::max(nx.r, nx.m);
         if (hv < kInfinity) {
-          nx.hv = hv;
-          pq.push({hv, x, 1});
+          pq.push(hv, x, 1);
         }
       } else {
         if ((nx.settled & 2u) != 0) continue;
         nx.settled |= 2u;
         ++finite;
-        const double d = nx.hv;
+        const double d = std::max(nx.r, nx.m);
         for (std::uint64_t r = rev_begin_[x]; r < rev_begin_[x + 1]; ++r) {
           const Rev& re = rev_[r];
           Node& ny = node[re.pred];
@@ -440,7 +552,7 @@ void GameBuilder::solve() {
             const bool improved = cand < ny.r;
             ny.r = cand;
             ny.choice = re.action;
-            if (improved) pq.push({cand, re.pred, 0});
+            if (improved) pq.push(cand, re.pred, 0);
           }
         }
       }
@@ -455,7 +567,7 @@ void GameBuilder::solve() {
     for (std::size_t x = 0; x < n; ++x) {
       const bool ok = (node[x].settled & 1u) != 0;
       R[x] = ok ? node[x].r : kInfinity;
-      H[x] = (node[x].settled & 2u) != 0 ? node[x].hv : kInfinity;
+      H[x] = (node[x].settled & 2u) != 0 ? std::max(node[x].r, node[x].m) : kInfinity;
       C[x] = (ok && !accepting(sol_.key_q_[x])) ? node[x].choice : kNone;
     }
   }
