@@ -42,4 +42,13 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz "${gen[@]}" -DCMAKE_BUILD_TYPE=Rel
   -DRSC_BUILD_BENCH=OFF > /dev/null
 cmake --build build-fuzz -j "$JOBS" --target fuzz_scene fuzz_ltlf fuzz_rstrat rsc_runtime_sample
 (cd build-fuzz && ctest --output-on-failure -R '^fuzz\.')
+# Executions per second and coverage of each target (libFuzzer's -print_final_stats).
+log=build-fuzz/Testing/Temporary/LastTest.log
+if [ -f "$log" ]; then
+  awk '/^[0-9]+\/[0-9]+ Test: fuzz\./ { t = $3 }
+       /stat::number_of_executed_units/ { n[t] = $2 }
+       /stat::average_exec_per_sec/ { e[t] = $2 }
+       /DONE .*cov:/ { for (i = 1; i <= NF; ++i) if ($i == "cov:") c[t] = $(i + 1) }
+       END { for (t in n) printf "   %-12s %8d runs  %6d exec/s  cov %s\n", t, n[t], e[t], c[t] }' "$log" | sort
+fi
 echo "== fuzzing took $(( $(date +%s) - t2 )) s"

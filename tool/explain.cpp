@@ -1,11 +1,16 @@
-// rsc explain: the strategy in readable terms. From a scene, the full explanation of the
-// solved game (what the robot does and how it answers every human move, to a depth). From
-// a .rstrat alone, the runtime's view: the nominal play without interference, row by row.
+// rsc explain: the strategy in readable terms: what the robot does and how it answers every
+// human move, to a depth. From a scene, the solved game's explanation; from a .rstrat, the
+// same tree rebuilt from the table's rows through the runtime (what a controller would do).
+#include <algorithm>
 #include <cstdio>
+#include <map>
+#include <sstream>
+#include <tuple>
 #include <filesystem>
 #include <iostream>
 
 #include "compiler/driver/pipeline.hpp"
+#include "compiler/game/game.hpp"
 #include "compiler/game/game_emit.hpp"
 #include "rsc/executive.hpp"
 #include "rsc/strategy_table.hpp"
@@ -15,6 +20,161 @@ namespace rsc::tool {
 
 namespace {
 
+// The strategy tree of a table, as the runtime sees it: at every robot turn the row of
+// (state, q, h), and for h > 0 the answer to every human move the table has a row for.
+// Values are recomputed from the rows: R(x, h) is the row's value, the human value
+// H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (DESIGN.md "The game").
+class TableExplainer {
+ public:
+  explicit TableExplainer(std::shared_ptr<const rt::StrategyTable> t) : t_(std::move(t)), ex_(t_) {}
+
+  std::string run(int depth) {
+    ex_.reset();
+    const rt::StrategyTable& t = *t_;
+    out_ << "value E_p = " << format_value(t.value) << ", budget E = " << format_value(t.budget)
+         << ", human moves k = " << t.human_moves << ": " << (t.winning ? "winning" : "NOT winning") << "\n";
+    out_ << "start: " << rt::state_name(t, ex_.state()) << " (q = " << ex_.dfa_state() << ")\n";
+    human(ex_.state(), ex_.dfa_state(), t.human_moves, depth, 1);
+    if (truncated_) out_ << "... (truncated after " << kMaxLines << " lines; lower the depth)\n";
+    if (skipped_ > 0) {
+      out_ << "(" << skipped_ << " human move(s) with no row in the table left out: moves the compiled game does not"
+           << " allow, e.g. onto a location whose supports are empty)\n";
+    }
+    return out_.str();
+  }
+
+ private:
+  static constexpr int kMaxLines = 5000;  // as the scene explainer
+
+  [[nodiscard]] bool accepting(std::uint32_t q) const {
+    return q < t_->dfa.accepting.size() && t_->dfa.accepting[q] != 0;
+  }
+  [[nodiscard]] const rt::Row* row(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) const {
+    const int s = ex_.state_index(v);
+    if (s < 0) return nullptr;
+    const auto key = std::make_tuple(static_cast<std::uint32_t>(s), q, h);
+    const auto it = std::lower_bound(t_->rows.begin(), t_->rows.end(), key, [](const rt::Row& r, const auto& k) {
+      return std::make_tuple(r.state, r.q, r.h) < k;
+    });
+    if (it == t_->rows.end() || std::make_tuple(it->state, it->q, it->h) != key) return nullptr;
+    return &*it;
+  }
+  [[nodiscard]] double robot_value(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) const {
+    if (accepting(q)) return 0;
+    const rt::Row* r = row(v, q, h);
+    return r == nullptr ? rsc::kInfinity : r->value;
+  }
+  struct Move {
+    std::uint32_t object;
+    std::uint32_t target;  // location, or L for Else
+    rt::AbstractState to;
+    std::uint32_t q;
+  };
+  // DESIGN.md "Human actions": move(i, t) for an object not in the hand to a free location or
+  // to Else, also within Else (a move the game has, though a controller sees no change unless
+  // it misaligns the hand).
+  // Moves onto a location whose supports are empty have no row and are left out by callers.
+  [[nodiscard]] std::vector<Move> moves(const rt::AbstractState& v, std::uint32_t q) const {
+    const auto L = static_cast<std::uint32_t>(t_->locations.size());
+    std::vector<Move> out;
+    for (std::uint32_t i = 0; i < v.loc.size(); ++i) {
+      if (v.loc[i] > L) continue;  // in the hand
+      const bool aligned = v.ee.kind == rt::EeKind::At && v.ee.object == i;
+      for (std::uint32_t k = 0; k <= L; ++k) {
+        const std::uint32_t target = k == 0 ? L : k - 1;  // Else first, then the locations (as the game)
+        if (target == v.loc[i] && target < L) continue;
+        bool occupied = false;
+        for (std::uint32_t j = 0; j < v.loc.size(); ++j) occupied = occupied || (target < L && j != i && v.loc[j] == target);
+        if (occupied) continue;
+        Move m{i, target, v, 0};
+        m.to.loc[i] = target;
+        if (aligned) m.to.ee = rt::Ee::elsewhere();
+        m.q = ex_.step(q, ex_.letter(m.to));
+        out.push_back(std::move(m));
+      }
+    }
+    return out;
+  }
+  // A move the table knows: into an accepting DFA state, or into a state of the table.
+  [[nodiscard]] bool known(const Move& m) const { return accepting(m.q) || ex_.state_index(m.to) >= 0; }
+  double human_value(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) {
+    if (accepting(q)) return 0;
+    const int s = ex_.state_index(v);
+    if (s < 0) return rsc::kInfinity;
+    const auto key = std::make_tuple(static_cast<std::uint32_t>(s), q, h);
+    if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
+    double best = robot_value(v, q, h);
+    if (h > 0) {
+      for (const Move& m : moves(v, q)) {
+        if (!known(m)) continue;
+        best = std::max(best, human_value(m.to, m.q, h - 1));
+      }
+    }
+    memo_.emplace(key, best);
+    return best;
+  }
+  void line(int indent, const std::string& text) {
+    if (lines_ >= kMaxLines) {
+      truncated_ = true;
+      return;
+    }
+    ++lines_;
+    out_ << std::string(static_cast<std::size_t>(indent) * 2, ' ') << text << "\n";
+  }
+  void human(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h, int depth, int indent) {
+    if (truncated_) return;
+    if (accepting(q)) {
+      line(indent, "task complete");
+      return;
+    }
+    if (depth <= 0) {
+      line(indent, "... (value " + format_value(human_value(v, q, h)) + ")");
+      return;
+    }
+    if (h == 0) {
+      robot(v, q, h, depth, indent);
+      return;
+    }
+    line(indent, "if the human does nothing:");
+    robot(v, q, h, depth, indent + 1);
+    for (const Move& m : moves(v, q)) {
+      if (!known(m)) {
+        ++skipped_;
+        continue;
+      }
+      const std::string target = m.target < t_->locations.size() ? t_->locations[m.target] : std::string("else");
+      line(indent, "if the human moves " + t_->objects[m.object] + " to " + target + " (then at most " +
+                       format_value(human_value(m.to, m.q, h - 1)) + " to finish):");
+      human(m.to, m.q, h - 1, depth, indent + 1);
+    }
+  }
+  void robot(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h, int depth, int indent) {
+    if (truncated_) return;
+    const rt::Row* r = row(v, q, h);
+    if (r == nullptr) {
+      line(indent, "no row for " + rt::state_name(*t_, v) + " (q = " + std::to_string(q) + ", h = " + std::to_string(h) +
+                       "): the strategy guarantees nothing here");
+      return;
+    }
+    const std::optional<rt::AbstractState> next = ex_.apply(v, r->action);
+    if (!next) {
+      line(indent, "row action " + rt::action_name(*t_, r->action) + " is not enabled in " + rt::state_name(*t_, v));
+      return;
+    }
+    line(indent, "robot " + rt::action_name(*t_, r->action) + ", cost " + format_value(r->cost) + " (at most " +
+                     format_value(r->value) + " from here) -> " + rt::state_name(*t_, *next));
+    human(*next, ex_.step(q, ex_.letter(*next)), h, depth - 1, indent + 1);
+  }
+
+  std::shared_ptr<const rt::StrategyTable> t_;
+  rt::Executive ex_;
+  std::ostringstream out_;
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> memo_;
+  int lines_ = 0;
+  bool truncated_ = false;
+  std::size_t skipped_ = 0;
+};
+
 int explain_table(const std::string& path, int depth) {
   rt::LoadResult lr = rt::load_table_file(path);
   if (!lr.ok()) {
@@ -23,30 +183,10 @@ int explain_table(const std::string& path, int depth) {
     return 6;
   }
   auto table = std::make_shared<const rt::StrategyTable>(std::move(lr.table));
-  std::cout << rt::describe_table(*table);
-  std::cout << "\nnominal play (no human interference), as the runtime executes it:\n";
-  rt::Executive ex(table);
-  ex.reset();
-  const int limit = std::max(depth, 1) * 50;
-  for (int step = 0; step < limit; ++step) {
-    rt::Decision d = ex.next();
-    if (d.status == rt::DecisionStatus::Done) {
-      std::cout << "  task complete\n";
-      return 0;
-    }
-    if (d.status != rt::DecisionStatus::Ok) {
-      std::cout << "  " << rt::to_string(d.status) << ": " << d.reason << "\n";
-      return 0;
-    }
-    char line[160];
-    std::snprintf(line, sizeof line, "  %2d. %-28s cost %8.3f   bound left %8.3f\n", step + 1, d.name.c_str(), d.cost,
-                  d.value);
-    std::cout << line;
-    ex.action_done();
-  }
-  std::cout << "  (stopped after " << limit << " actions)\n";
-  std::cout << "for the answers to every human move, run `rsc explain` on the scene\n";
-  return 0;
+  std::cout << rt::describe_table(*table) << "\n";
+  TableExplainer ex(table);
+  std::cout << ex.run(depth);
+  return table->winning ? 0 : 3;
 }
 
 }  // namespace

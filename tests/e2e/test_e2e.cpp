@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -231,9 +232,33 @@ TEST(Show, AcceptsGoodRefusesDamaged) {
 }
 
 TEST(Explain, FromTable) {
-  CmdResult r = run_rsc("explain " + (tiny_out() / "tiny.rstrat").string());
+  CmdResult r = run_rsc("explain " + (tiny_out() / "tiny.rstrat").string() + " --depth 12");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("task complete"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("if the human moves"), std::string::npos) << r.out;
+}
+
+// The tree rebuilt from the table through the runtime answers every human move as the
+// solved game does: the same branches, costs, bounds and values in the same order.
+TEST(Explain, TableTreeAgreesWithTheGame) {
+  auto numbers = [](const std::string& text) {
+    std::vector<std::string> v;
+    const std::regex re("(at most|value|cost) ([0-9.]+|inf)|task complete|if the human (moves [a-z_0-9]+ to [a-z_0-9]+|does nothing)");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) v.push_back(it->str());
+    return v;
+  };
+  for (int depth : {1, 3}) {
+    const std::string d = " --depth " + std::to_string(depth);
+    CmdResult from_table = run_rsc("explain " + (tiny_out() / "tiny.rstrat").string() + d);
+    CmdResult from_scene = run_rsc("explain " + kTiny + d);
+    ASSERT_EQ(from_table.code, 0) << from_table.out;
+    ASSERT_EQ(from_scene.code, 0) << from_scene.out;
+    const std::string tree = from_table.out.substr(from_table.out.find("value E_p ="));
+    const std::vector<std::string> a = numbers(from_scene.out.substr(from_scene.out.find("value E_p =")));
+    const std::vector<std::string> b = numbers(tree);
+    EXPECT_GT(a.size(), 10u);
+    EXPECT_EQ(a, b) << from_scene.out << "\n----\n" << tree;
+  }
 }
 
 // Issue 7: each example compiled twice, with 1 and 2 threads: every output byte for byte
