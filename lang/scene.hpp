@@ -5,9 +5,11 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lang/diag.hpp"
@@ -164,11 +166,74 @@ struct Scene {
   [[nodiscard]] std::vector<std::string> classes() const;
 };
 
+/// Resource limits (issue 7; docs/rscene.md "Limits"): scenes beyond them are refused with
+/// a diagnostic naming the place, the value found, the limit and what to reduce, instead
+/// of exhausting memory or time. Generous for real workcells (the examples use a small
+/// fraction of each). The loader checks the scene's counts and file sizes; the world and
+/// motion stages check what only they see (mesh triangles, sampling attempts, IK work).
+namespace limits {
+/// Bytes of one mesh file (STL/OBJ/DAE, scene or URDF), checked before assimp reads it.
+inline constexpr std::uintmax_t kMaxMeshBytes = std::uintmax_t{64} << 20;
+/// Triangles of one mesh after import (and triangulation).
+inline constexpr std::size_t kMaxMeshTriangles = 2'000'000;
+/// Vertices of one mesh after import.
+inline constexpr std::size_t kMaxMeshVertices = 2'000'000;
+/// Bytes of the robot's URDF file.
+inline constexpr std::uintmax_t kMaxUrdfBytes = std::uintmax_t{16} << 20;
+/// `planner.milestones` (also after a --milestones override; the density check doubles it).
+inline constexpr long long kMaxMilestones = 100'000;
+/// `planner.neighbors` (k of the k-nearest connection).
+inline constexpr long long kMaxNeighbors = 100;
+/// `planner.threads`.
+inline constexpr long long kMaxThreads = 256;
+/// The finest `planner.resolution` (rad); witnesses are re-checked at a quarter of it.
+inline constexpr double kMinResolution = 1e-4;
+/// `planner.ik_timeout` (s).
+inline constexpr double kMaxIkTimeout = 60;
+/// `else.samples`.
+inline constexpr long long kMaxElseSamples = 256;
+/// `task.human_moves` (k): the game grows linearly with k + 1.
+inline constexpr long long kMaxHumanMoves = 1'000;
+/// Entries of `objects`, `locations`, `grasps` and `world`.
+inline constexpr std::size_t kMaxObjects = 64;
+inline constexpr std::size_t kMaxLocations = 256;
+inline constexpr std::size_t kMaxGrasps = 64;
+inline constexpr std::size_t kMaxObstacles = 4'096;
+/// Roadmap endpoints 1 + (locations + Else samples) x grasps: every roadmap plans between
+/// every pair of them, so the motion stage's work grows with its square.
+inline constexpr std::size_t kMaxEndpoints = 1'024;
+/// Roadmap growth gives up after this many sampling attempts per milestone wanted (plus
+/// kSampleAttemptsBase), or earlier once the acceptance rate seen after
+/// kSampleAttemptsBase attempts shows that the target cannot be reached within that.
+inline constexpr std::size_t kSampleAttemptsPerMilestone = 50;
+inline constexpr std::size_t kSampleAttemptsBase = 10'000;
+/// Damped-least-squares iterations that World::build may spend on IK in total (canonical
+/// pre-grasps, GRASP/PLACE sweeps, Else sampling); deterministic, independent of time.
+inline constexpr std::uint64_t kMaxIkIterations = 20'000'000;
+}  // namespace limits
+
+/// Every diagnostic that reports an exceeded resource limit starts its message with this
+/// (docs/exit-codes.md: such a failure is exit code 4, not 1).
+inline constexpr std::string_view kResourceLimitPrefix = "resource limit: ";
+
+/// True if `diags` holds an error whose message starts with kResourceLimitPrefix.
+[[nodiscard]] inline bool has_resource_limit_error(const Diagnostics& diags) {
+  for (const Diagnostic& d : diags.items())
+    if (d.severity == Severity::Error && std::string_view(d.message).substr(0, kResourceLimitPrefix.size()) ==
+                                             kResourceLimitPrefix)
+      return true;
+  return false;
+}
+
 /// Everything `load_scene` needs besides the file.
 struct LoadOptions {
   bool check_files = true;  ///< require that URDF and mesh files exist and are readable
   std::size_t max_file_bytes = 16u << 20;
   int max_depth = 64;
+  /// Largest mesh file referenced by the scene (checked when check_files).
+  std::uintmax_t max_mesh_bytes = limits::kMaxMeshBytes;
+  /// Largest URDF file (checked when check_files).
+  std::uintmax_t max_urdf_bytes = limits::kMaxUrdfBytes;
 };
 
 /// Loads, validates and resolves a scene. Never prints, never exits: on any error returns

@@ -47,6 +47,21 @@ std::string num(double v) {
   return s.str();
 }
 
+/// "80000000 bytes (76.3 MiB)" for messages about file sizes.
+std::string bytes(std::uintmax_t n) {
+  std::string out = std::to_string(n) + " bytes";
+  if (n >= (std::uintmax_t{1} << 20)) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(1);
+    s << static_cast<double>(n) / static_cast<double>(std::uintmax_t{1} << 20);
+    std::string m = s.str();
+    if (m.size() > 2 && m.compare(m.size() - 2, 2, ".0") == 0) m.resize(m.size() - 2);
+    out += " (" + m + " MiB)";
+  }
+  return out;
+}
+
 std::string quote(std::string_view s) {
   constexpr std::size_t kMax = 40;
   std::string out = "`";
@@ -194,6 +209,17 @@ class Loader {
   void error(const SrcLoc& l, std::string msg, std::string hint = {}) {
     diags.error(l, std::move(msg), std::move(hint));
   }
+  /// An exceeded resource limit (lang/scene.hpp `limits`): the message gets
+  /// kResourceLimitPrefix so the driver can tell it from other input errors.
+  void limit_error(const SrcLoc& l, const std::string& msg, std::string hint) {
+    diags.error(l, std::string(kResourceLimitPrefix) + msg, std::move(hint));
+  }
+  /// A whole number >= lo of entry `x` that must not exceed `limit` (a resource limit).
+  std::optional<long long> bounded_count(const Entry& x, std::string_view what, long long lo, long long limit,
+                                         const std::string& hint);
+  /// A list section `what` with more than `limit` entries is refused (a resource limit).
+  bool list_within(const std::vector<YAML::Node>& items, const SrcLoc& where, std::string_view what,
+                   std::size_t limit, const std::string& hint);
 
   static std::string what_is(const YAML::Node& n) {
     switch (n.Type()) {
@@ -223,7 +249,8 @@ class Loader {
   std::optional<Pose> pose(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
   std::optional<Shape> shape(const YAML::Node& n, const SrcLoc& ctx, std::string_view what);
   std::optional<std::string> file_path(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
-                                       std::string_view kind);
+                                       std::string_view kind, std::uintmax_t max_bytes = 0,
+                                       const std::string& too_large_hint = {});
   std::vector<std::string> name_list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
                                      std::vector<SrcLoc>* locs = nullptr);
 
@@ -251,6 +278,7 @@ class Loader {
   /// Grasp `classes` entries, checked once objects are known.
   std::vector<std::pair<std::string, SrcLoc>> grasp_refs_;
   SrcLoc joint_weights_loc_;
+  SrcLoc grasps_loc_;
 };
 
 std::optional<Fields> Loader::map(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
@@ -372,14 +400,37 @@ std::optional<long long> Loader::integer(const YAML::Node& n, const SrcLoc& ctx,
     return std::nullopt;
   }
   if (v < lo || v > hi) {
-    std::string range = lo == 0 && hi == std::numeric_limits<int>::max() ? "must not be negative"
-                        : lo == 1 && hi == std::numeric_limits<int>::max()
+    std::string range = lo == 0 && hi >= std::numeric_limits<int>::max() ? "must not be negative"
+                        : lo == 1 && hi >= std::numeric_limits<int>::max()
                             ? "must be at least 1"
                             : "must be between " + std::to_string(lo) + " and " + std::to_string(hi);
     error(l, std::string(what) + " " + range + ", not " + what_is(n));
     return std::nullopt;
   }
   return v;
+}
+
+std::optional<long long> Loader::bounded_count(const Entry& x, std::string_view what, long long lo, long long limit,
+                                               const std::string& hint) {
+  const SrcLoc l = loc(x.key_node);
+  auto v = integer(x.value, l, what, lo, std::numeric_limits<long long>::max());
+  if (!v) return std::nullopt;
+  if (*v > limit) {
+    limit_error(vloc(x.value, l), std::string(what) + " is " + std::to_string(*v) + "; the limit is " +
+                                      std::to_string(limit),
+                hint);
+    return std::nullopt;
+  }
+  return v;
+}
+
+bool Loader::list_within(const std::vector<YAML::Node>& items, const SrcLoc& where, std::string_view what,
+                         std::size_t limit, const std::string& hint) {
+  if (items.size() <= limit) return true;
+  limit_error(where, "the scene has " + std::to_string(items.size()) + " " + std::string(what) + "; the limit is " +
+                         std::to_string(limit),
+              hint);
+  return false;
 }
 
 std::optional<std::string> Loader::string(const YAML::Node& n, const SrcLoc& ctx, std::string_view what) {
@@ -472,7 +523,8 @@ std::optional<Pose> Loader::pose(const YAML::Node& n, const SrcLoc& ctx, std::st
 }
 
 std::optional<std::string> Loader::file_path(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
-                                             std::string_view kind) {
+                                             std::string_view kind, std::uintmax_t max_bytes,
+                                             const std::string& too_large_hint) {
   auto s = string(n, ctx, what);
   if (!s) return std::nullopt;
   if (s->empty()) {
@@ -497,6 +549,15 @@ std::optional<std::string> Loader::file_path(const YAML::Node& n, const SrcLoc& 
     std::ifstream probe(p, std::ios::binary);
     if (!probe) {
       error(vloc(n, ctx), std::string(kind) + " file " + quote(*s) + " cannot be read");
+      return std::nullopt;
+    }
+    // Checked before anything parses the file (issue 7: huge inputs are refused).
+    const std::uintmax_t size = fs::file_size(p, ec);
+    if (max_bytes > 0 && !ec && size > max_bytes) {
+      limit_error(vloc(n, ctx),
+                  std::string(kind) + " file " + quote(*s) + " is too large (" + bytes(size) + "; the limit is " +
+                      bytes(max_bytes) + ")",
+                  too_large_hint);
       return std::nullopt;
     }
   }
@@ -564,7 +625,9 @@ std::optional<Shape> Loader::shape(const YAML::Node& n, const SrcLoc& ctx, std::
             "use a file ending in .stl, .obj or .dae");
       return std::nullopt;
     }
-    auto p = file_path(e.value, kl, "`mesh`", "mesh");
+    auto p = file_path(e.value, kl, "`mesh`", "mesh", opts_.max_mesh_bytes,
+                       "decimate the mesh (e.g. quadric edge collapse in MeshLab or Blender) to a few thousand "
+                       "triangles, or use a primitive shape (`box`, `cylinder`, `capsule`, `sphere`)");
     if (!p) return std::nullopt;
     s.mesh = *p;
     if (const Entry* sc = f->find("scale")) {
@@ -605,7 +668,8 @@ void Loader::robot(const Entry& e, Scene& s) {
   bool urdf_ok = false;
   if (const Entry* u = f->find("urdf")) {
     urdf_loc = vloc(u->value, loc(u->key_node));
-    if (auto p = file_path(u->value, loc(u->key_node), "`urdf`", "URDF")) {
+    if (auto p = file_path(u->value, loc(u->key_node), "`urdf`", "URDF", opts_.max_urdf_bytes,
+                           "a URDF is a short XML file that references its meshes; check that this is the right file")) {
       s.robot.urdf = *p;
       urdf_ok = true;
     }
@@ -789,6 +853,10 @@ void Loader::world(const Entry& e, Scene& s) {
   if (e.value.IsNull()) return;
   auto items = list(e.value, kl, "`world`");
   if (!items) return;
+  // Over a limit the entries are still read (linear work, bounded by the file size) so
+  // that references to them do not cause follow-on errors.
+  list_within(*items, kl, "obstacles", limits::kMaxObstacles,
+              "merge obstacles into fewer shapes (one mesh or a few boxes per fixture)");
   std::map<std::string, SrcLoc> seen;
   for (const YAML::Node& i : *items) {
     SrcLoc il = vloc(i, kl);
@@ -834,6 +902,9 @@ void Loader::locations(const Entry& e, Scene& s) {
   SrcLoc kl = loc(e.key_node);
   auto items = list(e.value, kl, "`locations`");
   if (!items) return;
+  const bool within = list_within(*items, kl, "locations", limits::kMaxLocations,
+                                  "the abstraction has a state per placement of the objects on the locations; "
+                                  "split the task into smaller scenes");
   std::map<std::string, SrcLoc> seen;
   for (const YAML::Node& i : *items) {
     SrcLoc il = vloc(i, kl);
@@ -896,8 +967,9 @@ void Loader::locations(const Entry& e, Scene& s) {
     }
     std::sort(l.supported_by.begin(), l.supported_by.end());
   }
-  // No cycles: a location cannot (indirectly) rest on itself.
-  for (std::size_t start = 0; start < s.locations.size(); ++start) {
+  // No cycles: a location cannot (indirectly) rest on itself. (Quadratic: skipped when
+  // the scene is already refused for having too many locations.)
+  for (std::size_t start = 0; within && start < s.locations.size(); ++start) {
     std::vector<int> stack(s.locations[start].supported_by.begin(), s.locations[start].supported_by.end());
     std::vector<char> seen_loc(s.locations.size(), 0);
     bool cycle = false;
@@ -932,6 +1004,9 @@ void Loader::objects(const Entry& e, Scene& s) {
   SrcLoc kl = loc(e.key_node);
   auto items = list(e.value, kl, "`objects`");
   if (!items) return;
+  const bool within = list_within(*items, kl, "objects", limits::kMaxObjects,
+                                  "the abstraction grows exponentially with the objects; split the task into "
+                                  "smaller scenes");
   std::map<std::string, SrcLoc> seen;
   std::vector<std::string> location_names;
   for (const Location& l : s.locations) location_names.push_back(l.name);
@@ -1019,8 +1094,9 @@ void Loader::objects(const Entry& e, Scene& s) {
     if (named) s.objects.push_back(std::move(o));
   }
   // An object cannot start on a location whose supports are empty (`supported_by`).
+  // (Quadratic: skipped when the scene is already refused for having too many objects.)
   for (const Object& o : s.objects) {
-    if (o.initial < 0) continue;
+    if (o.initial < 0 || !within) continue;
     for (int sup : s.locations[static_cast<std::size_t>(o.initial)].supported_by) {
       bool held = std::any_of(s.objects.begin(), s.objects.end(), [&](const Object& x) { return x.initial == sup; });
       if (!held)
@@ -1050,7 +1126,9 @@ void Loader::else_region(const Entry& e, Scene& s) {
     if (auto v = numbers(z->value, loc(z->key_node), "`size`", 2, Sign::Positive)) r.size = {(*v)[0], (*v)[1]};
   }
   if (const Entry* n = f->find("samples")) {
-    if (auto v = integer(n->value, loc(n->key_node), "`samples`", 1, std::numeric_limits<int>::max()))
+    if (auto v = bounded_count(*n, "`samples`", 1, limits::kMaxElseSamples,
+                               "every Else sample is a position of the abstraction and a roadmap endpoint per "
+                               "grasp; a handful (the default is 4) suffices"))
       r.samples = static_cast<int>(*v);
   }
   if (const Entry* m = f->find("min_separation")) {
@@ -1061,8 +1139,12 @@ void Loader::else_region(const Entry& e, Scene& s) {
 
 void Loader::grasps(const Entry& e, Scene& s) {
   SrcLoc kl = loc(e.key_node);
+  grasps_loc_ = kl;
   auto items = list(e.value, kl, "`grasps`");
   if (!items) return;
+  list_within(*items, kl, "grasps", limits::kMaxGrasps,
+              "every grasp adds a roadmap per object shape and an endpoint at every position; keep the few "
+              "grasps the task needs");
   std::map<std::string, SrcLoc> seen;
   for (const YAML::Node& i : *items) {
     SrcLoc il = vloc(i, kl);
@@ -1145,7 +1227,6 @@ void Loader::planner(const Entry& e, Scene& s) {
   auto f = map(e.value, kl, "`planner`",
                {"algorithm", "milestones", "neighbors", "seed", "resolution", "threads", "ik_timeout"}, {});
   if (!f) return;
-  constexpr long long kIntMax = std::numeric_limits<int>::max();
   if (const Entry* x = f->find("algorithm")) {
     if (auto v = string(x->value, loc(x->key_node), "`algorithm`")) {
       if (*v == "recursive") s.planner.algorithm = PlannerSpec::Algorithm::Recursive;
@@ -1158,18 +1239,43 @@ void Loader::planner(const Entry& e, Scene& s) {
     }
   }
   if (const Entry* x = f->find("milestones"))
-    if (auto v = integer(x->value, loc(x->key_node), "`milestones`", 1, kIntMax)) s.planner.milestones = static_cast<int>(*v);
+    if (auto v = bounded_count(*x, "`milestones`", 1, limits::kMaxMilestones,
+                               "every roadmap keeps this many configurations, each joined to its nearest "
+                               "neighbours; 2000 (the default) to 20000 suffice for a 6-joint arm"))
+      s.planner.milestones = static_cast<int>(*v);
   if (const Entry* x = f->find("neighbors"))
-    if (auto v = integer(x->value, loc(x->key_node), "`neighbors`", 1, kIntMax)) s.planner.neighbors = static_cast<int>(*v);
+    if (auto v = bounded_count(*x, "`neighbors`", 1, limits::kMaxNeighbors,
+                               "each milestone gets this many candidate edges; 10 to 30 is typical (the default "
+                               "is 12)"))
+      s.planner.neighbors = static_cast<int>(*v);
   if (const Entry* x = f->find("seed"))
     if (auto v = integer(x->value, loc(x->key_node), "`seed`", 0, std::numeric_limits<long long>::max()))
       s.planner.seed = static_cast<std::uint64_t>(*v);
-  if (const Entry* x = f->find("resolution"))
-    if (auto v = number(x->value, loc(x->key_node), "`resolution`", Sign::Positive)) s.planner.resolution = *v;
+  if (const Entry* x = f->find("resolution")) {
+    if (auto v = number(x->value, loc(x->key_node), "`resolution`", Sign::Positive)) {
+      if (*v < limits::kMinResolution)
+        limit_error(vloc(x->value, loc(x->key_node)),
+                    "`resolution` " + num(*v) + " rad is finer than the limit of " + num(limits::kMinResolution) +
+                        " rad",
+                    "edges are collision-checked every `resolution` rad (witnesses at a quarter of it), so the "
+                    "work grows with 1 / resolution; the default is 0.01");
+      else
+        s.planner.resolution = *v;
+    }
+  }
   if (const Entry* x = f->find("threads"))
-    if (auto v = integer(x->value, loc(x->key_node), "`threads`", 0, kIntMax)) s.planner.threads = static_cast<int>(*v);
-  if (const Entry* x = f->find("ik_timeout"))
-    if (auto v = number(x->value, loc(x->key_node), "`ik_timeout`", Sign::Positive)) s.planner.ik_timeout = *v;
+    if (auto v = bounded_count(*x, "`threads`", 0, limits::kMaxThreads, "use `threads: 0` for all cores"))
+      s.planner.threads = static_cast<int>(*v);
+  if (const Entry* x = f->find("ik_timeout")) {
+    if (auto v = number(x->value, loc(x->key_node), "`ik_timeout`", Sign::Positive)) {
+      if (*v > limits::kMaxIkTimeout)
+        limit_error(vloc(x->value, loc(x->key_node)),
+                    "`ik_timeout` is " + num(*v) + " s; the limit is " + num(limits::kMaxIkTimeout) + " s",
+                    "one IK query takes milliseconds; the default is 1 s");
+      else
+        s.planner.ik_timeout = *v;
+    }
+  }
 }
 
 /// Maps every byte of a scalar's value to its place in the file. yaml-cpp gives the place
@@ -1235,6 +1341,11 @@ void Loader::task(const Entry& e, Scene& s) {
       if (*v < 0)
         error(vloc(x->value, l), "the number of human moves k must not be negative, not " + what_is(x->value),
               "k = 0 means the human never interferes");
+      else if (*v > limits::kMaxHumanMoves)
+        limit_error(vloc(x->value, l),
+                    "the number of human moves k is " + std::to_string(*v) + "; the limit is " +
+                        std::to_string(limits::kMaxHumanMoves),
+                    "the game has a copy of every state per remaining human move; a few moves are typical");
       else
         s.task.human_moves = static_cast<int>(*v);
     }
@@ -1456,6 +1567,21 @@ std::optional<Scene> Loader::run() {
               (s.costs.joint_weights.size() == 1 ? " value" : " values") + " but `robot.joints` names " +
               std::to_string(s.robot.joints.size()) + " joints",
           "give one weight per planning joint, in the same order");
+  }
+  // Roadmap endpoints: home and one pre-grasp per (position, grasp); every roadmap plans
+  // between every pair of them (docs/rscene.md "Limits").
+  {
+    const std::size_t samples = s.else_region ? static_cast<std::size_t>(s.else_region->samples) : 0;
+    const std::size_t positions = s.locations.size() + samples;
+    const std::size_t endpoints = 1 + positions * s.grasps.size();
+    if (endpoints > limits::kMaxEndpoints)
+      limit_error(grasps_loc_,
+                  "the scene has " + std::to_string(endpoints) + " roadmap endpoints (1 + (" +
+                      std::to_string(s.locations.size()) + " locations + " + std::to_string(samples) +
+                      " Else samples) x " + std::to_string(s.grasps.size()) + " grasps); the limit is " +
+                      std::to_string(limits::kMaxEndpoints),
+                  "every roadmap plans a path between every two endpoints; use fewer locations, Else samples "
+                  "or grasps");
   }
   diags.sort();
   if (diags.has_errors()) return std::nullopt;

@@ -53,13 +53,13 @@ int cmd_check(const std::string& path) {
   std::optional<Scene> scene = load_scene(path, fm, diags, sources);
   if (!scene) {
     print_diags(diags, sources);
-    return kInput;
+    return has_resource_limit_error(diags) ? kResource : kInput;
   }
   WorldOptions wopts;
   wopts.compute_grasps = false;
   std::unique_ptr<World> world = World::build(*scene, diags, wopts);
   print_diags(diags, sources);
-  if (!world) return kInput;
+  if (!world) return has_resource_limit_error(diags) ? kResource : kInput;
   std::cout << describe_scene(*scene) << describe_world(*world);
   std::cout << "ok: " << path << " is a valid scene\n";
   return kOk;

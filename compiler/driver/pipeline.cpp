@@ -91,6 +91,8 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
     c->stages.push_back({name, since(t0), std::move(sizes)});
   };
   auto fail = [&](CompileResult::Status st) {
+    // A scene, world or costmap failure because a resource limit was exceeded is exit 4.
+    if (st == CompileResult::Status::InputError && has_resource_limit_error(diags)) st = CompileResult::Status::ResourceLimit;
     c->status = st;
     return std::move(c);
   };

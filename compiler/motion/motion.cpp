@@ -43,6 +43,16 @@ std::string roadmap_name(const World& world, int shape, int grasp) {
 
 std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagnostics& diags,
                                   const CostmapOptions& opts, CostmapStats* stats) {
+  // The planner's place, or the robot's when the scene has no `planner` section.
+  const SrcLoc& where = scene.planner.loc.line > 0 ? scene.planner.loc : scene.robot.loc;
+  // The loader enforces the limit; a --milestones override reaches here unchecked.
+  if (scene.planner.milestones > limits::kMaxMilestones) {
+    diags.error(where,
+                std::string(kResourceLimitPrefix) + "planner.milestones is " + std::to_string(scene.planner.milestones) +
+                    "; the limit is " + std::to_string(limits::kMaxMilestones),
+                "2000 (the default) to 20000 milestones suffice for a 6-joint arm");
+    return std::nullopt;
+  }
   Costmap cm;
   cm.algorithm = scene.planner.algorithm;
   cm.num_locations = world.num_locations();
@@ -120,6 +130,31 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     const std::string stage = "roadmap " + info.name;
     if (opts.progress) rp.progress = [&](std::size_t d, std::size_t t) { opts.progress(stage, d, t); };
     motion::Roadmap rm = motion::build_roadmap(space, ends, rp);
+    if (rm.short_of_target) {
+      // Bounded growth (issue 7): a roadmap this sparse cannot stand for the free space.
+      std::size_t valid_endpoints = 0;
+      for (std::uint32_t v : rm.endpoint_vertex) valid_endpoints += v != motion::kNoVertex ? 1 : 0;
+      const std::size_t kept = rm.num_vertices() - valid_endpoints;
+      std::string why;
+      if (rm.attempts >= rm.max_attempts)
+        why = " (the limit): the free space is too small";
+      else if (kept == 0)
+        why = ", none of them collision-free: the free space is too small (growth stopped early; the limit is " +
+              std::to_string(rm.max_attempts) + " attempts)";
+      else
+        why = ", " + std::to_string(kept) + " of them collision-free: the free space is too small (at that rate " +
+              std::to_string(rm.target) + " milestones would take more than the limit of " +
+              std::to_string(rm.max_attempts) + " attempts)";
+      diags.error(where,
+                  std::string(kResourceLimitPrefix) + "roadmap `" + info.name + "`: only " +
+                      std::to_string(rm.num_vertices()) + " of " + std::to_string(rm.target) + " milestones after " +
+                      std::to_string(rm.attempts) + " sampling attempts" + why,
+                  std::string(shape < 0 ? "almost every configuration of the robot"
+                                        : "almost every configuration holding the object") +
+                      " collides (with an obstacle, itself or the held object); check the obstacles' poses and "
+                      "sizes, the joint limits and `allowed_collisions`, or lower `planner.milestones`");
+      return std::nullopt;
+    }
 
     // Start-goal pairs: free hand home<->all and (p,g)<->(p',g'); holding (p,g)<->(p',g).
     // Only a < b is planned; b -> a reuses the reversed witness (the metric is symmetric).

@@ -298,8 +298,11 @@ Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<
     SeededSampler sampler(ss.get(), seed32(params.seed));
     ob::State* st = ss->allocState();
     std::size_t tries = 0;
-    const std::size_t max_tries = 200 * target + 10000;
-    while (rm.states.size() / dof < target && tries < max_tries) {
+    const std::size_t max_tries = params.max_attempts > 0
+                                      ? params.max_attempts
+                                      : limits::kSampleAttemptsPerMilestone * target + limits::kSampleAttemptsBase;
+    bool hopeless = false;
+    while (rm.states.size() / dof < target && tries < max_tries && !hopeless) {
       const std::size_t need = target - rm.states.size() / dof;
       const std::size_t batch = std::max<std::size_t>(64, need + need / 2);
       std::vector<double> cand(batch * dof);
@@ -320,9 +323,23 @@ Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<
           rm.states.insert(rm.states.end(), cand.begin() + static_cast<std::ptrdiff_t>(b * dof),
                            cand.begin() + static_cast<std::ptrdiff_t>((b + 1) * dof));
       report(rm.states.size() / dof);
+      // Early, deterministic give-up: at the acceptance rate seen so far the remaining
+      // milestones would need more than twice the attempts left (none accepted: never).
+      const std::size_t have = rm.states.size() / dof;
+      if (have < target && tries >= limits::kSampleAttemptsBase) {
+        const std::size_t kept = have - num_endpoint_vertices;
+        const double need_more = kept == 0 ? std::numeric_limits<double>::infinity()
+                                           : static_cast<double>(target - have) * static_cast<double>(tries) /
+                                                 static_cast<double>(kept);
+        hopeless = static_cast<double>(tries) + need_more > 2.0 * static_cast<double>(max_tries);
+      }
     }
     ss->freeState(st);
+    rm.attempts = tries;
+    rm.max_attempts = max_tries;
   }
+  rm.target = target;
+  rm.short_of_target = rm.states.size() / dof < target;
   const std::size_t n = rm.states.size() / dof;
 
   // 3. k-nearest candidate edges (OMPL nearest neighbours, by the cost metric), as (u < v).

@@ -63,6 +63,9 @@ struct RoadmapParams {
   int threads = 1;
   CostMetric metric;
   ProgressFn progress;
+  /// Sampling attempts at most (a deterministic bound on growth, issue 7); 0 means
+  /// limits::kSampleAttemptsPerMilestone * milestones + limits::kSampleAttemptsBase.
+  std::size_t max_attempts = 0;
 };
 
 /// An undirected roadmap: milestones and their k-nearest candidate edges. Edges are
@@ -81,6 +84,13 @@ struct Roadmap {
   std::vector<std::uint32_t> adj;
   std::size_t collision_checks = 0;           ///< spent on milestone sampling
   double seconds = 0;
+  std::size_t target = 0;                     ///< milestones wanted (RoadmapParams::milestones)
+  std::size_t attempts = 0;                   ///< uniform samples drawn (validity-checked)
+  std::size_t max_attempts = 0;               ///< the bound that applied
+  /// Growth stopped before `target`: the attempts ran out, or after
+  /// limits::kSampleAttemptsBase attempts the acceptance rate showed that the rest would
+  /// need more than twice max_attempts. num_vertices() < target then.
+  bool short_of_target = false;
 
   [[nodiscard]] std::size_t num_vertices() const { return dof == 0 ? 0 : states.size() / dof; }
   [[nodiscard]] const double* state(std::uint32_t v) const { return states.data() + static_cast<std::size_t>(v) * dof; }
@@ -91,7 +101,9 @@ struct Roadmap {
 /// `endpoints` first (paper Alg. 2 line 2: L+ and home are milestones), then seeded
 /// uniform valid samples up to `milestones` vertices; each vertex is joined to its k
 /// nearest (by the cost metric; 2k for endpoints), and every endpoint to every other
-/// endpoint. Edges are not checked here.
+/// endpoint. Edges are not checked here. Growth is bounded by params.max_attempts sampling
+/// attempts (deterministic; see Roadmap::short_of_target): when the free space is tiny the
+/// roadmap ends short of its target, quickly, and the caller reports it.
 /// Deterministic for a given seed, whatever the thread count.
 Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<Config>>& endpoints,
                       const RoadmapParams& params);

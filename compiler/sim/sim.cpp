@@ -11,8 +11,10 @@
 #include <tuple>
 
 #include <assimp/Importer.hpp>
+#include <fcl/fcl.h>
 #include <assimp/scene.h>
 
+#include "compiler/motion/online_planner.hpp"
 #include "compiler/motion/roadmap.hpp"
 #include "rsc/executive.hpp"
 
@@ -84,11 +86,13 @@ std::string xy_text(const Eigen::Isometry3d& t) {
 
 class ValueOracle {
  public:
-  ValueOracle(const rt::StrategyTable& t, const rt::Executive& ex, const GameSolution* sol)
-      : t_(t), ex_(ex), sol_(sol) {}
+  ValueOracle(const Scene& scene, const rt::StrategyTable& t, const rt::Executive& ex, const GameSolution* sol)
+      : scene_(scene), t_(t), ex_(ex), sol_(sol) {}
 
   /// The abstract human moves from v in the abstraction's order: (object, target) with ELSE
-  /// (-1) first; an object in the hand never moves; a location target must be free.
+  /// (-1) first; an object in the hand never moves; a location target must be free; nothing
+  /// may be left resting on an empty location (`supported_by`, docs/architecture.md: such
+  /// moves are not in the game).
   struct Move {
     std::uint32_t object = 0;
     int target = -1;
@@ -105,7 +109,7 @@ class ValueOracle {
         Move m{i, tg, v};
         m.to.loc[i] = tg < 0 ? L : static_cast<std::uint32_t>(tg);
         if (m.to.ee.kind == rt::EeKind::At && m.to.ee.object == i) m.to.ee = rt::Ee::elsewhere();
-        out.push_back(std::move(m));
+        if (supports_hold(m.to)) out.push_back(std::move(m));
       }
     }
     return out;
@@ -139,6 +143,17 @@ class ValueOracle {
   [[nodiscard]] bool accepting(std::uint32_t q) const { return q < t_.dfa.num_states && t_.dfa.accepting[q] != 0; }
 
  private:
+  [[nodiscard]] bool supports_hold(const rt::AbstractState& v) const {
+    const auto L = static_cast<std::uint32_t>(t_.locations.size());
+    std::vector<char> occupied(L, 0);
+    for (std::uint32_t l : v.loc)
+      if (l < L) occupied[l] = 1;
+    for (std::uint32_t l = 0; l < L && l < scene_.locations.size(); ++l)
+      if (occupied[l])
+        for (int sup : scene_.locations[l].supported_by)
+          if (!occupied[static_cast<std::size_t>(sup)]) return false;
+    return true;
+  }
   [[nodiscard]] StateId encode(const rt::AbstractState& v) const {
     const Abstraction& abs = sol_->abstraction();
     AbsState a;
@@ -159,6 +174,7 @@ class ValueOracle {
     return abs.encode(a);
   }
 
+  const Scene& scene_;
   const rt::StrategyTable& t_;
   const rt::Executive& ex_;
   const GameSolution* sol_;
@@ -172,11 +188,22 @@ class Runner {
  public:
   Runner(const Scene& scene, const World& world, std::shared_ptr<const rt::StrategyTable> table,
          const GameSolution* sol, const SimOptions& opts)
-      : scene_(scene), world_(world), t_(*table), ex_(table), oracle_(t_, ex_, sol), opts_(opts),
+      : scene_(scene), world_(world), t_(*table), ex_(table), oracle_(scene, t_, ex_, sol), opts_(opts),
         checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)) {
     L_ = world.num_locations();
     P_ = world.num_positions();
     n_ = static_cast<int>(scene.objects.size());
+    for (const Object& o : scene.objects) {
+      std::shared_ptr<fcl::CollisionGeometryd> g;
+      switch (o.shape.kind) {
+        case Shape::Kind::Box: g = std::make_shared<fcl::Boxd>(o.shape.size[0], o.shape.size[1], o.shape.size[2]); break;
+        case Shape::Kind::Cylinder: g = std::make_shared<fcl::Cylinderd>(o.shape.radius, o.shape.length); break;
+        case Shape::Kind::Sphere: g = std::make_shared<fcl::Sphered>(o.shape.radius); break;
+        case Shape::Kind::Capsule: g = std::make_shared<fcl::Capsuled>(o.shape.radius, o.shape.length); break;
+        case Shape::Kind::Mesh: break;  // meshes: min_separation only
+      }
+      object_geoms_.push_back(std::move(g));
+    }
   }
 
   SimRun run(int index, bool keep_trace);
@@ -187,6 +214,15 @@ class Runner {
     std::vector<Eigen::Isometry3d> frame;  // object frames (the held one follows the TCP)
     Config q;
     int held = -1, grasp = -1;
+    /// The joints were reached by a run-time planned motion (no witness starts there).
+    bool q_runtime = false;
+  };
+  /// The hand stands at the run-time pre-grasp of `object` (at `frame`, an off-sample Else
+  /// pose) with `grasp`, reached by a run-time planned transit.
+  struct RuntimeTarget {
+    int object = -1, grasp = -1;
+    Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+    Config q;
   };
 
   [[nodiscard]] Eigen::Isometry3d held_frame(const Config& q, int i, int g) const {
@@ -213,6 +249,25 @@ class Runner {
       if (j != except && j != w_.held &&
           (w_.frame[static_cast<std::size_t>(j)].translation() - c).norm() <= scene_.locations[l].tolerance)
         return true;
+    return false;
+  }
+  // Object i standing at `f` would intersect another object not in the hand (a human cannot
+  // put it there). Meshes are not tested (min_separation only).
+  [[nodiscard]] bool overlaps_other(int i, const Eigen::Isometry3d& f) const {
+    const auto& gi = object_geoms_[static_cast<std::size_t>(i)];
+    if (!gi) return false;
+    fcl::CollisionObjectd a(gi, world_.object_shape_pose(i, f));
+    a.computeAABB();
+    for (int j = 0; j < n_; ++j) {
+      const auto& gj = object_geoms_[static_cast<std::size_t>(j)];
+      if (j == i || j == w_.held || !gj) continue;
+      fcl::CollisionObjectd b(gj, world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)]));
+      b.computeAABB();
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      fcl::collide(&a, &b, req, res);
+      if (res.isCollision()) return true;
+    }
     return false;
   }
   [[nodiscard]] bool near_other(const Eigen::Vector3d& c, int except, double d) const {
@@ -271,6 +326,26 @@ class Runner {
   bool execute(const rt::Decision& d);
   bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
   std::string culprit(const double* a, const double* b);
+  // --- run-time motion planning (paper Sec. V-B)
+  // The observation of the world, through γ extended by the run-time pre-grasp the hand
+  // stands at (the executive's table only knows the canonical ones).
+  rt::ObserveResult observe_world();
+  [[nodiscard]] Eigen::Isometry3d pregrasp_tcp_at(const Eigen::Isometry3d& frame, int g) const;
+  [[nodiscard]] Eigen::Isometry3d grasp_tcp_at(int i, const Eigen::Isometry3d& frame, int g) const;
+  // The pre-grasp configuration of object i standing at its actual (off-sample) pose with
+  // grasp g, and the GRASP primitive's feasibility there; nullopt with `why` otherwise.
+  std::optional<Config> runtime_pregrasp(int i, int g, std::string& why);
+  bool approach_ok(int i, int g, const Config& pre, std::string& why);
+  // Some object not in the hand lies at no position of L+.
+  [[nodiscard]] bool any_off_sample() const;
+  // The witness collides with objects at off-sample Else poses only (and would be free
+  // without them): their names, else empty.
+  std::string blocked_off_sample(const std::vector<std::vector<double>>& path);
+  const motion::Roadmap& online_roadmap();
+  // Plans from the current joints to `target` and follows the path; false (PlanFailed) if
+  // there is none.
+  bool plan_and_follow(const Config& target, const std::string& what, const std::string& reason, int target_object,
+                       int target_grasp);
 
   const Scene& scene_;
   const World& world_;
@@ -283,18 +358,260 @@ class Runner {
   std::uint32_t L_ = 0, P_ = 0;
   int n_ = 0;
   WorldState w_;
+  std::optional<RuntimeTarget> rt_target_;
+  std::map<std::pair<int, int>, motion::Roadmap> roadmaps_;  // (held shape, grasp) or (-1, -1)
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> object_geoms_;  // per object, null for meshes
   SimRun run_;
   Rng rng_;
   bool keep_trace_ = false;
 };
 
 bool Runner::observe(const std::string& after) {
-  rt::ObserveResult r = ex_.observe_continuous(observation());
+  rt::ObserveResult r = observe_world();
   if (!r.ok) {
     issue(SimIssue::ObservationMismatch, "the executive refused the observation after " + after + ": " + r.error);
     return false;
   }
   return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// Run-time motion planning (paper Sec. V-B: Transit and Transfer motions are planned at run
+// time; here only those the compiled witnesses cannot serve; docs/simulate.md).
+
+rt::ObserveResult Runner::observe_world() {
+  const rt::ContinuousObs obs = observation();
+  if (rt_target_ && w_.held < 0) {
+    const RuntimeTarget& rt = *rt_target_;
+    std::optional<rt::AbstractState> v = ex_.classify(obs, nullptr);
+    if (v && v->ee.kind == rt::EeKind::Else && v->loc[static_cast<std::size_t>(rt.object)] == L_ &&
+        same_pose(w_.frame[static_cast<std::size_t>(rt.object)], rt.frame) && max_norm(w_.q, rt.q) <= t_.joint_tolerance) {
+      v->ee = rt::Ee::at(static_cast<std::uint32_t>(rt.object), static_cast<std::uint32_t>(rt.grasp));
+      return ex_.observe_state(*v);
+    }
+  }
+  return ex_.observe_continuous(obs);
+}
+
+// World::pregrasp_tcp(p, g) = raise(p) * pose(p) * X_g with X_g shared by every position
+// (world.hpp); the same X_g at another object frame, taken from position 0.
+Eigen::Isometry3d Runner::pregrasp_tcp_at(const Eigen::Isometry3d& frame, int g) const {
+  const double lift = world_.options().pregrasp_lift;
+  auto raised = [&](const Eigen::Isometry3d& f) {
+    Eigen::Isometry3d r = Eigen::Isometry3d::Identity();
+    r.translation() = f.linear() * Eigen::Vector3d(0, 0, lift);
+    return r * f;
+  };
+  return raised(frame) * raised(world_.position_pose(0)).inverse() * world_.pregrasp_tcp(0, g);
+}
+
+Eigen::Isometry3d Runner::grasp_tcp_at(int i, const Eigen::Isometry3d& frame, int g) const {
+  return frame * world_.position_pose(0).inverse() * world_.grasp_tcp(i, 0, g);
+}
+
+// The GRASP primitive at object i's actual pose, as World checks it at the positions of L+
+// (World::grasp_ok: pre-grasp clear of the object, the object held there clear, the straight
+// TCP line pre-grasp -> grasp followed by IK at approach_step with joint jumps at most
+// max_joint_step, free hand and held object lifted by place_lift collision-free) — here
+// against the other objects' actual poses as well.
+bool Runner::approach_ok(int i, int g, const Config& pre, std::string& why) {
+  const WorldOptions& wo = world_.options();
+  const int s = world_.object_shape(i);
+  const Eigen::Isometry3d f = w_.frame[static_cast<std::size_t>(i)];
+  std::vector<std::pair<int, Eigen::Isometry3d>> others;
+  for (int j = 0; j < n_; ++j)
+    if (j != i && j != w_.held)
+      others.emplace_back(world_.object_shape(j), world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)]));
+  auto with_target = others;
+  with_target.emplace_back(s, world_.object_shape_pose(i, f));
+  checker_->clear_attached();
+  checker_->set_objects(with_target);
+  bool ok = checker_->valid(pre);
+  if (!ok) why = "the hand at the pre-grasp collides";
+  checker_->set_objects(others);
+  if (ok) {
+    checker_->set_attached(s, g);
+    ok = checker_->valid(pre);
+    checker_->clear_attached();
+    if (!ok) why = "the object held at the pre-grasp collides";
+  }
+  const Eigen::Isometry3d a = pregrasp_tcp_at(f, g), b = grasp_tcp_at(i, f, g);
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  const double len = (b.translation() - a.translation()).norm();
+  const int n = std::max({1, static_cast<int>(std::ceil(len / wo.approach_step)),
+                          static_cast<int>(std::ceil(qa.angularDistance(qb) / 0.05))});
+  Eigen::Isometry3d lift = Eigen::Isometry3d::Identity();
+  lift.translation() = f.linear() * Eigen::Vector3d(0, 0, wo.place_lift);
+  Config q = pre;
+  for (int k = 1; k <= n && ok; ++k) {
+    const double u = static_cast<double>(k) / n;
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.translation() = (1 - u) * a.translation() + u * b.translation();
+    target.linear() = qa.slerp(u, qb).toRotationMatrix();
+    std::optional<Config> next = world_.ik(target, q);
+    if (!next) {
+      why = "no IK solution along the approach";
+      ok = false;
+      break;
+    }
+    if (max_norm(*next, q) > wo.max_joint_step) {
+      why = "the approach needs a joint jump";
+      ok = false;
+      break;
+    }
+    // Which part of the world a failed check hits: the other objects or the static world.
+    auto with_whom = [&](bool attached) {
+      checker_->set_objects({});
+      if (attached) checker_->set_attached(s, g), checker_->set_attached_offset(lift);
+      const bool static_ok = checker_->valid(*next);
+      checker_->set_attached_offset(Eigen::Isometry3d::Identity());
+      checker_->clear_attached();
+      checker_->set_objects(others);
+      return std::string(static_ok ? " (with another object)" : " (with a static obstacle or the robot)");
+    };
+    checker_->clear_attached();
+    if (!checker_->valid(*next)) {
+      why = "the approach collides" + with_whom(false);
+      ok = false;
+      break;
+    }
+    checker_->set_attached(s, g);
+    checker_->set_attached_offset(lift);
+    ok = checker_->valid(*next);
+    checker_->set_attached_offset(Eigen::Isometry3d::Identity());
+    checker_->clear_attached();
+    if (!ok) why = "the lift with the object collides" + with_whom(true);
+    q = *next;
+  }
+  set_world_objects(-1);
+  return ok;
+}
+
+std::optional<Config> Runner::runtime_pregrasp(int i, int g, std::string& why) {
+  const Eigen::Isometry3d tcp = pregrasp_tcp_at(w_.frame[static_cast<std::size_t>(i)], g);
+  std::optional<Config> pre = world_.canonical_ik(tcp);
+  if (!pre) {
+    why = "no collision-free IK solution for the pre-grasp";
+    return std::nullopt;
+  }
+  if (!approach_ok(i, g, *pre, why)) return std::nullopt;
+  return pre;
+}
+
+bool Runner::any_off_sample() const {
+  for (int j = 0; j < n_; ++j)
+    if (j != w_.held && position_of(w_.frame[static_cast<std::size_t>(j)]) < 0) return true;
+  return false;
+}
+
+std::string Runner::blocked_off_sample(const std::vector<std::vector<double>>& path) {
+  const double res = scene_.planner.resolution;
+  auto free_with = [&](bool with_off) {
+    std::vector<std::pair<int, Eigen::Isometry3d>> objs;
+    for (int j = 0; j < n_; ++j) {
+      if (j == w_.held) continue;
+      const Eigen::Isometry3d& f = w_.frame[static_cast<std::size_t>(j)];
+      if (!with_off && position_of(f) < 0) continue;
+      objs.emplace_back(world_.object_shape(j), world_.object_shape_pose(j, f));
+    }
+    checker_->set_objects(std::move(objs));
+    bool ok = true;
+    for (std::size_t k = 0; k + 1 < path.size() && ok; ++k) ok = checker_->motion_valid(path[k].data(), path[k + 1].data(), res);
+    if (path.size() == 1) ok = checker_->valid(path.front());
+    return ok;
+  };
+  set_world_objects(-1);
+  std::string who;
+  if (!free_with(true) && free_with(false)) {
+    for (int j = 0; j < n_; ++j)
+      if (j != w_.held && position_of(w_.frame[static_cast<std::size_t>(j)]) < 0)
+        who += (who.empty() ? "" : ", ") + scene_.objects[static_cast<std::size_t>(j)].name + " at " + where(j);
+  }
+  set_world_objects(-1);
+  return who;
+}
+
+// One roadmap per attachment, valid against the static obstacles (paper Alg. 2 line 2),
+// seeded from the simulation seed and the attachment only: every run and every worker
+// thread sees the same roadmap, so results do not depend on the run order or -j.
+class StaticSpaceChecker : public motion::SpaceChecker {
+ public:
+  StaticSpaceChecker(const World& world, int shape, int grasp) : checker_(world.make_checker()) {
+    if (shape >= 0 && grasp >= 0) checker_->set_attached(shape, grasp);
+  }
+  bool valid(const Config& q) override { return checker_->valid(q); }
+  std::vector<std::uint32_t> colliding_positions(const Config&, const std::vector<std::uint32_t>&) override { return {}; }
+  [[nodiscard]] std::size_t checks() const override { return static_cast<std::size_t>(checker_->checks()); }
+
+ private:
+  std::unique_ptr<CollisionChecker> checker_;
+};
+
+const motion::Roadmap& Runner::online_roadmap() {
+  const int shape = w_.held >= 0 ? world_.object_shape(w_.held) : -1;
+  const int grasp = w_.held >= 0 ? w_.grasp : -1;
+  const auto key = std::pair(shape, grasp);
+  if (auto it = roadmaps_.find(key); it != roadmaps_.end()) return it->second;
+  motion::MotionSpace space;
+  space.lower = world_.lower();
+  space.upper = world_.upper();
+  space.num_positions = 0;
+  const World& world = world_;
+  space.make_checker = [&world, shape, grasp]() -> std::unique_ptr<motion::SpaceChecker> {
+    return std::make_unique<StaticSpaceChecker>(world, shape, grasp);
+  };
+  motion::RoadmapParams rp;
+  rp.milestones = static_cast<std::size_t>(opts_.online_milestones > 0 ? opts_.online_milestones
+                                                                       : std::min(scene_.planner.milestones, 1000));
+  rp.neighbors = scene_.planner.neighbors;
+  Rng seeder;
+  seeder.s = opts_.seed ^ (0xA24BAED4963EE407ull * static_cast<std::uint64_t>(scene_.planner.seed + 1)) ^
+             (0x9FB21C651E98DF25ull * static_cast<std::uint64_t>((shape + 2) * 1024 + grasp + 2));
+  rp.seed = seeder.next();
+  rp.resolution = scene_.planner.resolution > 0 ? scene_.planner.resolution : 0.01;
+  rp.threads = 1;
+  rp.metric = metric_;
+  return roadmaps_.emplace(key, motion::build_roadmap(space, {}, rp)).first->second;
+}
+
+bool Runner::plan_and_follow(const Config& target, const std::string& what, const std::string& reason,
+                             int target_object, int target_grasp) {
+  const motion::Roadmap& rm = online_roadmap();
+  set_world_objects(-1);
+  if (!checker_->valid(target)) {
+    const std::string who = culprit(target.data(), target.data());
+    issue(SimIssue::PlanFailed, what + ": " + reason + "; the target configuration itself collides with " + who);
+    return false;
+  }
+  motion::OnlineParams op;
+  op.neighbors = scene_.planner.neighbors;
+  op.resolution = scene_.planner.resolution > 0 ? scene_.planner.resolution : 0.01;
+  op.recheck_resolution = op.resolution / 4;
+  CollisionChecker& c = *checker_;
+  auto path = motion::plan_online(
+      rm, metric_, w_.q, target, [&c](const double* q) { return c.valid(q); },
+      [&c](const double* a, const double* b, double step) { return c.motion_valid(a, b, step); }, op);
+  if (!path) {
+    issue(SimIssue::PlanFailed, what + ": " + reason + "; run-time planning found no collision-free path (" +
+                                    std::to_string(rm.num_vertices()) + " milestones)");
+    return false;
+  }
+  PlannedMotion pm;
+  pm.action = what;
+  pm.reason = reason;
+  pm.path = *path;
+  for (std::size_t k = 0; k + 1 < path->size(); ++k)
+    pm.cost += metric_((*path)[k].data(), (*path)[k + 1].data(), static_cast<std::uint32_t>(world_.dof()));
+  for (int j = 0; j < n_; ++j)
+    if (j != w_.held)
+      pm.objects.emplace_back(j, world_.object_shape(j), world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)]));
+  if (w_.held >= 0) pm.held_shape = world_.object_shape(w_.held), pm.held_grasp = w_.grasp;
+  pm.target_object = target_object;
+  pm.target_grasp = target_grasp;
+  if (target_object >= 0) pm.target_frame = w_.frame[static_cast<std::size_t>(target_object)];
+  ++run_.planned_motions;
+  run_.planned.push_back(std::move(pm));
+  return follow(*path, what + " [run-time planned: " + reason + "]");
 }
 
 bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std::string& how) {
@@ -320,7 +637,8 @@ bool Runner::free_else_sample(int i, Eigen::Isometry3d& out) const {
 }
 
 // A uniformly random pose in the Else region (region orientation), at least min_separation
-// from every location and every other object, not touching the robot; up to 50 draws.
+// from every location and every other object (frame origins), not intersecting another
+// object, not touching the robot; up to 50 draws.
 bool Runner::random_else_pose(int i, Eigen::Isometry3d& out) {
   if (!scene_.else_region) return false;
   const ElseRegion& er = *scene_.else_region;
@@ -332,7 +650,7 @@ bool Runner::random_else_pose(int i, Eigen::Isometry3d& out) {
     bool ok = !near_other(f.translation(), i, er.min_separation);
     for (std::uint32_t l = 0; l < L_ && ok; ++l)
       ok = (world_.position_pose(l).translation() - f.translation()).norm() >= er.min_separation;
-    if (ok && placement_ok(i, f)) {
+    if (ok && !overlaps_other(i, f) && placement_ok(i, f)) {
       out = f;
       return true;
     }
@@ -453,14 +771,17 @@ void Runner::human_turn(int step) {
 std::string Runner::culprit(const double* a, const double* b) {
   const double res = scene_.planner.resolution;
   std::string who;
-  for (int j = 0; j < n_; ++j) {
-    if (j == w_.held) continue;
-    checker_->set_objects({{world_.object_shape(j), world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)])}});
-    if (!checker_->motion_valid(a, b, res)) who += (who.empty() ? "" : ", ") + scene_.objects[static_cast<std::size_t>(j)].name + " at " + where(j);
-  }
-  if (who.empty()) {
-    checker_->set_objects({});
-    who = checker_->motion_valid(a, b, res) ? "the objects together" : "a static obstacle or the robot itself";
+  checker_->set_objects({});
+  if (!checker_->motion_valid(a, b, res)) {
+    who = "a static obstacle or the robot itself";
+  } else {
+    for (int j = 0; j < n_; ++j) {
+      if (j == w_.held) continue;
+      checker_->set_objects({{world_.object_shape(j), world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)])}});
+      if (!checker_->motion_valid(a, b, res))
+        who += (who.empty() ? "" : ", ") + scene_.objects[static_cast<std::size_t>(j)].name + " at " + where(j);
+    }
+    if (who.empty()) who = "the objects together";
   }
   set_world_objects(-1);
   return who;
@@ -518,48 +839,100 @@ bool Runner::execute(const rt::Decision& d) {
     case rt::ActionKind::Transit:
     case rt::ActionKind::Transfer: {
       // The target configuration: the canonical pre-grasp of the object's actual position
-      // (transit) or the pre-place of the location (transfer).
+      // (transit) or the pre-place of the location (transfer); for an object at an Else pose
+      // that is no sample, its pre-grasp there, computed now (paper Sec. V-B).
       int p = -1;
+      Config target;
+      bool runtime_target = false;
       if (a.kind == rt::ActionKind::Transit) {
         p = position_of(w_.frame[a.object]);
         if (p < 0) {
-          issue(SimIssue::OffSampleElse, d.name + ": " + name + " is at " + where(i) +
-                                             ", not at a location or an Else sample: the witness motions end at the samples");
-          return false;
+          std::string why;
+          std::optional<Config> pre = runtime_pregrasp(i, static_cast<int>(a.grasp), why);
+          if (!pre) {
+            issue(SimIssue::UnreachableElse, d.name + ": " + name + " is at " + where(i) + ", an Else pose that is not a sample, where " +
+                                                 scene_.grasps[a.grasp].name + " is infeasible: " + why);
+            return false;
+          }
+          target = std::move(*pre);
+          runtime_target = true;
         }
       } else {
         p = static_cast<int>(a.location);
       }
-      const std::vector<double>* target = grasp_config(static_cast<std::uint32_t>(p), a.grasp, a.object);
-      if (!target) {
-        issue(SimIssue::NoWitness, d.name + ": no canonical pre-grasp configuration for " + world_.position_name(static_cast<std::uint32_t>(p)));
-        return false;
+      if (!runtime_target) {
+        const std::vector<double>* cfg = grasp_config(static_cast<std::uint32_t>(p), a.grasp, a.object);
+        if (!cfg) {
+          issue(SimIssue::NoWitness, d.name + ": no canonical pre-grasp configuration for " + world_.position_name(static_cast<std::uint32_t>(p)));
+          return false;
+        }
+        target = *cfg;
       }
-      if (max_norm(w_.q, *target) <= kExact) return follow({w_.q}, d.name);  // already there
-      // The decision's motion if it fits, else another witness of the row from here to there.
-      std::vector<const std::vector<std::vector<double>>*> cands;
-      if (!d.motion.empty()) cands.push_back(&d.motion);
-      if (d.row >= 0)
-        for (std::uint32_t pi : t_.rows[static_cast<std::size_t>(d.row)].paths) cands.push_back(&t_.paths[pi].waypoints);
-      for (const auto* c : cands)
-        if (!c->empty() && max_norm(c->front(), w_.q) <= kExact && max_norm(c->back(), *target) <= kExact)
-          return follow(*c, d.name);
-      issue(SimIssue::NoWitness, d.name + ": no witness motion of the row goes from the current joints to " +
-                                     world_.position_name(static_cast<std::uint32_t>(p)) +
-                                     (d.motion.empty() ? " (the decision has no motion)" : ""));
-      return false;
+      auto arrived = [&](bool ok) {
+        w_.q_runtime = runtime_target;
+        if (runtime_target) rt_target_ = RuntimeTarget{i, static_cast<int>(a.grasp), w_.frame[a.object], target};
+        else rt_target_.reset();
+        return ok;
+      };
+      if (max_norm(w_.q, target) <= kExact) return arrived(follow({w_.q}, d.name));  // already there
+      std::string reason;
+      if (runtime_target) {
+        reason = name + " is at an off-sample Else pose " + xy_text(w_.frame[a.object]);
+      } else {
+        // The decision's motion if it fits, else another witness of the row from here to there.
+        std::vector<const std::vector<std::vector<double>>*> cands;
+        if (!d.motion.empty()) cands.push_back(&d.motion);
+        if (d.row >= 0)
+          for (std::uint32_t pi : t_.rows[static_cast<std::size_t>(d.row)].paths) cands.push_back(&t_.paths[pi].waypoints);
+        const std::vector<std::vector<double>>* fit = nullptr;
+        for (const auto* c : cands)
+          if (!c->empty() && max_norm(c->front(), w_.q) <= kExact && max_norm(c->back(), target) <= kExact) {
+            fit = c;
+            break;
+          }
+        if (fit) {
+          // A witness assumes the objects in Else stand at the samples; one that only objects
+          // at other Else poses block is replaced by a run-time plan (a collision with anything
+          // else is executed and reported).
+          const std::string blockers = any_off_sample() ? blocked_off_sample(*fit) : std::string();
+          if (blockers.empty()) return arrived(follow(*fit, d.name));
+          reason = "the witness is blocked by " + blockers;
+        } else if (w_.q_runtime) {
+          reason = "no witness starts at the joints a run-time motion ended at";
+        } else {
+          issue(SimIssue::NoWitness, d.name + ": no witness motion of the row goes from the current joints to " +
+                                         world_.position_name(static_cast<std::uint32_t>(p)) +
+                                         (d.motion.empty() ? " (the decision has no motion)" : ""));
+          return false;
+        }
+      }
+      if (!plan_and_follow(target, d.name, reason, runtime_target ? i : -1, runtime_target ? static_cast<int>(a.grasp) : -1))
+        return false;
+      return arrived(true);
     }
     case rt::ActionKind::Grab: {
       const int p = position_of(w_.frame[a.object]);
       if (p < 0) {
-        issue(SimIssue::OffSampleElse, d.name + ": " + name + " is at " + where(i) + ", not at an Else sample");
-        return false;
+        // At an off-sample Else pose: the hand must be at the run-time pre-grasp of it, and
+        // the primitive still feasible (another object may have been put next to it).
+        if (!rt_target_ || rt_target_->object != i || rt_target_->grasp != static_cast<int>(a.grasp) ||
+            !same_pose(rt_target_->frame, w_.frame[a.object]) || max_norm(rt_target_->q, w_.q) > kExact) {
+          issue(SimIssue::NoWitness, d.name + ": the hand is not at the pre-grasp of " + name + " at " + where(i));
+          return false;
+        }
+        std::string why;
+        if (!approach_ok(i, static_cast<int>(a.grasp), w_.q, why)) {
+          issue(SimIssue::UnreachableElse, d.name + ": " + name + " at " + where(i) + ": " + why);
+          return false;
+        }
+      } else {
+        const std::vector<double>* cfg = grasp_config(static_cast<std::uint32_t>(p), a.grasp, a.object);
+        if (!cfg || max_norm(*cfg, w_.q) > kExact) {
+          issue(SimIssue::NoWitness, d.name + ": the hand is not at the pre-grasp of " + name + " at " + where(i));
+          return false;
+        }
       }
-      const std::vector<double>* cfg = grasp_config(static_cast<std::uint32_t>(p), a.grasp, a.object);
-      if (!cfg || max_norm(*cfg, w_.q) > kExact) {
-        issue(SimIssue::NoWitness, d.name + ": the hand is not at the pre-grasp of " + name + " at " + where(i));
-        return false;
-      }
+      rt_target_.reset();
       w_.held = i;
       w_.grasp = static_cast<int>(a.grasp);
       w_.frame[a.object] = held_frame(w_.q, i, w_.grasp);
@@ -593,6 +966,7 @@ SimRun Runner::run(int index, bool keep_trace) {
   // The initial world: objects at their locations (or their Else pose, else the first free
   // Else sample), the hand empty at home.
   w_ = WorldState{};
+  rt_target_.reset();
   w_.q = world_.home();
   w_.frame.assign(static_cast<std::size_t>(n_), Eigen::Isometry3d::Identity());
   for (int i = 0; i < n_; ++i) {
@@ -642,7 +1016,7 @@ SimRun Runner::run(int index, bool keep_trace) {
       break;
     }
     const rt::AbstractState before = ex_.state();
-    rt::ObserveResult r = ex_.observe_continuous(observation());
+    rt::ObserveResult r = observe_world();
     if (!r.ok || !r.robot_action_confirmed) {
       issue(SimIssue::ObservationMismatch,
             d.name + ": the observation after it " +
@@ -658,8 +1032,13 @@ SimRun Runner::run(int index, bool keep_trace) {
                                       std::to_string(run_.human_moves) + " <= k times");
   if (!run_.guarantee_lost && within_k) {
     if (!run_.completed && !stopped) issue(SimIssue::NotCompleted, "the executive never said done");
-    if (run_.cost > t_.value + kCostSlack)
-      issue(SimIssue::CostOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6));
+    if (run_.cost > t_.value + kCostSlack) {
+      if (run_.planned_motions > 0)
+        issue(SimIssue::PlannedOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6) + " with " +
+                                              std::to_string(run_.planned_motions) + " run-time planned motion(s)");
+      else
+        issue(SimIssue::CostOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6));
+    }
   }
   return std::move(run_);
 }
@@ -919,11 +1298,16 @@ std::string cost_svg(const SimReport& rep, const std::string& title) {
   for (std::size_t i = 0; i < n; ++i) {
     const SimRun& run = rep.runs[i];
     bool viol = false, off = false;
-    for (const SimIssueRecord& is : run.issues) viol = viol || is_violation(is.kind), off = off || is.kind == SimIssue::OffSampleElse;
-    const char* style = viol ? "fill=\"#dc3545\"" : off ? "fill=\"#c9a227\"" : run.completed ? "fill=\"#0d6efd\"" : "fill=\"#888\"";
+    for (const SimIssueRecord& is : run.issues)
+      viol = viol || is_violation(is.kind), off = off || is.kind == SimIssue::UnreachableElse || is.kind == SimIssue::PlanFailed;
+    const char* style = viol                ? "fill=\"#dc3545\""
+                        : off               ? "fill=\"#c9a227\""
+                        : !run.completed    ? "fill=\"#888\""
+                        : run.planned_motions ? "fill=\"#198754\""
+                                            : "fill=\"#0d6efd\"";
     s.circle({X(i), Y(run.cost)}, n > 300 ? 1.5 : 2.5, style);
   }
-  s.text({l + 8, t + 12}, "blue: completed, amber: off-sample Else, red: violation, grey: other", "fill=\"#555\"");
+  s.text({l + 8, t + 12}, "blue: completed, green: with run-time motions, amber: unreachable / no plan, red: violation, grey: other", "fill=\"#555\"");
   return s.finish();
 }
 
@@ -954,21 +1338,25 @@ std::string play_text(const SimRun& run) {
 std::string report_text(const Scene& scene, const rt::StrategyTable& t, const SimOptions& o, const SimReport& rep) {
   std::ostringstream r;
   const std::size_t n = rep.runs.size();
-  std::size_t completed = 0, lost = 0, actions_max = 0;
-  double cmean = 0, cworst = 0, hmean = 0, amean = 0;
+  std::size_t completed = 0, lost = 0, actions_max = 0, planned_completed = 0, motions = 0;
+  double cmean = 0, cworst = 0, hmean = 0, amean = 0, pworst = 0, pmean = 0;
   int hmax = 0;
   std::map<SimIssue, int> by_kind;
   for (const SimRun& run : rep.runs) {
     completed += run.completed ? 1 : 0;
     lost += run.guarantee_lost ? 1 : 0;
-    if (run.completed) cmean += run.cost, cworst = std::max(cworst, run.cost);
+    motions += static_cast<std::size_t>(run.planned_motions);
+    if (run.completed && run.planned_motions > 0) ++planned_completed, pmean += run.cost, pworst = std::max(pworst, run.cost);
+    else if (run.completed) cmean += run.cost, cworst = std::max(cworst, run.cost);
     hmean += run.human_moves;
     hmax = std::max(hmax, run.human_moves);
     amean += run.robot_actions;
     actions_max = std::max(actions_max, static_cast<std::size_t>(run.robot_actions));
     for (const SimIssueRecord& is : run.issues) ++by_kind[is.kind];
   }
-  if (completed) cmean /= static_cast<double>(completed);
+  const std::size_t plain = completed - planned_completed;
+  if (plain) cmean /= static_cast<double>(plain);
+  if (planned_completed) pmean /= static_cast<double>(planned_completed);
   if (n) hmean /= static_cast<double>(n), amean /= static_cast<double>(n);
   r << "rsc simulate report\n";
   r << "scene: " << scene.name << "\n";
@@ -977,24 +1365,36 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   r << "human: " << human_text(o, t.human_moves) << "\n";
   r << "runs: " << n << " (seed " << o.seed << ", at most " << o.max_steps << " robot actions each)\n";
   r << "completed: " << completed << " / " << n << "\n";
-  if (completed) {
-    r << "cost per completed run: mean " << fmt(cmean) << ", worst " << fmt(cworst) << " vs E_p " << fmt(t.value);
+  if (plain) {
+    r << "cost per completed run without run-time planned motions: mean " << fmt(cmean) << ", worst " << fmt(cworst)
+      << " vs E_p " << fmt(t.value);
     if (t.value > 0 && std::isfinite(t.value)) r << " (worst = " << fmt(100 * cworst / t.value, 1) << "% of E_p)";
     r << "\n";
   } else {
-    r << "cost per completed run: no run completed (E_p " << fmt(t.value) << ")\n";
+    r << "cost per completed run without run-time planned motions: no such run (E_p " << fmt(t.value) << ")\n";
   }
+  r << "runs with run-time planned motions (paper Sec. V-B; E_p holds for the Else samples only, docs/simulate.md): "
+    << rep.planned_runs << " (" << motions << " motions), of which over E_p: " << rep.planned_over_bound;
+  if (planned_completed)
+    r << "; completed " << planned_completed << ", cost mean " << fmt(pmean) << ", worst " << fmt(pworst) << " vs E_p "
+      << fmt(t.value);
+  r << "\n";
   r << "human moves per run: mean " << fmt(hmean, 2) << ", max " << hmax << "\n";
   r << "robot actions per run: mean " << fmt(amean, 2) << ", max " << actions_max << "\n";
   if (lost) r << "runs where the executive said not guaranteed: " << lost << "\n";
-  r << "off-sample Else (a limitation of sampled Else, not a violation; docs/simulate.md): " << rep.off_sample << " runs\n";
+  r << "unreachable Else poses (the strategy's grasp infeasible at an object's actual Else pose; not a violation): "
+    << rep.unreachable << " runs\n";
+  r << "run-time planning failed (no collision-free path found; not a violation): " << rep.plan_failed << " runs\n";
   r << "issues by kind:";
   for (SimIssue k : {SimIssue::Collision, SimIssue::CostOverBound, SimIssue::NotCompleted, SimIssue::NoWitness,
-                     SimIssue::ObservationMismatch, SimIssue::Unguaranteed, SimIssue::OffSampleElse})
+                     SimIssue::ObservationMismatch, SimIssue::Unguaranteed, SimIssue::UnreachableElse, SimIssue::PlanFailed,
+                     SimIssue::PlannedOverBound})
     r << (k == SimIssue::Collision ? " " : ", ") << to_string(k) << " " << by_kind[k];
   r << "\n";
-  r << "summary: " << n << " runs, " << completed << " completed, worst cost " << fmt(cworst) << " vs E_p " << fmt(t.value)
-    << ", off-sample Else: " << rep.off_sample << ", violations: " << rep.violations << "\n";
+  r << "summary: " << n << " runs, " << completed << " completed, worst cost " << (plain ? fmt(cworst) : "-") << " vs E_p "
+    << fmt(t.value) << ", runs with run-time planned motions: " << rep.planned_runs << " (worst cost "
+    << (planned_completed ? fmt(pworst) : "-") << ", over E_p: " << rep.planned_over_bound << "), unreachable Else: " << rep.unreachable << ", planning failed: " << rep.plan_failed
+    << ", violations: " << rep.violations << "\n";
   int shown = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const SimRun& run = rep.runs[i];
@@ -1010,16 +1410,24 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   if (shown > o.max_violations_shown)
     r << "(" << (shown - o.max_violations_shown) << " more runs with violations not shown)\n";
   if (!rep.runs.empty()) r << "play of run 1:\n" << play_text(rep.runs.front());
-  int off_shown = 0;
-  for (std::size_t i = 0; i < n && off_shown < 3; ++i) {
-    const SimRun& run = rep.runs[i];
-    for (const SimIssueRecord& is : run.issues)
-      if (is.kind == SimIssue::OffSampleElse) {
-        if (off_shown++ == 0) r << "off-sample Else examples:\n";
-        r << "  run " << (i + 1) << ": " << is.detail << "\n";
-        break;
-      }
+  for (SimIssue k : {SimIssue::UnreachableElse, SimIssue::PlanFailed, SimIssue::PlannedOverBound}) {
+    int shown_k = 0;
+    for (std::size_t i = 0; i < n && shown_k < 3; ++i)
+      for (const SimIssueRecord& is : rep.runs[i].issues)
+        if (is.kind == k) {
+          if (shown_k++ == 0) r << to_string(k) << " (examples):\n";
+          r << "  run " << (i + 1) << ": " << is.detail << "\n";
+          break;
+        }
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!rep.runs[i].planned.empty()) {
+      r << "first run with run-time planned motions: run " << (i + 1) << "\n";
+      for (const PlannedMotion& pm : rep.runs[i].planned)
+        r << "  " << pm.action << ": " << pm.reason << ", " << pm.path.size() << " waypoints, cost " << fmt(pm.cost) << "\n";
+      r << "    play:\n" << play_text(rep.runs[i]);
+      break;
+    }
   return r.str();
 }
 
@@ -1033,12 +1441,27 @@ const char* to_string(SimIssue i) {
     case SimIssue::NoWitness: return "no witness motion";
     case SimIssue::ObservationMismatch: return "observation mismatch";
     case SimIssue::Unguaranteed: return "guarantee lost within k";
-    case SimIssue::OffSampleElse: return "off-sample Else";
+    case SimIssue::UnreachableElse: return "unreachable Else pose";
+    case SimIssue::PlanFailed: return "run-time planning failed";
+    case SimIssue::PlannedOverBound: return "over E_p with run-time planned motions";
   }
   return "?";
 }
 
-bool is_violation(SimIssue i) { return i != SimIssue::OffSampleElse; }
+bool is_violation(SimIssue i) {
+  switch (i) {
+    case SimIssue::Collision:
+    case SimIssue::CostOverBound:
+    case SimIssue::NotCompleted:
+    case SimIssue::NoWitness:
+    case SimIssue::ObservationMismatch:
+    case SimIssue::Unguaranteed: return true;
+    case SimIssue::UnreachableElse:
+    case SimIssue::PlanFailed:
+    case SimIssue::PlannedOverBound: return false;
+  }
+  return true;
+}
 
 std::optional<std::vector<ScriptedMove>> parse_human_script(const std::string& text, const std::string& name,
                                                             const Scene& scene, Diagnostics& diags) {
@@ -1151,10 +1574,18 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     for (std::thread& th : pool) th.join();
   }
   for (const SimRun& run : rep.runs) {
-    bool viol = false, off = false;
-    for (const SimIssueRecord& is : run.issues) viol = viol || is_violation(is.kind), off = off || is.kind == SimIssue::OffSampleElse;
+    bool viol = false, unreachable = false, failed = false, over = false;
+    for (const SimIssueRecord& is : run.issues) {
+      viol = viol || is_violation(is.kind);
+      unreachable = unreachable || is.kind == SimIssue::UnreachableElse;
+      failed = failed || is.kind == SimIssue::PlanFailed;
+      over = over || is.kind == SimIssue::PlannedOverBound;
+    }
     rep.violations += viol ? 1 : 0;
-    rep.off_sample += off ? 1 : 0;
+    rep.unreachable += unreachable ? 1 : 0;
+    rep.plan_failed += failed ? 1 : 0;
+    rep.planned_runs += run.planned_motions > 0 ? 1 : 0;
+    rep.planned_over_bound += over ? 1 : 0;
   }
   rep.text = report_text(scene, t, opts, rep);
   rep.scene_svg = scene_svg(scene, world, rep.runs.empty() ? nullptr : &rep.runs.front());

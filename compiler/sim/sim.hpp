@@ -7,6 +7,11 @@
 // collision-checked against the ACTUAL object poses (CollisionChecker::set_objects, the held
 // object attached), and its cost is measured with the scene's metric. A human model moves
 // objects between the robot's actions (DESIGN.md "Human actions"; paper Sec. V).
+// Motions no compiled witness serves (an object at an Else pose that is not a sample, a hand
+// where no witness starts after such a motion, a witness blocked only by off-sample objects)
+// are planned at run time (paper Sec. V-B) over a seeded PRM of the static world, lazily
+// checked against the actual world (compiler/motion/online_planner.hpp); runs that used them
+// are counted apart, since E_p holds for the sampled abstraction only (docs/simulate.md).
 //
 // Consumes: the Scene and its World (geometry, FK, collision), the strategy table the
 // runtime runs, and optionally the solved game (for the adversarial human's values; without
@@ -19,7 +24,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "compiler/game/game.hpp"
 #include "compiler/world/world.hpp"
@@ -65,6 +73,24 @@ struct SimOptions {
   int max_steps = 200;          ///< robot actions per run at most
   int threads = 1;              ///< worker threads (results do not depend on it)
   int max_violations_shown = 20;  ///< plays printed in the report (all are counted)
+  /// Milestones of the run-time roadmaps (paper Sec. V-B; one per held object shape and
+  /// grasp, and the free hand); 0 = min(planner.milestones, 1000).
+  int online_milestones = 0;
+};
+
+/// A motion planned at run time (the abstraction had no witness for it), with the world it
+/// was planned in: for tests and reports.
+struct PlannedMotion {
+  std::string action;      ///< "transit(w1,top)"
+  std::string reason;      ///< why it was planned ("w1 is at an off-sample Else pose", ...)
+  std::vector<std::vector<double>> path;  ///< joint waypoints, current joints first
+  double cost = 0;         ///< costs.per_radian x the metric along the path
+  /// The objects not in the hand as they stood: (object index, shape index, shape-centre pose).
+  std::vector<std::tuple<int, int, Eigen::Isometry3d>> objects;
+  int held_shape = -1, held_grasp = -1;  ///< the attached object, or -1
+  /// Transit to an object at an off-sample Else pose: that object, the grasp and its frame.
+  int target_object = -1, target_grasp = -1;
+  Eigen::Isometry3d target_frame = Eigen::Isometry3d::Identity();
 };
 
 /// One event of a run's play, in order.
@@ -74,20 +100,24 @@ struct SimEvent {
   std::string text;  ///< "human moves w1 to else (0.112, -0.43)", "robot transit(w1,side) cost 1.234"
 };
 
-/// Why a run is flagged. OffSampleElse is a documented limitation, not a violation.
+/// Why a run is flagged. UnreachableElse, PlanFailed and PlannedOverBound are outcomes of
+/// objects at off-sample Else poses (docs/simulate.md), not violations.
 enum class SimIssue : std::uint8_t {
   Collision,          ///< an executed segment collides (robot or held object)
-  CostOverBound,      ///< total executed cost > E_p + 1e-6 (guaranteed runs only)
+  CostOverBound,      ///< total executed cost > E_p + 1e-6 (guaranteed runs without run-time planned motions)
   NotCompleted,       ///< no Done (NoAction, step limit) in a guaranteed run
   NoWitness,          ///< the decision has no witness motion from the current joints to the target
   ObservationMismatch,  ///< after a robot action γ did not confirm the action's successor
   Unguaranteed,       ///< the executive said NotGuaranteed although the human made <= k moves
-  OffSampleElse,      ///< the robot must fetch an object in Else that is not at an Else sample
+  UnreachableElse,    ///< an object to fetch lies at an Else pose where the strategy's grasp is infeasible
+  PlanFailed,         ///< run-time planning found no collision-free path (paper Sec. V-B)
+  PlannedOverBound,   ///< cost > E_p in a run that used run-time planned motions (E_p holds for the samples)
 };
 
 /// Readable name of an issue ("collision", "cost over bound", ...).
 const char* to_string(SimIssue i);
-/// True for every issue that counts as a violation (all but OffSampleElse).
+/// True for every issue that counts as a violation (all but UnreachableElse, PlanFailed and
+/// PlannedOverBound).
 bool is_violation(SimIssue i);
 
 struct SimIssueRecord {
@@ -102,6 +132,8 @@ struct SimRun {
   double cost = 0;              ///< executed cost (motions + primitives)
   int human_moves = 0;          ///< moves the human model made
   int robot_actions = 0;
+  int planned_motions = 0;      ///< motions planned at run time (PlannedMotion)
+  std::vector<PlannedMotion> planned;
   std::vector<SimIssueRecord> issues;
   std::vector<SimEvent> play;
   /// TCP positions (world x, y, z) along every executed motion, in order; one polyline per
@@ -113,7 +145,10 @@ struct SimReport {
   std::vector<SimRun> runs;
   double bound = 0;             ///< E_p of the table
   int violations = 0;           ///< number of runs with at least one violation
-  int off_sample = 0;           ///< runs stopped by OffSampleElse (not violations)
+  int planned_runs = 0;         ///< runs with at least one run-time planned motion
+  int planned_over_bound = 0;   ///< of those, runs whose cost exceeded E_p (not violations)
+  int unreachable = 0;          ///< runs stopped at an UnreachableElse object (not violations)
+  int plan_failed = 0;          ///< runs stopped by PlanFailed (not violations)
   std::string text;             ///< the report (deterministic)
   std::string scene_svg;        ///< the scene from above with the first run's TCP trace
   std::string cost_svg;         ///< cost per run against the E_p line

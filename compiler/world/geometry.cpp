@@ -3,6 +3,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -20,11 +21,18 @@ namespace {
 // several times slower robot-vs-mesh checks).
 using Model = fcl::BVHModel<fcl::OBBd>;
 
+/// Depth of the node tree walked at most: a corrupt file cannot recurse without bound.
+constexpr int kMaxNodeDepth = 256;
+
 void collect(const aiScene* sc, const aiNode* node, const aiMatrix4x4& parent, const std::array<double, 3>& scale,
-             std::vector<fcl::Vector3d>& verts, std::vector<fcl::Triangle>& tris) {
+             std::vector<fcl::Vector3d>& verts, std::vector<fcl::Triangle>& tris, int depth, std::size_t cap) {
+  // Past `cap` triangles or vertices (instanced meshes) the caller refuses the mesh anyway.
+  if (!node || depth > kMaxNodeDepth || tris.size() > cap || verts.size() > cap) return;
   const aiMatrix4x4 m = parent * node->mTransformation;
   for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+    if (node->mMeshes[k] >= sc->mNumMeshes) continue;
     const aiMesh* mesh = sc->mMeshes[node->mMeshes[k]];
+    if (!mesh || !mesh->mVertices) continue;
     const std::size_t base = verts.size();
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       aiVector3D p = m * mesh->mVertices[v];
@@ -33,10 +41,13 @@ void collect(const aiScene* sc, const aiNode* node, const aiMatrix4x4& parent, c
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no volume
+      if (face.mIndices[0] >= mesh->mNumVertices || face.mIndices[1] >= mesh->mNumVertices ||
+          face.mIndices[2] >= mesh->mNumVertices)
+        continue;  // a corrupt face
       tris.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(sc, node->mChildren[c], m, scale, verts, tris);
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(sc, node->mChildren[c], m, scale, verts, tris, depth + 1, cap);
 }
 
 std::string fmt(double v) {
@@ -49,40 +60,104 @@ std::string fmt(double v) {
 
 Geometry load_mesh(const std::string& path, const std::array<double, 3>& scale, std::string& error,
                    std::size_t* triangles) {
+  bool over_limit = false;
+  return load_mesh(path, scale, error, triangles, MeshLimits{}, over_limit);
+}
+
+Geometry load_mesh(const std::string& path, const std::array<double, 3>& scale, std::string& error,
+                   std::size_t* triangles, const MeshLimits& limits, bool& over_limit) {
+  over_limit = false;
+  auto counts_ok = [&](std::size_t tris, std::size_t verts) {
+    if (tris > limits.max_triangles) {
+      error = "it has " + std::to_string(tris) + " triangles; the limit is " + std::to_string(limits.max_triangles);
+      over_limit = true;
+      return false;
+    }
+    if (verts > limits.max_vertices) {
+      error = "it has " + std::to_string(verts) + " vertices; the limit is " + std::to_string(limits.max_vertices);
+      over_limit = true;
+      return false;
+    }
+    return true;
+  };
   // Meshes are immutable once built: share one model per (file, scale) across worlds.
+  struct Cached {
+    Geometry geom;
+    std::size_t triangles = 0, vertices = 0;
+  };
   static std::mutex mu;
-  static std::map<std::pair<std::string, std::array<double, 3>>, std::pair<Geometry, std::size_t>> cache;
+  static std::map<std::pair<std::string, std::array<double, 3>>, Cached> cache;
   std::lock_guard<std::mutex> lock(mu);
   auto key = std::make_pair(path, scale);
   if (auto it = cache.find(key); it != cache.end()) {
-    if (triangles) *triangles = it->second.second;
-    return it->second.first;
+    if (!counts_ok(it->second.triangles, it->second.vertices)) return nullptr;
+    if (triangles) *triangles = it->second.triangles;
+    return it->second.geom;
   }
-  Assimp::Importer importer;
-  const aiScene* sc = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (!sc || !sc->mRootNode) {
-    error = importer.GetErrorString();
-    if (error.empty()) error = "assimp could not read it";
+  // The size first: assimp reads the whole file into memory (issue 7: huge meshes are
+  // refused with the reason, before any work).
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) {
+    error = "cannot read it: " + ec.message();
+    return nullptr;
+  }
+  if (size > limits.max_bytes) {
+    error = "the file has " + std::to_string(size) + " bytes; the limit is " + std::to_string(limits.max_bytes);
+    over_limit = true;
     return nullptr;
   }
   std::vector<fcl::Vector3d> verts;
   std::vector<fcl::Triangle> tris;
-  collect(sc, sc->mRootNode, aiMatrix4x4(), scale, verts, tris);
+  try {
+    Assimp::Importer importer;
+    // aiProcess_ValidateDataStructure rejects out-of-range indices of a corrupt file.
+    const aiScene* sc = importer.ReadFile(
+        path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure);
+    if (!sc || !sc->mRootNode) {
+      error = importer.GetErrorString();
+      if (error.empty()) error = "assimp could not read it";
+      return nullptr;
+    }
+    std::size_t nv = 0, nt = 0;
+    for (unsigned m = 0; m < sc->mNumMeshes; ++m) {
+      if (!sc->mMeshes || !sc->mMeshes[m]) continue;
+      nv += sc->mMeshes[m]->mNumVertices;
+      nt += sc->mMeshes[m]->mNumFaces;
+    }
+    // Counted per mesh before the node walk, which may instance a mesh more than once.
+    if (!counts_ok(nt, nv)) return nullptr;
+    collect(sc, sc->mRootNode, aiMatrix4x4(), scale, verts, tris, 0,
+            std::max(limits.max_triangles, limits.max_vertices));
+  } catch (const std::exception& ex) {
+    error = std::string("assimp failed: ") + ex.what();
+    return nullptr;
+  }
   if (tris.empty()) {
     error = "it has no triangles";
     return nullptr;
   }
+  if (!counts_ok(tris.size(), verts.size())) return nullptr;
+  for (const fcl::Vector3d& v : verts)
+    if (!v.allFinite()) {
+      error = "it has a vertex with a non-finite coordinate (a corrupt file?)";
+      return nullptr;
+    }
   auto model = std::make_shared<Model>();
   model->beginModel(static_cast<int>(tris.size()), static_cast<int>(verts.size()));
   model->addSubModel(verts, tris);
   model->endModel();
   model->computeLocalAABB();
   if (triangles) *triangles = tris.size();
-  cache.emplace(key, std::make_pair(Geometry(model), tris.size()));
+  cache.emplace(key, Cached{Geometry(model), tris.size(), verts.size()});
   return model;
 }
 
 Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangles) {
+  return make_geometry(s, diags, triangles, MeshLimits{});
+}
+
+Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangles, const MeshLimits& limits) {
   Geometry g;
   switch (s.kind) {
     case Shape::Kind::Box:
@@ -99,8 +174,14 @@ Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangle
       break;
     case Shape::Kind::Mesh: {
       std::string err;
-      g = load_mesh(s.mesh, s.scale, err, triangles);
-      if (!g) diags.error(s.loc, "cannot load mesh `" + s.mesh + "`: " + err);
+      bool over_limit = false;
+      g = load_mesh(s.mesh, s.scale, err, triangles, limits, over_limit);
+      if (!g && over_limit)
+        diags.error(s.loc, std::string(kResourceLimitPrefix) + "mesh `" + s.mesh + "` is too large: " + err,
+                    "decimate the mesh (e.g. quadric edge collapse in MeshLab or Blender) to a few thousand "
+                    "triangles, or use a primitive shape (`box`, `cylinder`, `capsule`, `sphere`)");
+      else if (!g)
+        diags.error(s.loc, "cannot load mesh `" + s.mesh + "`: " + err);
       return g;
     }
   }

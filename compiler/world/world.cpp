@@ -146,6 +146,7 @@ bool World::Impl::solve(const Eigen::Isometry3d& target, Config& q, int max_iter
   const Eigen::Matrix<double, 6, 6> eye = Eigen::Matrix<double, 6, 6>::Identity();
   for (int it = 0; it < max_iter; ++it) {
     if (e.head<3>().norm() < kIkTol && e.tail<3>().norm() < kIkTol) return true;
+    ik_iterations_spent.fetch_add(1, std::memory_order_relaxed);
     const Eigen::MatrixXd jac = jacobian(q.data());
     const Eigen::Matrix<double, 6, 6> a = jac * jac.transpose() + lambda * lambda * eye;
     Eigen::VectorXd dq = jac.transpose() * a.ldlt().solve(e);
@@ -205,14 +206,14 @@ std::optional<Config> World::ik(const Eigen::Isometry3d& tcp, const Config& seed
   if (seed.size() != w.dof) return std::nullopt;
   const auto start = std::chrono::steady_clock::now();
   Config q = seed;
-  if (w.solve(tcp, q, 200)) return q;
+  if (w.solve(tcp, q, w.opts.ik_iterations)) return q;
   std::mt19937_64 rng(w.scene.planner.seed);
   for (int r = 0; r < w.opts.ik_restarts; ++r) {
     for (std::size_t k = 0; k < w.dof; ++k) {
       const double lo = std::max(w.lower[k], -M_PI), hi = std::min(w.upper[k], M_PI);
       q[k] = lo + (hi - lo) * unit(rng);
     }
-    if (w.solve(tcp, q, 200)) return q;
+    if (w.solve(tcp, q, w.opts.ik_iterations)) return q;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (secs > w.scene.planner.ik_timeout) break;
   }
@@ -233,7 +234,7 @@ std::optional<Config> World::canonical_ik(const Eigen::Isometry3d& tcp, int atta
     } else {
       q = w.home;
     }
-    if (!w.solve(tcp, q, 200)) continue;
+    if (!w.solve(tcp, q, w.opts.ik_iterations)) continue;
     // The 2π-equivalent of each joint closest to home (the metric is separable per joint).
     for (std::size_t k = 0; k < w.dof; ++k) {
       const JointInfo* j = nullptr;
@@ -389,7 +390,7 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
     target.translation() = (1 - t) * a.translation() + t * b.translation();
     target.linear() = qa.slerp(t, qb).toRotationMatrix();
     Config next = q;
-    if (!w.solve(target, next, 100)) return false;
+    if (!w.solve(target, next, w.opts.sweep_iterations)) return false;
     for (std::size_t j = 0; j < w.dof; ++j)
       if (std::abs(next[j] - q[j]) > w.opts.max_joint_step) return false;
     checker.clear_attached();
@@ -412,12 +413,21 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
 namespace {
 
 /// Canonical pre-grasps of position p and the primitive flags of every (object, grasp) there.
-void compute_position(const World& world, World::Impl& w, CollisionChecker& checker, std::uint32_t p) {
+/// Returns false, with `what` naming the query, when the IK work budget of the build
+/// (WorldOptions::max_ik_iterations) is spent before a query; it is checked before every
+/// query, so it is exceeded by at most one query's iterations, and deterministically.
+bool compute_position(const World& world, World::Impl& w, CollisionChecker& checker, std::uint32_t p,
+                      std::string& what) {
   const std::size_t G = w.scene.grasps.size();
+  auto spent = [&] { return w.ik_iterations_spent.load(std::memory_order_relaxed) > w.opts.max_ik_iterations; };
   for (std::size_t g = 0; g < G; ++g) {
     auto& slot = w.pregrasp[p * G + g];
     slot.reset();
     if (w.grasp_reference[g] < 0) continue;
+    if (spent()) {
+      what = "the pre-grasp of " + world.position_name(p) + " with grasp `" + w.scene.grasps[g].name + "`";
+      return false;
+    }
     slot = world.canonical_ik(world.pregrasp_tcp(p, static_cast<int>(g)));
   }
   for (std::size_t i = 0; i < w.scene.objects.size(); ++i) {
@@ -426,6 +436,11 @@ void compute_position(const World& world, World::Impl& w, CollisionChecker& chec
       w.feasible[f] = 0;
       w.approach[f].clear();
       if (!w.grasp_applies[i][g]) continue;
+      if (spent()) {
+        what = "the GRASP/PLACE approach of object `" + w.scene.objects[i].name + "` at " + world.position_name(p) +
+               " with grasp `" + w.scene.grasps[g].name + "`";
+        return false;
+      }
       std::vector<Config> path;
       if (sweep(world, w, checker, static_cast<int>(i), p, static_cast<int>(g), path)) {
         w.feasible[f] = 1;
@@ -433,6 +448,16 @@ void compute_position(const World& world, World::Impl& w, CollisionChecker& chec
       }
     }
   }
+  return true;
+}
+
+/// The error of an exhausted IK work budget (compute_position returned false).
+void ik_budget_error(const World::Impl& w, const SrcLoc& where, const std::string& what, Diagnostics& diags) {
+  diags.error(where,
+              std::string(kResourceLimitPrefix) + "inverse kinematics used more than " +
+                  std::to_string(w.opts.max_ik_iterations) + " solver iterations; stopped before " + what,
+              "the IK work grows with (locations + Else draws) x grasps x objects; use fewer locations, grasps or "
+              "Else samples");
 }
 
 /// Every object could be grasped and placed at p with some grasp.
@@ -502,6 +527,19 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
   const SrcLoc& rloc = scene.robot.loc;
   const std::size_t errors_before = diags.error_count();
 
+  const MeshLimits mesh_limits = MeshLimits::from(opts);
+  {
+    // The URDF is parsed in memory as a whole: refuse a huge one first (issue 7).
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(scene.robot.urdf, ec);
+    if (!ec && size > opts.max_urdf_bytes) {
+      diags.error(rloc,
+                  std::string(kResourceLimitPrefix) + "URDF `" + scene.robot.urdf + "` is too large (" +
+                      std::to_string(size) + " bytes; the limit is " + std::to_string(opts.max_urdf_bytes) + ")",
+                  "a URDF is a short XML file that references its meshes; check that this is the right file");
+      return nullptr;
+    }
+  }
   urdf::ModelInterfaceSharedPtr model;
   {
     CaptureLog capture;
@@ -561,7 +599,7 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
         default:
           continue;
       }
-      part.geom = make_geometry(shape, diags, &part.triangles);
+      part.geom = make_geometry(shape, diags, &part.triangles, mesh_limits);
       if (!part.geom) continue;
       if (shape.kind == Shape::Kind::Cylinder || shape.kind == Shape::Kind::Sphere) {
         part.core = shape.kind == Shape::Kind::Cylinder ? Part::Core::Cylinder : Part::Core::Capsule;
@@ -716,7 +754,7 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
   // Static obstacles.
   for (const Obstacle& ob : scene.world) {
     Part part;
-    part.geom = make_geometry(ob.shape, diags, &part.triangles);
+    part.geom = make_geometry(ob.shape, diags, &part.triangles, mesh_limits);
     part.offset = to_iso(ob.pose);
     part.is_mesh = ob.shape.kind == Shape::Kind::Mesh;
     part.description = ob.name + ": " + describe_shape(ob.shape);
@@ -728,7 +766,7 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
     auto it = std::find(w.shapes.begin(), w.shapes.end(), o.shape);
     if (it == w.shapes.end()) {
       w.shapes.push_back(o.shape);
-      w.shape_geoms.push_back(make_geometry(o.shape, diags));
+      w.shape_geoms.push_back(make_geometry(o.shape, diags, nullptr, mesh_limits));
       it = w.shapes.end() - 1;
     }
     w.object_shape.push_back(static_cast<int>(it - w.shapes.begin()));
@@ -809,7 +847,13 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
 
   {
     auto checker = world->make_checker();
-    for (std::uint32_t p = 0; p < w.num_locations; ++p) compute_position(*world, w, *checker, p);
+    for (std::uint32_t p = 0; p < w.num_locations; ++p) {
+      std::string what;
+      if (!compute_position(*world, w, *checker, p, what)) {
+        ik_budget_error(w, scene.locations[p].loc, what, diags);
+        return nullptr;
+      }
+    }
   }
   // Diagnostics for the locations of interest.
   const std::size_t G = scene.grasps.size();
@@ -893,7 +937,11 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
       resize_grasp_tables(w);
       const auto p = static_cast<std::uint32_t>(w.positions.size() - 1);
       // The checker was made for fewer positions; only static geometry is used here.
-      compute_position(*world, w, *checker, p);
+      std::string what;
+      if (!compute_position(*world, w, *checker, p, what)) {
+        ik_budget_error(w, er.loc, what, diags);
+        return nullptr;
+      }
       if (every_object_graspable(w, p) && !blocks_other_positions(p)) {
         ++kept;
       } else {

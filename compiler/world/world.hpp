@@ -20,6 +20,10 @@
 //   01:50 UTC  added WorldOptions::pregrasp_lift (pre-grasps are raised 1 cm off the surface)
 //              and CollisionChecker::set_attached_offset (additions only).
 //   02:30 UTC  World::build also warns when the home configuration is in collision.
+//   04:50 UTC  resource limits (issue 7, additions only): WorldOptions::max_urdf_bytes,
+//              max_mesh_*, max_ik_iterations, ik_iterations, sweep_iterations; build() refuses
+//              huge URDFs/meshes and stops when the IK work budget is spent, with errors whose
+//              message starts with kResourceLimitPrefix (lang/scene.hpp).
 #pragma once
 
 #include <cstdint>
@@ -48,6 +52,17 @@ struct WorldOptions {
   int canonical_restarts = 64;   ///< restarts of canonical_ik() (solutions collected over all)
   int else_max_draws = 400;      ///< Else region samples drawn at most
   bool compute_grasps = true;    ///< false: skip pre-grasp/primitive/Else computation (`rsc check`)
+  // Resource limits (lang/scene.hpp `limits`, docs/rscene.md "Limits"); exceeding one is an
+  // error whose message starts with kResourceLimitPrefix. Tests lower them.
+  std::uintmax_t max_urdf_bytes = limits::kMaxUrdfBytes;      ///< URDF file size
+  std::uintmax_t max_mesh_bytes = limits::kMaxMeshBytes;      ///< one mesh file (scene or URDF)
+  std::size_t max_mesh_triangles = limits::kMaxMeshTriangles; ///< one mesh after import
+  std::size_t max_mesh_vertices = limits::kMaxMeshVertices;   ///< one mesh after import
+  /// Damped-least-squares iterations that build() may spend on IK in total (pre-grasps,
+  /// GRASP/PLACE sweeps, Else sampling): deterministic, so results never depend on time.
+  std::uint64_t max_ik_iterations = limits::kMaxIkIterations;
+  int ik_iterations = 200;       ///< iterations of one damped-least-squares solve (ik, canonical_ik)
+  int sweep_iterations = 100;    ///< iterations per step of a GRASP/PLACE approach sweep
 };
 
 class CollisionChecker;
@@ -59,8 +74,9 @@ class World {
   /// joints fixed at 0), the collision geometry of every link, the static obstacles and the
   /// object shapes; then (unless opts.compute_grasps is false) computes the canonical
   /// pre-grasp configurations, GRASP/PLACE feasibility and samples the Else positions.
-  /// Errors (unreadable URDF or mesh, unknown link/joint, home outside limits) go to `diags`
-  /// and give nullptr; warnings (home in collision, robot base touching an obstacle, unknown
+  /// Errors (unreadable URDF or mesh, unknown link/joint, home outside limits; a URDF or mesh
+  /// over the size limits of `opts`; the IK work budget opts.max_ik_iterations spent) go to
+  /// `diags` and give nullptr; warnings (home in collision, robot base touching an obstacle, unknown
   /// allowed-collision links) go to `diags` too. Never prints.
   /// Else samples (paper Alg. 1 line 4) are drawn uniformly on the Else rectangle from an
   /// engine seeded by planner.seed; a draw is kept when it is at least min_separation from
@@ -94,7 +110,9 @@ class World {
 
   /// Inverse kinematics of the TCP: damped least squares from `seed`, then deterministic
   /// random restarts (seeded by planner.seed), joint limits respected, bounded by
-  /// options().ik_restarts and planner.ik_timeout. Collision is NOT checked. Tolerance
+  /// options().ik_restarts restarts of options().ik_iterations iterations each, and by
+  /// planner.ik_timeout (a wall-clock stop between restarts, reached only on a machine far
+  /// slower than the ~10 ms the restarts take). Collision is NOT checked. Tolerance
   /// 1e-7 m / 1e-7 rad. Deterministic: same arguments, same result.
   [[nodiscard]] std::optional<Config> ik(const Eigen::Isometry3d& tcp, const Config& seed) const;
   /// The canonical solution (DESIGN.md "each (position, grasp) has one canonical joint

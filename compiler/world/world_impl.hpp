@@ -3,6 +3,7 @@
 
 #include <fcl/fcl.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -95,6 +96,9 @@ struct World::Impl {
   std::vector<std::uint8_t> feasible;           ///< [(i*P + p)*G + g]
   std::vector<std::vector<Config>> approach;    ///< [(i*P + p)*G + g]
   Diagnostics grasp_diags;
+  /// Damped-least-squares iterations done so far by solve() (the IK work budget of build(),
+  /// WorldOptions::max_ik_iterations). Counted, never used to decide a result otherwise.
+  mutable std::atomic<std::uint64_t> ik_iterations_spent{0};
 
   /// Poses of every link in the world at q.
   void link_poses(const double* q, std::vector<Eigen::Isometry3d>& out) const;
@@ -151,6 +155,23 @@ double segment_distance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, c
 int core_test(const Part& pa, const Segment& sa, const Part& pb, const Segment& sb);
 /// Collision test with an AABB pre-check.
 bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b);
+/// Size limits of one mesh (lang/scene.hpp `limits`; WorldOptions carries the values).
+struct MeshLimits {
+  std::uintmax_t max_bytes = limits::kMaxMeshBytes;
+  std::size_t max_triangles = limits::kMaxMeshTriangles;
+  std::size_t max_vertices = limits::kMaxMeshVertices;
+  [[nodiscard]] static MeshLimits from(const WorldOptions& o) {
+    return {o.max_mesh_bytes, o.max_mesh_triangles, o.max_mesh_vertices};
+  }
+};
+/// Same as below, refusing meshes over `limits` (a resource-limit error, kResourceLimitPrefix,
+/// at s.loc: the scene's `mesh:` key, or `robot:` for URDF meshes).
+Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangles, const MeshLimits& limits);
+/// Same as below; a file over limits.max_bytes is refused before assimp reads it, a mesh
+/// over the triangle/vertex limits after import. `over_limit` tells which failures were
+/// such a refusal. Never throws; a truncated or garbage file is an error, not a crash.
+Geometry load_mesh(const std::string& path, const std::array<double, 3>& scale, std::string& error,
+                   std::size_t* triangles, const MeshLimits& limits, bool& over_limit);
 /// FCL geometry of a scene shape (meshes loaded with assimp); errors go to diags.
 Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangles = nullptr);
 /// A mesh file (STL, OBJ, DAE, ...) as an FCL BVH model, scaled; nullptr on failure.

@@ -212,6 +212,21 @@ TEST(Compile, NotWinningExplainsAndWritesNothing) {
   EXPECT_FALSE(lr.table.winning);
 }
 
+// Issue 7: an exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
+// while growing a roadmap, with the limit named, and nothing is written.
+TEST(Limits, ExitFourWithTheReason) {
+  const std::string root = RSC_SOURCE_DIR;
+  CmdResult load = run_rsc("check " + root + "/tests/golden/lang/limit_milestones.rscene");
+  EXPECT_EQ(load.code, 4) << load.out;
+  EXPECT_NE(load.out.find("resource limit: `milestones`"), std::string::npos) << load.out;
+  const fs::path dir = temp_dir("limits");
+  CmdResult grow = run_rsc("compile " + root + "/tests/motion/scenes/tiny_free_space.rscene -q -o " + dir.string());
+  EXPECT_EQ(grow.code, 4) << grow.out;
+  EXPECT_NE(grow.out.find("resource limit: roadmap `free`"), std::string::npos) << grow.out;
+  EXPECT_TRUE(!fs::exists(dir) || fs::is_empty(dir)) << "outputs written after a failed compile";
+  fs::remove_all(dir);
+}
+
 TEST(Show, AcceptsGoodRefusesDamaged) {
   const fs::path& d = tiny_out();
   CmdResult ok = run_rsc("show " + (d / "tiny.rstrat").string());

@@ -1,7 +1,7 @@
 # Tests of the scene language (lang/): unit tests and golden-file tests.
 set(RSC_GOLDEN_LANG_DIR ${PROJECT_SOURCE_DIR}/tests/golden/lang)
 
-add_executable(rsc_lang_tests scene_test.cpp yaml_depth_test.cpp)
+add_executable(rsc_lang_tests scene_test.cpp yaml_depth_test.cpp limits_test.cpp)
 target_link_libraries(rsc_lang_tests PRIVATE rsc_lang GTest::gtest_main)
 target_compile_definitions(rsc_lang_tests PRIVATE RSC_GOLDEN_LANG_DIR="${RSC_GOLDEN_LANG_DIR}"
                                                   RSC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
@@ -56,3 +56,17 @@ rsc_golden_lang(atom_plain)
 rsc_golden_lang(negative_k)
 rsc_golden_lang(budget_zero)
 rsc_golden_lang(many_errors)
+# Resource limits (lang/scene.hpp `limits`, docs/rscene.md "Limits"), one each.
+rsc_golden_lang(limit_milestones)
+rsc_golden_lang(limit_neighbors)
+rsc_golden_lang(limit_threads)
+rsc_golden_lang(limit_resolution)
+rsc_golden_lang(limit_ik_timeout)
+rsc_golden_lang(limit_else_samples)
+rsc_golden_lang(limit_human_moves)
+rsc_golden_lang(limit_objects)
+rsc_golden_lang(limit_locations)
+rsc_golden_lang(limit_grasps)
+rsc_golden_lang(limit_endpoints)
+rsc_golden_lang(limit_mesh_bytes)
+rsc_golden_lang(limit_urdf_bytes)

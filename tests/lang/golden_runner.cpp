@@ -5,7 +5,8 @@
 //
 // Usage: rsc_golden_lang_runner GOLDEN_DIR NAME
 // With RSC_UPDATE_GOLDEN=1 in the environment the expectation is (re)written instead.
-// A line `# options: max_file_bytes=N max_depth=N check_files=0` in the scene sets LoadOptions.
+// A line `# options: max_file_bytes=N max_depth=N check_files=0 max_mesh_bytes=N max_urdf_bytes=N`
+// in the scene sets LoadOptions.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,8 @@ static rsc::LoadOptions options_of(const std::string& text) {
       if (k == "max_file_bytes") o.max_file_bytes = static_cast<std::size_t>(v);
       else if (k == "max_depth") o.max_depth = static_cast<int>(v);
       else if (k == "check_files") o.check_files = v != 0;
+      else if (k == "max_mesh_bytes") o.max_mesh_bytes = static_cast<std::uintmax_t>(v);
+      else if (k == "max_urdf_bytes") o.max_urdf_bytes = static_cast<std::uintmax_t>(v);
     }
   }
   return o;

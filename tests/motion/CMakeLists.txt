@@ -10,3 +10,11 @@ target_link_libraries(rsc_motion_costmap_tests PRIVATE rsc_motion rsc_world rsc_
 target_compile_definitions(rsc_motion_costmap_tests PRIVATE RSC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 rsc_warnings(rsc_motion_costmap_tests)
 gtest_discover_tests(rsc_motion_costmap_tests DISCOVERY_TIMEOUT 60)
+
+# Resource limits of the motion stage (issue 7): bounded roadmap growth on toy spaces and on
+# a UR5 scene whose free space is (almost) empty.
+add_executable(rsc_motion_limits_tests limits_test.cpp)
+target_link_libraries(rsc_motion_limits_tests PRIVATE rsc_motion rsc_world rsc_lang GTest::gtest_main)
+target_compile_definitions(rsc_motion_limits_tests PRIVATE RSC_MOTION_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+rsc_warnings(rsc_motion_limits_tests)
+gtest_discover_tests(rsc_motion_limits_tests DISCOVERY_TIMEOUT 60)

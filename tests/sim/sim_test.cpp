@@ -11,6 +11,7 @@
 #include "compiler/driver/pipeline.hpp"
 #include "compiler/emit/table.hpp"
 #include "compiler/sim/sim.hpp"
+#include "compiler/world/world.hpp"
 #include "rsc/strategy_table.hpp"
 
 namespace rsc {
@@ -68,11 +69,13 @@ TEST_F(SimTest, RandomHumanNoViolations) {
   for (const SimRun& run : r.runs) {
     EXPECT_LE(run.human_moves, 2);
     moved += run.human_moves > 0 ? 1 : 0;
-    // Every run either completes within the bound or stops at an off-sample Else object.
-    bool off = false;
-    for (const SimIssueRecord& i : run.issues) off = off || i.kind == SimIssue::OffSampleElse;
-    EXPECT_TRUE(run.completed || off) << r.text;
-    if (run.completed) {
+    // Every run completes, or stops at an object whose actual Else pose the robot cannot
+    // grasp (or reach); runs without run-time planned motions stay within the bound.
+    bool excused = false;
+    for (const SimIssueRecord& i : run.issues)
+      excused = excused || i.kind == SimIssue::UnreachableElse || i.kind == SimIssue::PlanFailed;
+    EXPECT_TRUE(run.completed || excused) << r.text;
+    if (run.completed && run.planned_motions == 0) {
       EXPECT_LE(run.cost, r.bound + 1e-6);
     }
     EXPECT_FALSE(run.guarantee_lost);
@@ -87,7 +90,7 @@ TEST_F(SimTest, AdversarialHumanNoViolations) {
   o.human.kind = HumanModel::Kind::Adversarial;
   SimReport r = run(o);
   EXPECT_EQ(r.violations, 0) << r.text;
-  EXPECT_EQ(r.off_sample, 0);  // the adversary places Else objects at the samples
+  EXPECT_EQ(r.planned_runs, 0);  // the adversary places Else objects at the samples
   for (const SimRun& run : r.runs) {
     EXPECT_TRUE(run.completed);
     EXPECT_LE(run.cost, r.bound + 1e-6);
@@ -179,9 +182,12 @@ TEST_F(SimTest, Deterministic) {
   EXPECT_NE(a.scene_svg.find("<polyline"), std::string::npos);  // the first run's TCP trace
 }
 
-TEST_F(SimTest, CollisionWithAnObjectOffTheSamplesIsDetected) {
+TEST_F(SimTest, AWitnessBlockedOffTheSamplesIsNotExecuted) {
   // o2 is put (off the Else samples, so the abstraction only knows "o2 in Else") exactly
   // where the finger stands at the pre-grasp of o1 at l1 (TCP 0.075 m short of l1 along x).
+  // The simulated controller sees that the witness would hit o2 and plans at run time; the
+  // target configuration itself is blocked, so no motion is made: "planning failed", no
+  // collision and no violation.
   Diagnostics diags;
   auto script = parse_human_script("before 1: move o2 else 0.375 0\n", "s.txt", *compiled_->scene, diags);
   ASSERT_TRUE(script);
@@ -191,10 +197,186 @@ TEST_F(SimTest, CollisionWithAnObjectOffTheSamplesIsDetected) {
   o.human.script = *script;
   SimReport r = run(o);
   const std::string play = r.text;
-  if (play.find("robot transit(o1,side)") == std::string::npos) GTEST_SKIP() << "the strategy fetched o2 first: " << play;
-  EXPECT_GE(count(r, SimIssue::Collision), 1) << play;
-  EXPECT_NE(play.find("collides with o2"), std::string::npos) << play;
-  EXPECT_GE(r.violations, 1);
+  if (play.find("transit(o1,side)") == std::string::npos) GTEST_SKIP() << "the strategy fetched o2 first: " << play;
+  EXPECT_EQ(count(r, SimIssue::Collision), 0) << play;
+  EXPECT_EQ(count(r, SimIssue::PlanFailed), 1) << play;
+  EXPECT_NE(play.find("the target configuration itself collides with o2"), std::string::npos) << play;
+  EXPECT_EQ(r.plan_failed, 1);
+  EXPECT_EQ(r.violations, 0);
+}
+
+TEST_F(SimTest, CollisionWithAStaticObstacleIsDetected) {
+  // The same table simulated in a world with an extra sphere around the TCP halfway along
+  // the first witness motion: following that witness must be reported as a collision.
+  SimOptions o;
+  o.runs = 1;
+  o.human.move_probability = 0;
+  SimReport clean = run(o);
+  ASSERT_EQ(clean.violations, 0) << clean.text;
+  ASSERT_FALSE(clean.runs[0].tcp_trace.empty());
+  const auto& tr = clean.runs[0].tcp_trace.front();
+  const auto mid = tr[tr.size() / 2];
+  Scene scene = *compiled_->scene;
+  Obstacle ball;
+  ball.name = "ball";
+  ball.shape.kind = Shape::Kind::Sphere;
+  ball.shape.radius = 0.02;
+  ball.pose.xyz = {mid[0], mid[1], mid[2]};
+  scene.world.push_back(ball);
+  Diagnostics diags;
+  auto world = World::build(scene, diags);
+  ASSERT_TRUE(world) << diags.render(SourceMap{});
+  auto rep = simulate(scene, *world, table_, &*compiled_->solution, o, diags);
+  ASSERT_TRUE(rep) << diags.render(SourceMap{});
+  EXPECT_GE(count(*rep, SimIssue::Collision), 1) << rep->text;
+  EXPECT_NE(rep->text.find("a static obstacle or the robot itself"), std::string::npos) << rep->text;
+  EXPECT_EQ(rep->violations, 1);
+}
+
+Eigen::Isometry3d to_iso(const Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.xyz[0], p.xyz[1], p.xyz[2]);
+  t.linear() = Eigen::Quaterniond(p.quat[3], p.quat[0], p.quat[1], p.quat[2]).normalized().toRotationMatrix();
+  return t;
+}
+
+TEST_F(SimTest, OffSampleElseIsFetchedWithARunTimePlannedMotion) {
+  // o1 (the object of the task F at(o1, l3)) is dropped at an Else pose that is no sample.
+  const Scene& scene = *compiled_->scene;
+  const World& world = *compiled_->world;
+  const double x = 0.03, y = -0.42;
+  Diagnostics diags;
+  auto script = parse_human_script("before 1: move o1 else 0.03 -0.42\n", "s.txt", scene, diags);
+  ASSERT_TRUE(script);
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Scripted;
+  o.human.script = *script;
+  SimReport r = run(o);
+  ASSERT_EQ(r.runs.size(), 1u);
+  const SimRun& run0 = r.runs[0];
+  EXPECT_TRUE(run0.completed) << r.text;
+  EXPECT_EQ(r.violations, 0) << r.text;
+  EXPECT_EQ(r.planned_runs, 1);
+  ASSERT_GE(run0.planned.size(), 1u) << r.text;
+  EXPECT_EQ(run0.planned_motions, static_cast<int>(run0.planned.size()));
+
+  // The pose really is off the samples.
+  const Eigen::Isometry3d frame = to_iso(scene.else_region->pose) * Eigen::Translation3d(0, 0, 0);
+  Eigen::Isometry3d f = frame;
+  f.translation().x() = x;
+  f.translation().y() = y;
+  for (std::uint32_t p = world.num_locations(); p < world.num_positions(); ++p)
+    EXPECT_GT((world.position_pose(p).translation() - f.translation()).norm(), 1e-3);
+
+  // The first planned motion is the transit to o1, from home, ending where FK puts the TCP at
+  // the pre-grasp of o1's actual pose: the grasp frame moved back by `distance` along the
+  // approach and raised by the pre-grasp lift (world.hpp), computed here from the scene.
+  const PlannedMotion& transit = run0.planned.front();
+  EXPECT_EQ(transit.target_object, 0);
+  ASSERT_GE(transit.target_grasp, 0);
+  EXPECT_TRUE(transit.target_frame.isApprox(f, 1e-9));
+  const Grasp& g = scene.grasps[static_cast<std::size_t>(transit.target_grasp)];
+  Eigen::Vector3d approach(g.approach[0], g.approach[1], g.approach[2]);
+  approach.normalize();
+  const Eigen::Isometry3d pregrasp = Eigen::Translation3d(f.linear() * Eigen::Vector3d(0, 0, world.options().pregrasp_lift)) *
+                                     f * to_iso(scene.objects[0].shape_pose) * to_iso(g.frame) *
+                                     Eigen::Translation3d(-g.distance * approach);
+  ASSERT_GE(transit.path.size(), 2u);
+  const Eigen::Isometry3d tcp = world.fk(transit.path.back());
+  EXPECT_LT((tcp.translation() - pregrasp.translation()).norm(), 1e-5);
+  EXPECT_LT(Eigen::AngleAxisd(tcp.rotation().transpose() * pregrasp.rotation()).angle(), 1e-5);
+  for (std::size_t j = 0; j < world.dof(); ++j) EXPECT_NEAR(transit.path.front()[j], world.home()[j], 1e-9);
+
+  // Every planned motion is collision-free in the world it was planned in, re-checked here
+  // independently at a quarter of the planner resolution; the motions chain up.
+  auto checker = world.make_checker();
+  const double fine = scene.planner.resolution / 4;
+  for (const PlannedMotion& pm : run0.planned) {
+    std::vector<std::pair<int, Eigen::Isometry3d>> objs;
+    for (const auto& [i, s, pose] : pm.objects) objs.emplace_back(s, pose);
+    checker->set_objects(objs);
+    if (pm.held_shape >= 0) checker->set_attached(pm.held_shape, pm.held_grasp);
+    else checker->clear_attached();
+    for (std::size_t k = 0; k + 1 < pm.path.size(); ++k)
+      EXPECT_TRUE(checker->motion_valid(pm.path[k].data(), pm.path[k + 1].data(), fine)) << pm.action << " segment " << k;
+  }
+  // After the grab, the transfer to l3 is planned too (no witness starts at the run-time
+  // pre-grasp) and ends at the canonical pre-place of l3.
+  ASSERT_GE(run0.planned.size(), 2u) << r.text;
+  const PlannedMotion& transfer = run0.planned[1];
+  EXPECT_EQ(transfer.held_shape, world.object_shape(0));
+  EXPECT_EQ(transfer.path.front(), transit.path.back());
+  const auto& place = world.pregrasp(2, transit.target_grasp);  // l3 is location 2
+  ASSERT_TRUE(place);
+  for (std::size_t j = 0; j < world.dof(); ++j) EXPECT_NEAR(transfer.path.back()[j], (*place)[j], 1e-6);
+}
+
+TEST_F(SimTest, CostOverBoundWithRunTimeMotionsIsCountedApart) {
+  // With a bound below any executed cost: a run that used run-time planned motions is
+  // "over E_p with run-time planned motions" (E_p holds for the samples only), a run
+  // without them is a violation.
+  auto t = std::make_shared<rt::StrategyTable>(*table_);
+  t->value = 1.0;
+  Diagnostics diags;
+  auto script = parse_human_script("before 1: move o1 else 0.03 -0.42\n", "s.txt", *compiled_->scene, diags);
+  ASSERT_TRUE(script);
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Scripted;
+  o.human.script = *script;
+  SimReport r = run(o, t);
+  ASSERT_TRUE(r.runs[0].completed) << r.text;
+  ASSERT_GT(r.runs[0].planned_motions, 0);
+  EXPECT_EQ(count(r, SimIssue::PlannedOverBound), 1) << r.text;
+  EXPECT_EQ(count(r, SimIssue::CostOverBound), 0);
+  EXPECT_EQ(r.planned_over_bound, 1);
+  EXPECT_EQ(r.violations, 0);
+  EXPECT_NE(r.text.find("over E_p: 1), unreachable Else: 0"), std::string::npos) << r.text;
+}
+
+TEST_F(SimTest, UnreachableElsePoseIsReported) {
+  // 1.5 m from the base: beyond the arm's reach (no IK solution at all), so the robot cannot
+  // fetch o1 there. That is its own outcome, not a violation and not silent.
+  const Scene& scene = *compiled_->scene;
+  const World& world = *compiled_->world;
+  Eigen::Isometry3d f = to_iso(scene.else_region->pose);
+  f.translation().x() = 1.5;
+  f.translation().y() = 0;
+  for (int gi = 0; gi < static_cast<int>(scene.grasps.size()); ++gi)
+    EXPECT_FALSE(world.ik(f * world.position_pose(0).inverse() * world.grasp_tcp(0, 0, gi), world.home()));
+  Diagnostics diags;
+  auto script = parse_human_script("before 1: move o1 else 1.5 0\n", "s.txt", scene, diags);
+  ASSERT_TRUE(script);
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Scripted;
+  o.human.script = *script;
+  SimReport r = run(o);
+  EXPECT_FALSE(r.runs[0].completed);
+  EXPECT_EQ(count(r, SimIssue::UnreachableElse), 1) << r.text;
+  EXPECT_EQ(r.unreachable, 1);
+  EXPECT_EQ(r.violations, 0) << r.text;
+  EXPECT_NE(r.text.find("unreachable Else: 1"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("o1 is at else (1.500, 0.000)"), std::string::npos) << r.text;
+}
+
+TEST_F(SimTest, RunTimePlanningIsDeterministicAcrossThreads) {
+  SimOptions o;
+  o.runs = 60;
+  o.seed = 11;
+  o.human.move_probability = 0.6;
+  SimReport a = run(o);
+  o.threads = 2;
+  SimReport b = run(o);
+  ASSERT_GT(a.planned_runs, 0) << a.text;
+  EXPECT_EQ(a.text, b.text);
+  EXPECT_EQ(a.scene_svg, b.scene_svg);
+  EXPECT_EQ(a.cost_svg, b.cost_svg);
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    ASSERT_EQ(a.runs[i].planned.size(), b.runs[i].planned.size());
+    for (std::size_t k = 0; k < a.runs[i].planned.size(); ++k) EXPECT_EQ(a.runs[i].planned[k].path, b.runs[i].planned[k].path);
+  }
 }
 
 TEST_F(SimTest, CostOverBoundIsDetected) {
@@ -204,8 +386,9 @@ TEST_F(SimTest, CostOverBoundIsDetected) {
   o.runs = 5;
   o.human.move_probability = 0;
   SimReport r = run(o, t);
-  EXPECT_EQ(count(r, SimIssue::CostOverBound), 5 - r.off_sample);
-  EXPECT_EQ(r.violations, 5 - r.off_sample);
+  EXPECT_EQ(r.planned_runs, 0);  // the human never moves: every motion is a witness
+  EXPECT_EQ(count(r, SimIssue::CostOverBound), 5);
+  EXPECT_EQ(r.violations, 5);
 }
 
 TEST_F(SimTest, MissingWitnessIsDetected) {
