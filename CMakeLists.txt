@@ -33,6 +33,11 @@ if(RSC_WERROR)
 endif()
 if(RSC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC's flow analysis gives false -Wmaybe-uninitialized under the sanitizers (seen in
+  # libstdc++'s <regex> and <functional>); the Release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND RSC_WARNINGS -Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

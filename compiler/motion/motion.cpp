@@ -73,6 +73,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
   cm.allocate(scene.objects.size());
   world.compute_grasps(cm, diags);
   if (cm.home.size() != cm.dof) cm.home = world.home();
+  std::vector<char> own_clear;  // per endpoint: its configuration is clear of its own position's obstacle
   {
     // Which locations' obstacles each free-hand endpoint configuration collides with.
     auto checker = world.make_checker();
@@ -80,6 +81,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     std::vector<std::uint32_t> locations;
     for (std::uint32_t l = 0; l < cm.num_locations; ++l) locations.push_back(l);
     cm.endpoint_blockers.assign(cm.endpoints(), {});
+    own_clear.assign(cm.endpoints(), 0);
     for (std::uint32_t p = 0; p < cm.num_positions; ++p)
       for (std::uint32_t g = 0; g < cm.num_grasps; ++g) {
         const auto& cfg = cm.pregrasp[p * cm.num_grasps + g];
@@ -89,6 +91,9 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
         // An endpoint at a location is where the hand grasps the object standing there.
         hit.erase(std::remove(hit.begin(), hit.end(), p), hit.end());
         cm.endpoint_blockers[cm.endpoint(p, g)] = std::move(hit);
+        // The free hand's motions keep the obstacle of their own end where the end
+        // configuration is clear of it (PairQuery::keep_a; docs/costmap.md).
+        own_clear[cm.endpoint(p, g)] = checker->colliding_positions(cfg->data(), {p}).empty() ? 1 : 0;
       }
   }
 
@@ -163,7 +168,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     for (std::uint32_t a = 0; a < E; ++a)
       for (std::uint32_t b = a + 1; b < E; ++b)
         if (rm.endpoint_vertex[a] != motion::kNoVertex && rm.endpoint_vertex[b] != motion::kNoVertex)
-          queries.push_back({a, b, pos_of(a), pos_of(b)});
+          queries.push_back({a, b, pos_of(a), pos_of(b), shape < 0 && own_clear[a] != 0, shape < 0 && own_clear[b] != 0});
 
     motion::PairParams pp;
     pp.algorithm = scene.planner.algorithm;

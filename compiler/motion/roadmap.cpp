@@ -562,8 +562,13 @@ struct PairTask {
   std::size_t searches = 0;
   bool truncated = false;
   bool done = false;
+  /// An end of the pair whose obstacle is not placed (Alg. 2 line 5).
   [[nodiscard]] bool is_end(std::uint32_t p) const {
-    return static_cast<int>(p) == q.pos_a || static_cast<int>(p) == q.pos_b;
+    return (static_cast<int>(p) == q.pos_a && !q.keep_a) || (static_cast<int>(p) == q.pos_b && !q.keep_b);
+  }
+  /// An end whose obstacle is always placed (PairQuery::keep_a / keep_b).
+  [[nodiscard]] bool is_kept_end(std::uint32_t p) const {
+    return (static_cast<int>(p) == q.pos_a && q.keep_a) || (static_cast<int>(p) == q.pos_b && q.keep_b);
   }
 };
 
@@ -595,9 +600,11 @@ void step(PairTask& t, const Roadmap& rm, const EdgeKnowledge& k, const CostMetr
         for (std::uint32_t p = 0; p < num_positions; ++p) blocked[p] = t.is_end(p) ? 0 : 1;
         break;
       case PlannerSpec::Algorithm::Recursive:
-        // Alg. 3 line 8: obstacles at obs.
+        // Alg. 3 line 8: obstacles at obs (and at the kept ends).
         std::fill(blocked.begin(), blocked.end(), 0);
         for (std::uint32_t p : *t.current) blocked[p] = 1;
+        for (std::uint32_t p = 0; p < num_positions; ++p)
+          if (t.is_kept_end(p)) blocked[p] = 1;
         break;
     }
     ++t.searches;

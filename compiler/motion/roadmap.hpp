@@ -156,10 +156,15 @@ std::optional<Path> best_path(const Roadmap& rm, const EdgeKnowledge& k, const C
                               std::uint32_t from, std::uint32_t to, const std::vector<char>& blocked);
 
 /// One start-goal pair of a roadmap: endpoint indices and the positions they stand for
-/// (-1 for home). The obstacles of `pos_a` and `pos_b` are never placed (Alg. 2 line 5).
+/// (-1 for home). The obstacles of `pos_a` and `pos_b` are not placed (Alg. 2 line 5),
+/// unless `keep_a` / `keep_b`: then that end's obstacle is always placed and never becomes
+/// part of a rule's condition. The free hand at a pre-grasp has the object it is aligned
+/// with standing there, so the motion leaving (or reaching) it must avoid that object
+/// (docs/costmap.md, "Obstacles at the ends").
 struct PairQuery {
   std::uint32_t a = 0, b = 0;
   int pos_a = -1, pos_b = -1;
+  bool keep_a = false, keep_b = false;
 };
 
 struct FoundRule {

@@ -7,10 +7,10 @@
 
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -256,10 +256,26 @@ TEST(Explain, FromTable) {
 // The tree rebuilt from the table through the runtime answers every human move as the
 // solved game does: the same branches, costs, bounds and values in the same order.
 TEST(Explain, TableTreeAgreesWithTheGame) {
+  // The branch lines, bounds, costs and values of a tree, in order (state and action
+  // spellings differ between the two: the game's names vs the runtime's).
   auto numbers = [](const std::string& text) {
     std::vector<std::string> v;
-    const std::regex re("(at most|value|cost) ([0-9.]+|inf)|task complete|if the human (moves [a-z_0-9]+ to [a-z_0-9]+|does nothing)");
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) v.push_back(it->str());
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+      const std::size_t b = line.find_first_not_of(' ');
+      if (b == std::string::npos) continue;
+      line = line.substr(b);
+      if (line.rfind("if the human", 0) == 0) v.push_back(line.substr(0, line.find(" (")));
+      if (line == "task complete") v.push_back(line);
+      for (const char* key : {"at most ", "value ", "cost "}) {
+        for (std::size_t at = line.find(key); at != std::string::npos; at = line.find(key, at + 1)) {
+          const std::size_t from = at + std::strlen(key);
+          const std::size_t to = line.find_first_not_of("0123456789.inf", from);
+          if (to != from) v.push_back(std::string(key) + line.substr(from, to - from));
+        }
+      }
+    }
     return v;
   };
   for (int depth : {1, 3}) {
