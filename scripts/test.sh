@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # Fresh machine to a full test run: installs packages, builds (Release), runs every test
 # with CTest. Options:
-#   --fuzz  then build the libFuzzer targets with clang and run each for a bounded time
-#           (what CI runs: .ci/run);
+#   --fuzz  then build the libFuzzer targets with clang and run each for a bounded time;
 #   --full  --fuzz, and before it a rebuild with AddressSanitizer + UndefinedBehaviorSanitizer
-#           running the whole suite again.
+#           (-O1) running the whole suite again (what CI runs: .ci/run).
 # Other arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +27,8 @@ echo "== release build and tests took $(( $(date +%s) - t0 )) s"
 if [ $full -eq 1 ]; then
 t1=$(date +%s)
 echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer"
-RSC_BUILD_DIR=build-asan bash scripts/build.sh -DRSC_SANITIZE=ON -DRSC_BUILD_BENCH=OFF
+RSC_BUILD_DIR=build-asan bash scripts/build.sh -DRSC_SANITIZE=ON -DRSC_BUILD_BENCH=OFF \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
    ctest --output-on-failure -j "$JOBS" -E '^fuzz\.' "${args[@]}")
 echo "== sanitizer build and tests took $(( $(date +%s) - t1 )) s"
