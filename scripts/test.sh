@@ -29,7 +29,10 @@ t1=$(date +%s)
 echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 RSC_BUILD_DIR=build-asan bash scripts/build.sh -DRSC_SANITIZE=ON -DRSC_BUILD_BENCH=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1"
-(cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# Leak checking on, with the third-party suppressions of tests/lsan.supp (docs/hardening.md).
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+   LSAN_OPTIONS="suppressions=$PWD/../tests/lsan.supp:print_suppressions=0" \
+   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
    ctest --output-on-failure -j "$JOBS" -E '^fuzz\.' "${args[@]}")
 echo "== sanitizer build and tests took $(( $(date +%s) - t1 )) s"
 fi
