@@ -104,6 +104,10 @@ static std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 std::string closest_match(std::string_view word, const std::vector<std::string>& candidates) {
+  // Suggestions are for typos among a scene's few names; a list far beyond any limit
+  // (a hostile or generated file) gets none rather than quadratic work.
+  constexpr std::size_t kMaxCandidates = 4096;
+  if (candidates.size() > kMaxCandidates || word.size() > 256) return {};
   std::string best;
   std::size_t best_d = static_cast<std::size_t>(-1);
   for (const std::string& c : candidates) {

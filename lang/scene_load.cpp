@@ -16,6 +16,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "lang/pose.hpp"
 #include "lang/scene.hpp"
@@ -84,11 +85,23 @@ std::string join(const std::vector<std::string>& v, std::string_view sep = ", ")
   return out;
 }
 
+/// "`a`, `b`, `c`" — at most 12 names, then "and N more".
 std::string backticked_list(const std::vector<std::string>& v) {
+  constexpr std::size_t kShown = 12;
   std::vector<std::string> q;
-  q.reserve(v.size());
-  for (const std::string& s : v) q.push_back("`" + s + "`");
-  return join(q);
+  q.reserve(std::min(v.size(), kShown));
+  for (std::size_t i = 0; i < v.size() && i < kShown; ++i) q.push_back("`" + v[i] + "`");
+  std::string out = join(q);
+  if (v.size() > kShown) out += " and " + std::to_string(v.size() - kShown) + " more";
+  return out;
+}
+
+/// Name -> index of the first entry with that name, for linear-time reference checks.
+std::unordered_map<std::string, int> index_of(const std::vector<std::string>& names) {
+  std::unordered_map<std::string, int> m;
+  m.reserve(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) m.emplace(names[i], static_cast<int>(i));
+  return m;
 }
 
 bool is_identifier(std::string_view s) {
@@ -941,6 +954,7 @@ void Loader::locations(const Entry& e, Scene& s) {
   // `supported_by` names locations, possibly declared later: resolve after the list.
   std::vector<std::string> names;
   for (const Location& l : s.locations) names.push_back(l.name);
+  const std::unordered_map<std::string, int> index = index_of(names);
   for (const SupportRef& r : support_refs) {
     if (!r.named) continue;
     Location& l = s.locations[r.index];
@@ -951,14 +965,14 @@ void Loader::locations(const Entry& e, Scene& s) {
       SrcLoc nl = vloc(n, sl);
       auto v = name(n, nl, "location name");
       if (!v) continue;
-      auto it = std::find(names.begin(), names.end(), *v);
-      if (it == names.end()) {
+      auto it = index.find(*v);
+      if (it == index.end()) {
         std::string h = did_you_mean(*v, names);
         error(nl, "unknown location " + quote(*v) + " in `supported_by`",
               h.empty() ? "the locations are " + backticked_list(names) : h);
         continue;
       }
-      int idx = static_cast<int>(it - names.begin());
+      int idx = it->second;
       if (idx == static_cast<int>(r.index)) {
         error(nl, "location " + quote(l.name) + " cannot rest on itself", "list the locations below it");
         continue;
@@ -1010,6 +1024,7 @@ void Loader::objects(const Entry& e, Scene& s) {
   std::map<std::string, SrcLoc> seen;
   std::vector<std::string> location_names;
   for (const Location& l : s.locations) location_names.push_back(l.name);
+  const std::unordered_map<std::string, int> location_index = index_of(location_names);
   std::map<int, std::string> occupied;  // location index -> object
   struct ClassRef {
     std::string object, cls;
@@ -1065,8 +1080,8 @@ void Loader::objects(const Entry& e, Scene& s) {
             o.else_pose = *p;
           }
         } else {
-          auto it = std::find(location_names.begin(), location_names.end(), *v);
-          if (it == location_names.end()) {
+          auto it = location_index.find(*v);
+          if (it == location_index.end()) {
             std::string h = did_you_mean(*v, location_names);
             error(al, "unknown location " + quote(*v),
                   h.empty() ? (location_names.empty() ? "declare it under `locations`, or use `else`"
@@ -1074,7 +1089,7 @@ void Loader::objects(const Entry& e, Scene& s) {
                                                             ", or `else`")
                             : h);
           } else {
-            o.initial = static_cast<int>(it - location_names.begin());
+            o.initial = it->second;
             if (auto occ = occupied.find(o.initial); occ != occupied.end()) {
               error(al, "objects " + quote(occ->second) + " and " + quote(o.name) + " both start at " + quote(*v),
                     "a location holds at most one object; start one of them elsewhere (another location or `else`)");

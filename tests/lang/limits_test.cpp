@@ -174,3 +174,32 @@ TEST(LoadLimits, DocumentedValuesMatchTheConstants) {
 
 }  // namespace
 }  // namespace rsc
+
+namespace rsc {
+namespace {
+
+// A generated scene far over the location limit, whose objects, supports and formula refer
+// to names it does not declare: refused with the limit error, every reference resolved in
+// linear time (name index, no suggestions among thousands of names) and every hint short
+// ("and N more") instead of listing all names.
+TEST(LoadLimits, HostileLongListsGiveShortErrors) {
+  const int n = 20000;
+  std::string locs = "locations:\n";
+  for (int i = 0; i < n; ++i)
+    locs += "  - {name: l" + std::to_string(i) + ", pose: {xyz: [0.4, 0, 0]}, supported_by: [l" +
+            std::to_string((i + 1) % n) + "]}\n";
+  const std::string text = "rscene: 1\nrobot:\n  urdf: robot2.urdf\n  ee_link: tool0\n  joints: [shoulder, elbow]\n"
+                           "  home: [0, 0]\nobjects:\n  - {name: b1, shape: {box: [0.05, 0.05, 0.1]}, at: nowhere}\n" +
+                           locs + "grasps:\n  - {name: top, frame: {}}\ntask:\n  formula: F(at(b1, missing))\n"
+                           "  budget: 100\n  human_moves: 0\n";
+  Loaded l = load(text);
+  EXPECT_FALSE(l.scene);
+  EXPECT_TRUE(has_resource_limit_error(l.diags));
+  const std::string out = l.diags.render(l.sources);
+  EXPECT_LT(out.size(), 20000u) << "diagnostics list every name";
+  EXPECT_NE(out.find("and 19988 more"), std::string::npos) << out.substr(0, 4000);
+  EXPECT_NE(out.find("unknown location `nowhere`"), std::string::npos) << out.substr(0, 4000);
+}
+
+}  // namespace
+}  // namespace rsc
