@@ -25,6 +25,7 @@ struct SimulateArgs {
   std::uint64_t seed = 1;
   std::string out;          ///< directory for the SVG/PNG figures (default: out/NAME/sim)
   int threads = -1;
+  int online_milestones = 0;  ///< milestones of the run-time roadmaps; 0 = min(planner.milestones, 1000)
   bool quiet = false;
 };
 void add_simulate_options(CLI::App& cmd, SimulateArgs& args);

@@ -2,11 +2,13 @@
 // docs/simulate.md). Prints the report; writes the figures to -o DIR (default out/NAME/sim).
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "compiler/driver/pipeline.hpp"
@@ -52,6 +54,9 @@ void add_simulate_options(CLI::App& cmd, SimulateArgs& args) {
   cmd.add_option("-o,--output", args.out, "Directory for the figures and the report (default out/NAME/sim)");
   cmd.add_option("-j,--threads", args.threads, "Worker threads (results do not depend on it; default 1)")
       ->check(CLI::Range(-1, 256));
+  cmd.add_option("--online-milestones", args.online_milestones,
+                 "Milestones of the roadmaps planned at run time for off-sample Else (default min(planner.milestones, 1000))")
+      ->check(CLI::Range(0, 100000));
   cmd.add_flag("-q,--quiet", args.quiet, "Print only the summary line and the violations");
 }
 
@@ -62,6 +67,7 @@ int cmd_simulate(const SimulateArgs& args) {
   so.runs = args.runs;
   so.seed = args.seed;
   so.threads = args.threads <= 0 ? 1 : args.threads;
+  so.online_milestones = args.online_milestones;
 
   std::unique_ptr<Compiled> compiled;
   std::optional<Scene> scene_holder;
@@ -89,7 +95,19 @@ int cmd_simulate(const SimulateArgs& args) {
       print_diags(diags, sources);
       return kInput;
     }
-    world_holder = World::build(*scene_holder, diags);
+    // Else sample draws the compiler skipped (parameter `else_excluded`, "x,y,z;x,y,z"):
+    // skip them too, so that the world is the one the table was compiled for.
+    WorldOptions wopts;
+    for (const auto& [k, v] : table->parameters) {
+      if (k != "else_excluded") continue;
+      std::istringstream items(v);
+      std::string item;
+      while (std::getline(items, item, ';')) {
+        std::array<double, 3> x{};
+        if (std::sscanf(item.c_str(), "%lf,%lf,%lf", &x[0], &x[1], &x[2]) == 3) wopts.else_excluded.push_back(x);
+      }
+    }
+    world_holder = World::build(*scene_holder, diags, wopts);
     if (!world_holder) {
       print_diags(diags, sources);
       return kInput;

@@ -51,9 +51,57 @@ const char* metric_name(CostSpec::Metric m) {
   return "l2";
 }
 
+/// A free-hand endpoint at an Else sample that no path leaves unconditionally.
+struct TrapSample {
+  std::uint32_t position = 0;
+  std::uint32_t grasp = 0;
+};
+
+/// Else samples (one entry each, first trapping grasp) whose free-hand pre-grasp has no rule
+/// to home with an empty condition: with the hand left there, leaving needs some other
+/// position empty, which the human can prevent for good (docs/architecture.md "Else
+/// samples"). Empty when home itself has no free-hand rule (nothing to compare with).
+std::vector<TrapSample> trap_else_samples(const Costmap& cm, const Scene& scene) {
+  std::vector<TrapSample> out;
+  if (!scene.else_region || cm.roadmaps.empty() || cm.at(0, Costmap::home_endpoint(), Costmap::home_endpoint()).empty())
+    return out;
+  for (std::uint32_t p = cm.num_locations; p < cm.num_positions; ++p) {
+    for (std::uint32_t g = 0; g < cm.num_grasps; ++g) {
+      if (!cm.pregrasp[p * cm.num_grasps + g]) continue;
+      bool free_exit = false;
+      for (const CostRule& r : cm.at(0, cm.endpoint(p, g), Costmap::home_endpoint())) free_exit = free_exit || r.cond.empty();
+      if (!free_exit) {
+        out.push_back({p, g});
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+/// "(0.312, -0.447)": the x, y of a pose, for messages.
+std::string xy_text(const Eigen::Isometry3d& pose) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f)", pose.translation().x(), pose.translation().y());
+  return buf;
+}
+
+/// "x,y,z;x,y,z" with round-trip precision: the redrawn Else samples, echoed into the table
+/// so that `rsc simulate T.rstrat --scene S` rebuilds the same world.
+std::string excluded_text(const std::vector<std::array<double, 3>>& xs) {
+  std::string s;
+  for (const auto& x : xs) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%.17g,%.17g,%.17g", s.empty() ? "" : ";", x[0], x[1], x[2]);
+    s += buf;
+  }
+  return s;
+}
+
 // Every parameter that influenced the result (STYLE.md 7), echoed into the report and the
 // strategy table's header.
-std::vector<std::pair<std::string, std::string>> parameters_of(const Scene& s, int threads) {
+std::vector<std::pair<std::string, std::string>> parameters_of(const Scene& s, int threads,
+                                                               const std::vector<std::array<double, 3>>& else_excluded) {
   std::vector<std::pair<std::string, std::string>> p;
   p.emplace_back("algorithm", algorithm_name(s.planner.algorithm));
   p.emplace_back("seed", std::to_string(s.planner.seed));
@@ -67,6 +115,7 @@ std::vector<std::pair<std::string, std::string>> parameters_of(const Scene& s, i
   p.emplace_back("cost.metric", metric_name(s.costs.metric));
   p.emplace_back("budget", fmt(s.task.budget, 6));
   p.emplace_back("human_moves", std::to_string(s.task.human_moves));
+  if (!else_excluded.empty()) p.emplace_back("else_excluded", excluded_text(else_excluded));
   (void)threads;  // results are identical for any thread count, so it is not echoed
   return p;
 }
@@ -84,9 +133,14 @@ bool add_svg(OutputSet& out, const std::string& name, const std::string& dot, Di
 
 }  // namespace
 
-std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,
-                                            Diagnostics& diags, SourceMap& sources) {
+namespace {
+
+/// One run of the stages, with the Else sample draws `else_excluded` skipped.
+std::unique_ptr<Compiled> compile_attempt(const std::string& path, const CompileOptions& opts,
+                                          const std::vector<std::array<double, 3>>& else_excluded, Diagnostics& diags,
+                                          SourceMap& sources) {
   auto c = std::make_unique<Compiled>();
+  c->else_excluded = else_excluded;
   auto stage = [&](const std::string& name, Clock::time_point t0, std::string sizes) {
     c->stages.push_back({name, since(t0), std::move(sizes)});
   };
@@ -128,7 +182,9 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
   // --- world
   t0 = Clock::now();
   if (opts.progress) opts.progress("world", 0, 1);
-  c->world = World::build(scene, diags);
+  WorldOptions wopts;
+  wopts.else_excluded = else_excluded;
+  c->world = World::build(scene, diags, wopts);
   if (!c->world) return fail(CompileResult::Status::InputError);
   if (opts.progress) opts.progress("world", 1, 1);
   const World& world = *c->world;
@@ -179,6 +235,40 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
   return c;
 }
 
+}  // namespace
+
+std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,
+                                            Diagnostics& diags, SourceMap& sources) {
+  // A scene without a winning strategy is compiled again (at most kTrapRounds - 1 times)
+  // when some Else sample is a trap for the free hand (trap_else_samples): those draws are
+  // skipped and replaced by the next ones (docs/architecture.md "Else samples").
+  constexpr int kTrapRounds = 4;
+  std::vector<std::array<double, 3>> excluded;
+  Diagnostics notes;
+  for (int round = 0;; ++round) {
+    Diagnostics d;
+    std::unique_ptr<Compiled> c = compile_attempt(path, opts, excluded, d, sources);
+    std::vector<TrapSample> traps;
+    if (round + 1 < kTrapRounds && c->solution && !c->solution->winning && c->costmap && c->scene && c->world)
+      traps = trap_else_samples(*c->costmap, *c->scene);
+    if (traps.empty()) {
+      diags.append(notes);
+      diags.append(d);
+      return c;
+    }
+    for (const TrapSample& t : traps) {
+      const Eigen::Isometry3d& pose = c->world->position_pose(t.position);
+      notes.note(c->scene->else_region->loc,
+                 "no winning strategy with the Else sample at " + xy_text(pose) + ": with the free hand at its `" +
+                     c->scene->grasps[t.grasp].name +
+                     "` pre-grasp no path leaves it unless another position is empty; it is redrawn and the scene "
+                     "compiled again",
+                 "docs/architecture.md, \"Else samples\"");
+      excluded.push_back({pose.translation().x(), pose.translation().y(), pose.translation().z()});
+    }
+  }
+}
+
 CompileResult compile_scene(const std::string& path, const CompileOptions& opts, Diagnostics& diags,
                             SourceMap& sources) {
   CompileResult res;
@@ -221,7 +311,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     r << "rsc compile report\n";
     r << "scene: " << scene.name << "\n";
     r << "parameters:\n";
-    for (const auto& [k, v] : parameters_of(scene, threads)) r << "  " << k << " = " << v << "\n";
+    for (const auto& [k, v] : parameters_of(scene, threads, c->else_excluded)) r << "  " << k << " = " << v << "\n";
     r << "stages:\n";
     for (const StageFigure& s : res.stages) {
       char line[96];
@@ -261,7 +351,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     res.summary = outcome + "\n";
     return res;
   }
-  auto table = make_strategy_table(scene, costmap, c->dfa, sol, parameters_of(scene, threads), diags);
+  auto table = make_strategy_table(scene, costmap, c->dfa, sol, parameters_of(scene, threads, c->else_excluded), diags);
   if (!table) {
     res.status = CompileResult::Status::InputError;
     return res;

@@ -4,6 +4,7 @@
 // exit code, the outputs to write, and a report.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -77,6 +78,8 @@ struct Compiled {
   std::unique_ptr<Abstraction> abstraction;
   std::optional<GameSolution> solution;
   std::vector<StageFigure> stages;
+  /// Else sample draws skipped because they were traps (WorldOptions::else_excluded).
+  std::vector<std::array<double, 3>> else_excluded;
   CompileResult::Status status = CompileResult::Status::InputError;
 };
 

@@ -161,6 +161,19 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
       return std::nullopt;
     }
 
+    // Ends whose obstacle stays (PairQuery::keep_a): the end configuration, with this
+    // roadmap's attachment, is clear of its own position's obstacle (docs/costmap.md).
+    std::vector<char> keep(E, 0);
+    if (shape < 0) {
+      keep = own_clear;
+    } else {
+      auto ck = world.make_checker();
+      ck->set_attached(shape, grasp);
+      for (std::uint32_t p = 0; p < cm.num_positions; ++p) {
+        const std::uint32_t e = cm.endpoint(p, static_cast<std::uint32_t>(grasp));
+        if (ends[e]) keep[e] = ck->colliding_positions(ends[e]->data(), {p}).empty() ? 1 : 0;
+      }
+    }
     // Start-goal pairs: free hand home<->all and (p,g)<->(p',g'); holding (p,g)<->(p',g).
     // Only a < b is planned; b -> a reuses the reversed witness (the metric is symmetric).
     std::vector<motion::PairQuery> queries;
@@ -168,7 +181,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     for (std::uint32_t a = 0; a < E; ++a)
       for (std::uint32_t b = a + 1; b < E; ++b)
         if (rm.endpoint_vertex[a] != motion::kNoVertex && rm.endpoint_vertex[b] != motion::kNoVertex)
-          queries.push_back({a, b, pos_of(a), pos_of(b), shape < 0 && own_clear[a] != 0, shape < 0 && own_clear[b] != 0});
+          queries.push_back({a, b, pos_of(a), pos_of(b), keep[a] != 0, keep[b] != 0});
 
     motion::PairParams pp;
     pp.algorithm = scene.planner.algorithm;

@@ -926,6 +926,10 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
       const double u = (unit(rng) - 0.5) * er.size[0], v = (unit(rng) - 0.5) * er.size[1];
       Eigen::Isometry3d pose = centre;
       pose.translation() += centre.linear() * Eigen::Vector3d(u, v, 0);
+      bool excluded = false;
+      for (const std::array<double, 3>& x : opts.else_excluded)
+        excluded = excluded || (pose.translation() - Eigen::Vector3d(x[0], x[1], x[2])).norm() < 1e-9;
+      if (excluded) continue;
       bool far = true;
       for (const Eigen::Isometry3d& other : w.positions)
         far = far && (other.translation() - pose.translation()).norm() >= er.min_separation;

@@ -26,6 +26,7 @@
 //              message starts with kResourceLimitPrefix (lang/scene.hpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -51,6 +52,10 @@ struct WorldOptions {
   int ik_restarts = 24;          ///< deterministic random restarts of one ik() query
   int canonical_restarts = 64;   ///< restarts of canonical_ik() (solutions collected over all)
   int else_max_draws = 400;      ///< Else region samples drawn at most
+  /// Else sample draws to skip (world positions of an object frame, matched to 1e-9 m):
+  /// samples the motion stage found to be traps (compile_in_memory; docs/architecture.md
+  /// "Else samples"). The draws still count, so the other samples stay where they were.
+  std::vector<std::array<double, 3>> else_excluded;
   bool compute_grasps = true;    ///< false: skip pre-grasp/primitive/Else computation (`rsc check`)
   // Resource limits (lang/scene.hpp `limits`, docs/rscene.md "Limits"); exceeding one is an
   // error whose message starts with kResourceLimitPrefix. Tests lower them.

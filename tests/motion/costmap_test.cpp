@@ -180,43 +180,47 @@ TEST(LineCostmap, WitnessesValidAndConditionsBlock) {
   EXPECT_GT(conditional, 0u);
 }
 
-// The free hand at a pre-grasp is aligned with the object standing there, so a free-hand
-// witness must avoid the objects at its own ends (found by `rsc simulate`: a motion leaving
-// the pre-place of l4 swept through the block just placed there). Where the end
-// configuration is clear of its own position's obstacle, that obstacle stays in place for
-// every rule of both algorithms (PairQuery::keep_a; docs/costmap.md).
-TEST(LineCostmap, FreeHandWitnessesAvoidTheObjectsAtTheirEnds) {
+// A motion's ends may have objects standing there: the free hand at a pre-grasp is aligned
+// with the object at that position, and a transfer may pass through the pre-place of an
+// occupied location (found by `rsc simulate`: a free-hand motion leaving the pre-place of l4
+// swept through the block just placed there, and a transfer leaving the pre-place of an
+// occupied l4 hit the block standing there). Where the end configuration (with the
+// roadmap's attachment) is clear of its own position's obstacle, that obstacle stays in
+// place for every rule of both algorithms (PairQuery::keep_a; docs/costmap.md).
+TEST(LineCostmap, WitnessesAvoidTheObjectsAtTheirEnds) {
   REQUIRE_LINE();
   const double res = f.scene->planner.resolution / 8;
   for (const Costmap* cmp : {&*f.sg, &*f.rec}) {
     const Costmap& cm = *cmp;
-    auto c = checker_for(*f.world, cm, 0);
-    auto pos = [&](std::uint32_t e) { return e == 0 ? -1 : static_cast<int>((e - 1) / cm.num_grasps); };
-    auto end_kept = [&](std::uint32_t e) {
-      const int p = pos(e);
-      if (p < 0) return false;
-      const auto& cfg = cm.pregrasp[static_cast<std::size_t>(p) * cm.num_grasps + (e - 1) % cm.num_grasps];
-      return cfg && c->colliding_positions(cfg->data(), {static_cast<std::uint32_t>(p)}).empty();
-    };
     std::size_t checked = 0;
-    for (std::uint32_t a = 0; a < cm.endpoints(); ++a)
-      for (std::uint32_t b = 0; b < cm.endpoints(); ++b) {
-        if (a == b || !(end_kept(a) || end_kept(b))) continue;
-        for (const CostRule& rule : cm.at(0, a, b)) {
-          std::vector<std::uint32_t> obstacles = complement(cm, a, b, rule.cond);
-          if (end_kept(a)) obstacles.push_back(static_cast<std::uint32_t>(pos(a)));
-          if (end_kept(b)) obstacles.push_back(static_cast<std::uint32_t>(pos(b)));
-          std::sort(obstacles.begin(), obstacles.end());
-          obstacles.erase(std::unique(obstacles.begin(), obstacles.end()), obstacles.end());
-          c->set_obstacles(obstacles);
-          EXPECT_TRUE(path_free(*c, cm.paths[rule.path], res)) << a << "->" << b;
-          for (std::uint32_t p : rule.cond) {
-            EXPECT_FALSE((static_cast<int>(p) == pos(a) && end_kept(a)) || (static_cast<int>(p) == pos(b) && end_kept(b)))
-                << "a kept end became a condition";
+    for (std::size_t r = 0; r < cm.roadmaps.size(); ++r) {
+      auto c = checker_for(*f.world, cm, r);
+      auto pos = [&](std::uint32_t e) { return e == 0 ? -1 : static_cast<int>((e - 1) / cm.num_grasps); };
+      auto end_kept = [&](std::uint32_t e) {
+        const int p = pos(e);
+        if (p < 0) return false;
+        const auto& cfg = cm.pregrasp[static_cast<std::size_t>(p) * cm.num_grasps + (e - 1) % cm.num_grasps];
+        return cfg && c->colliding_positions(cfg->data(), {static_cast<std::uint32_t>(p)}).empty();
+      };
+      for (std::uint32_t a = 0; a < cm.endpoints(); ++a)
+        for (std::uint32_t b = 0; b < cm.endpoints(); ++b) {
+          if (a == b || !(end_kept(a) || end_kept(b))) continue;
+          for (const CostRule& rule : cm.at(r, a, b)) {
+            std::vector<std::uint32_t> obstacles = complement(cm, a, b, rule.cond);
+            if (end_kept(a)) obstacles.push_back(static_cast<std::uint32_t>(pos(a)));
+            if (end_kept(b)) obstacles.push_back(static_cast<std::uint32_t>(pos(b)));
+            std::sort(obstacles.begin(), obstacles.end());
+            obstacles.erase(std::unique(obstacles.begin(), obstacles.end()), obstacles.end());
+            c->set_obstacles(obstacles);
+            EXPECT_TRUE(path_free(*c, cm.paths[rule.path], res)) << cm.roadmaps[r].name << " " << a << "->" << b;
+            for (std::uint32_t p : rule.cond) {
+              EXPECT_FALSE((static_cast<int>(p) == pos(a) && end_kept(a)) || (static_cast<int>(p) == pos(b) && end_kept(b)))
+                  << "a kept end became a condition";
+            }
+            ++checked;
           }
-          ++checked;
         }
-      }
+    }
     EXPECT_GT(checked, 50u);
   }
 }
