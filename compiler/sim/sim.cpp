@@ -1554,6 +1554,17 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
       diags.error(where, "the strategy table's object `" + t.objects[i] + "` is not the scene's `" + scene.objects[i].name + "`");
       return std::nullopt;
     }
+  // The Else samples must be the ones the table was compiled for (same seed, same skipped
+  // draws): the witnesses end at them.
+  for (std::size_t k = 0; k < t.else_samples.size(); ++k) {
+    const Eigen::Vector3d w = world.position_pose(world.num_locations() + static_cast<std::uint32_t>(k)).translation();
+    const auto& x = t.else_samples[k].xyz;
+    if ((w - Eigen::Vector3d(x[0], x[1], x[2])).norm() > 1e-6) {
+      diags.error(where, "the strategy table's Else sample " + std::to_string(k) + " is not where the scene puts it",
+                  "simulate a table with the scene (and planner seed) it was compiled from");
+      return std::nullopt;
+    }
+  }
   if (opts.runs < 0) {
     diags.error(where, "the number of runs must be >= 0");
     return std::nullopt;

@@ -212,6 +212,26 @@ TEST(Compile, NotWinningExplainsAndWritesNothing) {
   EXPECT_FALSE(lr.table.winning);
 }
 
+// An Else sample that traps the free hand costs line (seed 1) the win: it is redrawn, the
+// scene compiled again and won; the skipped draw is recorded in the table, and simulating
+// the table against the scene rebuilds the same world (no "does not fit" refusal).
+TEST(Compile, TrapElseSampleRedrawnAndRecorded) {
+  const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/line.rscene";
+  const fs::path dir = temp_dir("trap");
+  CmdResult r = run_rsc("compile " + scene + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("it is redrawn and the scene compiled again"), std::string::npos) << r.out;
+  CmdResult show = run_rsc("show " + (dir / "line.rstrat").string());
+  ASSERT_EQ(show.code, 0) << show.out;
+  EXPECT_NE(show.out.find("param else_excluded: "), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("else samples: 4"), std::string::npos) << show.out;
+  CmdResult sim = run_rsc("simulate " + (dir / "line.rstrat").string() + " --scene " + scene +
+                          " --human adversarial --runs 20 -q -o " + (dir / "sim").string());
+  EXPECT_EQ(sim.code, 0) << sim.out;
+  EXPECT_NE(sim.out.find("violations: 0"), std::string::npos) << sim.out;
+  fs::remove_all(dir);
+}
+
 // Issue 7: an exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
 // while growing a roadmap, with the limit named, and nothing is written.
 TEST(Limits, ExitFourWithTheReason) {
