@@ -1494,6 +1494,21 @@ std::optional<Scene> Loader::run() {
           "a scene is a short YAML file; check that this is the right file");
     return std::nullopt;
   }
+  // yaml-cpp reads UTF-16 and UTF-32 too, detected from NUL bytes; the depth scan below
+  // reads bytes. A scene is UTF-8 text, so any NUL byte is refused here (found by fuzzing:
+  // "\0[" decoded as UTF-16 opens a sequence the byte scan cannot see).
+  if (const std::size_t z = text_.find('\0'); z != std::string_view::npos) {
+    int line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < z; ++i)
+      if (text_[i] == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+    error({file_, line, static_cast<int>(z - line_start) + 1}, "the scene file contains a NUL byte",
+          "a scene is UTF-8 text (UTF-16 and UTF-32 files are not read); check that this is the right file");
+    return std::nullopt;
+  }
   const YamlDepth depth = scan_yaml_depth(text_, opts_.max_depth);
   if (depth.depth > opts_.max_depth) {
     error({file_, depth.line, depth.col},

@@ -46,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   opts.max_file_bytes = 1u << 20;
 
   const rsc::YamlDepth est = rsc::scan_yaml_depth(text, opts.max_depth);
-  if (est.depth <= opts.max_depth) {
+  // The loader refuses NUL bytes before yaml-cpp (which would read the text as UTF-16/32).
+  if (est.depth <= opts.max_depth && text.find('\0') == std::string::npos) {
     DepthCounter counter;
     try {
       std::istringstream in(text);

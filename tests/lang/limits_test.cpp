@@ -203,3 +203,24 @@ TEST(LoadLimits, HostileLongListsGiveShortErrors) {
 
 }  // namespace
 }  // namespace rsc
+
+namespace rsc {
+namespace {
+
+// Found by fuzz_scene: yaml-cpp reads text with NUL bytes as UTF-16/32 ("\0[" is `[`), which
+// the byte-level depth scan cannot see. Scenes are UTF-8: a NUL byte is refused first, with
+// its place.
+TEST(LoadLimits, NulByteIsRefusedWithItsPlace) {
+  const std::string crash("\0[  #LA \0MAn ", 13);
+  Loaded a = load(crash);
+  EXPECT_FALSE(a.scene);
+  const std::string out = a.diags.render(a.sources);
+  EXPECT_NE(out.find("t.rscene:1:1: error: the scene file contains a NUL byte"), std::string::npos) << out;
+  Loaded b = load(std::string("rscene: 1\nname: x\0y\n", 20));
+  EXPECT_FALSE(b.scene);
+  EXPECT_NE(b.diags.render(b.sources).find("t.rscene:2:8: error: the scene file contains a NUL byte"), std::string::npos)
+      << b.diags.render(b.sources);
+}
+
+}  // namespace
+}  // namespace rsc
