@@ -19,11 +19,18 @@ foreach(t scene ltlf)
   target_link_libraries(fuzz_${t} PRIVATE rsc_lang)
   rsc_warnings(fuzz_${t})
   if(RSC_BUILD_TESTS)
-    # A short, bounded run on the seed corpus; new inputs go to the build tree only.
+    # A short, bounded run on the seed corpus; new inputs go to the build tree only. A fixed
+    # seed and run count make the CI run reproducible (about 20 s each on 2 cores);
+    # tests/fuzz/run.sh does open-ended runs.
     set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus-${t})
     file(MAKE_DIRECTORY ${work})
+    if(t STREQUAL "scene")
+      set(runs 30000)
+    else()
+      set(runs 150000)
+    endif()
     add_test(NAME fuzz.${t}
-             COMMAND fuzz_${t} -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+             COMMAND fuzz_${t} -seed=1 -runs=${runs} -max_total_time=120 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
                      -dict=${CMAKE_CURRENT_SOURCE_DIR}/${t}.dict ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   endif()
 endforeach()

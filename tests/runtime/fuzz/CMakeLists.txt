@@ -33,4 +33,5 @@ add_dependencies(fuzz_rstrat fuzz_rstrat_seed)
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/corpus-rstrat)
 file(MAKE_DIRECTORY ${_work})
 add_test(NAME fuzz.rstrat
-  COMMAND fuzz_rstrat -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 ${_work} ${_seed})
+  COMMAND fuzz_rstrat -seed=1 -runs=120000 -max_total_time=120 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+          ${_work} ${_seed})
