@@ -184,7 +184,10 @@ YamlDepth scan_yaml_depth(std::string_view text, int limit) {
         continue;
       }
       const bool prev_blank = i == 0 || blank(line[i - 1]);
-      if (c == '#' && prev_blank) break;  // comment
+      // A comment: `#` after white space, or where a token may start or one just ended —
+      // yaml-cpp skips a comment before every token, so `[#` and `]#` start one too (found
+      // by fuzzing: `[# a, b]` leaves the sequence open).
+      if (c == '#' && (prev_blank || token_start || after_node)) break;
       const char next = i + 1 < line.size() ? line[i + 1] : ' ';
       if (c == '[' || c == '{') {
         if (flow > 0 || token_start) {

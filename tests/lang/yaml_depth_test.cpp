@@ -86,6 +86,15 @@ TEST(YamlDepth, QuotesThatHideOrShowBrackets) {
   expect_bound("a: x\n  'y\nb: [[[c]]]\n");
 }
 
+// Found by fuzz_scene: yaml-cpp skips a comment before every token, so a `#` right after a
+// flow indicator (or right after a token ends) starts a comment even without white space
+// before it, and the brackets after it are text.
+TEST(YamlDepth, CommentRightAfterAFlowIndicator) {
+  expect_bound("a:\n  b: [# x, y]\n  c: [e: {}}\n");
+  expect_bound(repeat("[#]\n", 20) + "x\n");
+  expect_bound(repeat("[ a,# ]\n", 20) + "x\n");
+}
+
 TEST(YamlDepth, YamlCppQuirks) {
   // yaml-cpp turns every entry of a flow sequence left open at the end into a map key,
   // so an unclosed `[` can stand for two levels; explicit `: ` entries nest too.
