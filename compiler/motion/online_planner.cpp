@@ -28,20 +28,7 @@ std::vector<std::uint32_t> insert_milestones(Roadmap& rm, const std::vector<Conf
   for (std::size_t a = 0; a < ids.size(); ++a)
     for (std::size_t b = a + 1; b < ids.size(); ++b)
       rm.edges.push_back({ids[a], ids[b], metric(rm.state(ids[a]), rm.state(ids[b]), dof)});
-  // Adjacency (CSR, edges of a vertex in edge-id order), as build_roadmap makes it.
-  const std::size_t n = rm.num_vertices();
-  rm.adj_begin.assign(n + 1, 0);
-  for (const auto& ed : rm.edges) {
-    ++rm.adj_begin[ed.u + 1];
-    ++rm.adj_begin[ed.v + 1];
-  }
-  for (std::size_t v = 0; v < n; ++v) rm.adj_begin[v + 1] += rm.adj_begin[v];
-  rm.adj.assign(rm.adj_begin[n], 0);
-  std::vector<std::uint32_t> fill(rm.adj_begin.begin(), rm.adj_begin.end() - 1);
-  for (std::uint32_t e = 0; e < rm.edges.size(); ++e) {
-    rm.adj[fill[rm.edges[e].u]++] = e;
-    rm.adj[fill[rm.edges[e].v]++] = e;
-  }
+  rebuild_adjacency(rm);
   return ids;
 }
 

@@ -254,6 +254,22 @@ void parallel_for(std::size_t n, int threads, const std::function<void(int, std:
   if (error) std::rethrow_exception(error);
 }
 
+void rebuild_adjacency(Roadmap& rm) {
+  const std::size_t n = rm.num_vertices();
+  rm.adj_begin.assign(n + 1, 0);
+  for (const auto& ed : rm.edges) {
+    ++rm.adj_begin[ed.u + 1];
+    ++rm.adj_begin[ed.v + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v) rm.adj_begin[v + 1] += rm.adj_begin[v];
+  rm.adj.assign(rm.adj_begin[n], 0);
+  std::vector<std::uint32_t> fill(rm.adj_begin.begin(), rm.adj_begin.end() - 1);
+  for (std::uint32_t e = 0; e < rm.edges.size(); ++e) {
+    rm.adj[fill[rm.edges[e].u]++] = e;
+    rm.adj[fill[rm.edges[e].v]++] = e;
+  }
+}
+
 Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<Config>>& endpoints,
                       const RoadmapParams& params) {
   init_ompl(params.seed);
@@ -369,20 +385,7 @@ Roadmap build_roadmap(const MotionSpace& space, const std::vector<std::optional<
   for (const auto& [u, v] : cand) rm.edges.push_back({u, v, params.metric(rm.state(u), rm.state(v), dof)});
 
   // 4. Adjacency (CSR, edges of a vertex in edge-id order).
-  rm.adj_begin.assign(n + 1, 0);
-  for (const auto& ed : rm.edges) {
-    ++rm.adj_begin[ed.u + 1];
-    ++rm.adj_begin[ed.v + 1];
-  }
-  for (std::size_t v = 0; v < n; ++v) rm.adj_begin[v + 1] += rm.adj_begin[v];
-  rm.adj.assign(rm.adj_begin[n], 0);
-  {
-    std::vector<std::uint32_t> fill(rm.adj_begin.begin(), rm.adj_begin.end() - 1);
-    for (std::uint32_t e = 0; e < rm.edges.size(); ++e) {
-      rm.adj[fill[rm.edges[e].u]++] = e;
-      rm.adj[fill[rm.edges[e].v]++] = e;
-    }
-  }
+  rebuild_adjacency(rm);
   for (const auto& c : checkers) rm.collision_checks += c->checks();
   rm.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report(target);

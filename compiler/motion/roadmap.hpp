@@ -97,6 +97,9 @@ struct Roadmap {
   [[nodiscard]] Config config(std::uint32_t v) const { return {state(v), state(v) + dof}; }
 };
 
+/// Rebuilds rm.adj / rm.adj_begin (CSR, each vertex's edges in edge-id order) from rm.edges.
+void rebuild_adjacency(Roadmap& rm);
+
 /// Builds a PRM (Kavraki et al. 1996) with OMPL's sampler and nearest neighbours: the valid
 /// `endpoints` first (paper Alg. 2 line 2: L+ and home are milestones), then seeded
 /// uniform valid samples up to `milestones` vertices; each vertex is joined to its k
