@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "compiler/emit/table.hpp"
 #include "compiler/game/abstraction.hpp"
 #include "compiler/game/game.hpp"
+#include "compiler/game/missing.hpp"
 #include "compiler/game/game_emit.hpp"
 #include "compiler/motion/motion.hpp"
 #include "compiler/world/world.hpp"
@@ -77,6 +79,18 @@ std::vector<TrapSample> trap_else_samples(const Costmap& cm, const Scene& scene)
     }
   }
   return out;
+}
+
+/// The spoiling play ends with the robot blocked while its empty hand is at ELSE or aligned
+/// with an object in Else: only then can an Else sample that traps the hand be the reason.
+bool spoil_traps_free_hand_in_else(const GameSolution& sol) {
+  if (sol.spoil.empty() || sol.spoil.back().kind != PlayStep::Kind::Blocked) return false;
+  const Abstraction& abs = sol.abstraction();
+  const AbsState st = abs.decode(sol.spoil.back().state);
+  for (int v : st.loc)
+    if (abs.is_hand(v)) return false;  // holding: the free hand is not involved
+  if (st.ee.kind == EndEffector::Kind::Else) return true;
+  return st.ee.kind == EndEffector::Kind::At && st.loc[static_cast<std::size_t>(st.ee.object)] == abs.else_value();
 }
 
 /// "(0.312, -0.447)": the x, y of a pose, for messages.
@@ -178,6 +192,14 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   if (c->dfa.num_states == 0) return fail(CompileResult::Status::ResourceLimit);
   stage("dfa", t0, std::to_string(c->dfa.num_states) + " states, " + std::to_string(c->dfa.accepting_count()) +
                        " accepting, " + std::to_string(c->dfa.atoms.size()) + " atoms");
+  if (c->dfa.accepting_count() == 0) {
+    // No trace satisfies the task: say so before any motion planning.
+    diags.error(scene.task.formula_loc, "the task formula is unsatisfiable: its automaton has no accepting state, so no "
+                                        "strategy can complete it",
+                "look at the automaton with `rsc dfa --scene " + path + "`; a G(...) over the whole trace often "
+                "forbids the very state the F(...) asks for");
+    return fail(CompileResult::Status::NotWinning);
+  }
 
   // --- world
   t0 = Clock::now();
@@ -245,17 +267,25 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
   constexpr int kTrapRounds = 4;
   std::vector<std::array<double, 3>> excluded;
   Diagnostics notes;
+  double earlier = 0;  // seconds spent in the attempts that were redrawn
   for (int round = 0;; ++round) {
     Diagnostics d;
+    const auto t0 = Clock::now();
     std::unique_ptr<Compiled> c = compile_attempt(path, opts, excluded, d, sources);
     std::vector<TrapSample> traps;
-    if (round + 1 < kTrapRounds && c->solution && !c->solution->winning && c->costmap && c->scene && c->world)
+    if (round + 1 < kTrapRounds && c->solution && !c->solution->winning && c->costmap && c->scene && c->world &&
+        spoil_traps_free_hand_in_else(*c->solution))
       traps = trap_else_samples(*c->costmap, *c->scene);
     if (traps.empty()) {
+      if (round > 0)
+        c->stages.insert(c->stages.begin(), StageFigure{"redraws", earlier,
+                                                        std::to_string(round) + " earlier attempt(s) with Else samples "
+                                                        "that trapped the hand"});
       diags.append(notes);
       diags.append(d);
       return c;
     }
+    earlier += since(t0);
     for (const TrapSample& t : traps) {
       const Eigen::Isometry3d& pose = c->world->position_pose(t.position);
       notes.note(c->scene->else_region->loc,
@@ -345,7 +375,15 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
   std::string outcome = std::string(sol.winning ? "WINNING" : "NOT WINNING") + ": E_p = " + fmt(sol.value) +
                         (sol.winning ? " <= E = " : (std::isinf(sol.value) ? " (the task cannot be guaranteed), E = " : " > E = ")) +
                         fmt(scene.task.budget) + " with k = " + std::to_string(scene.task.human_moves) + " human moves";
-  if (!sol.winning) res.why = explain_strategy(sol, 0);
+  if (!sol.winning) {
+    res.why = explain_strategy(sol, 0);
+    // Impossible even without human moves: say which motions are missing, in geometry,
+    // rather than a spoiling play of filler human moves.
+    if (std::isinf(sol.human_value(sol.start_state, sol.start_q, 0))) {
+      const std::string missing = explain_missing_motions(*c->abstraction);
+      if (!missing.empty()) res.why = missing;
+    }
+  }
   if (!sol.winning && !opts.allow_losing) {
     res.status = CompileResult::Status::NotWinning;
     res.summary = outcome + "\n";

@@ -130,12 +130,28 @@ Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& 
     }
     atoms_.push_back(def);
   }
+  for (std::size_t r = 0; r < costmap.roadmaps.size() && !has_robot_blocks_; ++r)
+    for (std::uint32_t e = 0; e < costmap.endpoints() && !has_robot_blocks_; ++e)
+      for (int l = 0; l < m_ && !has_robot_blocks_; ++l)
+        has_robot_blocks_ = costmap.end_hit(r, e, static_cast<std::uint32_t>(l)) != 0;
+  // The free hand's ELSE start set: the pre-grasp configurations the empty hand can be left
+  // at, i.e. that a transit reaches (a free-hand rule into it) or a drop leaves it at
+  // (docs/semantics.md, "The free hand at ELSE").
+  const std::uint32_t E = costmap.endpoints();
   for (int p = 0; p < p_; ++p) {
     for (int g = 0; g < g_; ++g) {
       const std::size_t idx = static_cast<std::size_t>(p) * g_ + g;
-      if (costmap.pregrasp.empty() || (idx < costmap.pregrasp.size() && costmap.pregrasp[idx].has_value())) {
-        free_else_starts_.push_back(costmap.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g)));
+      if (!costmap.pregrasp.empty() && !(idx < costmap.pregrasp.size() && costmap.pregrasp[idx].has_value())) continue;
+      const std::uint32_t e = costmap.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
+      bool reached = false;
+      for (std::uint32_t b = 0; b < E && !reached; ++b) reached = b != e && !costmap.at(0, b, e).empty();
+      for (int i = 0; i < n_ && !reached && p < m_; ++i) {
+        const std::size_t hr = static_cast<std::size_t>(costmap.object_shape[i]) * g_ + g;
+        const int r = hr < costmap.holding_roadmap.size() ? costmap.holding_roadmap[hr] : -1;
+        if (r < 0 || !costmap.place_feasible(i, p, g)) continue;
+        for (std::uint32_t b = 0; b < E && !reached; ++b) reached = b != e && !costmap.at(r, b, e).empty();
       }
+      if (reached) free_else_starts_.push_back(e);
     }
   }
   ok_ = true;
@@ -263,7 +279,15 @@ StateId Abstraction::initial() const {
   return encode_raw(r);
 }
 
+Abstraction Abstraction::relaxed() const {
+  Abstraction a = *this;
+  a.relaxed_ = true;
+  a.has_robot_blocks_ = false;
+  return a;
+}
+
 bool Abstraction::rule_satisfied(const CostRule& rule, int object, const Raw& raw) const {
+  if (relaxed_) return true;
   const int others_else = raw.else_count - ((object >= 0 && raw.loc[object] == m_) ? 1 : 0);
   for (std::uint32_t c : rule.cond) {
     if (static_cast<int>(c) < m_) {
@@ -276,13 +300,44 @@ bool Abstraction::rule_satisfied(const CostRule& rule, int object, const Raw& ra
   return true;
 }
 
+bool Abstraction::end_clear(int roadmap, std::uint32_t e, int aligned, const Raw& raw) const {
+  if (relaxed_ || e == Costmap::home_endpoint()) return true;
+  const Costmap& cm = *costmap_;
+  const std::uint32_t p = (e - 1) / cm.num_grasps;
+  const int o = static_cast<int>(p) < m_ ? raw.occ[p] : aligned;
+  return o < 0 || ((cm.end_hit(static_cast<std::size_t>(roadmap), e, p) >> o) & 1u) == 0;
+}
+
+bool Abstraction::primitive_clear(int object, std::uint32_t p, int g, const Raw& raw) const {
+  const Costmap& cm = *costmap_;
+  if (relaxed_ || cm.primitive_hits.empty()) return true;
+  std::uint64_t in_else = 0;
+  for (int j = 0; j < n_; ++j)
+    if (j != object && raw.loc[j] == m_) in_else |= std::uint64_t{1} << j;
+  for (int q = 0; q < p_; ++q) {
+    if (q == static_cast<int>(p)) continue;
+    const std::uint64_t hit = cm.primitive_hit(static_cast<std::uint32_t>(object), p, static_cast<std::uint32_t>(g),
+                                               static_cast<std::uint32_t>(q));
+    if (hit == 0) continue;
+    if (q < m_) {
+      const int o = raw.occ[q];
+      if (o >= 0 && o != object && ((hit >> o) & 1u) != 0) return false;
+    } else if ((hit & in_else) != 0) {
+      return false;  // an object in Else may stand at that sample
+    }
+  }
+  return true;
+}
+
 double Abstraction::get_cost(int roadmap, const std::vector<std::uint32_t>& starts,
                              const std::vector<std::uint32_t>& goals, int object, const Raw& raw,
-                             RobotEdge* edge) const {
+                             RobotEdge* edge, int start_aligned, int goal_aligned) const {
   if (starts.empty() || goals.empty()) return kInf;
   double worst = 0;
   for (std::uint32_t s : starts) {
+    if (!end_clear(roadmap, s, start_aligned, raw)) return kInf;
     for (std::uint32_t g : goals) {
+      if (!end_clear(roadmap, g, goal_aligned, raw)) return kInf;
       WitnessPair w{s, g, 0, WitnessPair::kNoPath};
       if (s != g) {
         double best = kInf;
@@ -292,6 +347,7 @@ double Abstraction::get_cost(int roadmap, const std::vector<std::uint32_t>& star
             w.path = rule.path;
           }
         }
+        if (best == kInf && relaxed_) best = kRelaxedPenalty;  // no rule at all
         if (best == kInf) return kInf;
         w.cost = best;
       }
@@ -322,6 +378,7 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
   };
   std::vector<std::uint32_t> starts;
   std::vector<std::uint32_t> goals;
+  int start_aligned = -1;  // the object standing at the start's position when it is an Else sample
   RobotEdge e;
   const std::uint64_t here = label_raw(r, -1, 0);
   if (r.held < 0) {
@@ -334,14 +391,16 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
       starts.clear();
       for (std::uint32_t ep : free_else_starts_) {
         bool possible = true;
-        if (ep < cm.endpoint_blockers.size())
-          for (std::uint32_t l : cm.endpoint_blockers[ep]) possible = possible && r.occ[l] == -1;
+        for (int l = 0; l < m_ && possible; ++l) {
+          const int o = r.occ[l];
+          possible = o < 0 || ((cm.end_hit(0, ep, static_cast<std::uint32_t>(l)) >> o) & 1u) == 0;
+        }
         if (possible) starts.push_back(ep);
       }
     } else {
-      const int j = (r.ee - 2 - m_) / g_;
+      start_aligned = (r.ee - 2 - m_) / g_;
       const int gj = (r.ee - 2 - m_) % g_;
-      endpoints_at(r.loc[j], gj, starts);
+      endpoints_at(r.loc[start_aligned], gj, starts);
     }
     for (int i = 0; i < n_; ++i) {
       for (int g = 0; g < g_; ++g) {
@@ -352,7 +411,7 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
         e = RobotEdge{};
         e.action = {RobotAction::Kind::Transit, i, g, -1};
         e.roadmap = 0;
-        const double c = get_cost(0, starts, goals, i, r, witnesses ? &e : nullptr);
+        const double c = get_cost(0, starts, goals, i, r, witnesses ? &e : nullptr, start_aligned, i);
         if (c == kInf) continue;
         e.cost = c;
         e.to = successor(s, r, -1, 0, target_ee);
@@ -367,17 +426,20 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
       const int li = r.loc[i];
       bool feasible = false;
       if (li < m_) {
-        feasible = cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(li), static_cast<std::uint32_t>(g));
+        feasible = cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(li), static_cast<std::uint32_t>(g)) &&
+                   primitive_clear(i, static_cast<std::uint32_t>(li), g, r);
       } else if (li == m_ && p_ > m_) {
         feasible = true;
         for (int p = m_; p < p_; ++p) {
-          feasible = feasible && cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
+          feasible = feasible && cm.grasp_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g)) &&
+                     primitive_clear(i, static_cast<std::uint32_t>(p), g, r);
         }
       }
-      if (feasible && scene_->costs.grasp < kInf && supports_hold(r, i, m_ + 1 + g)) {
+      const bool penalised = !feasible && relaxed_ && (li < m_ || p_ > m_);
+      if ((feasible || penalised) && scene_->costs.grasp < kInf && supports_hold(r, i, m_ + 1 + g)) {
         e = RobotEdge{};
         e.action = {RobotAction::Kind::Grab, i, g, -1};
-        e.cost = scene_->costs.grasp;
+        e.cost = scene_->costs.grasp + (penalised ? kRelaxedPenalty : 0.0);
         e.to = successor(s, r, i, m_ + 1 + g, li < m_ ? 2 + li : 1);
         e.label = label_raw(r, i, m_ + 1 + g);
         out.push_back(std::move(e));
@@ -412,12 +474,12 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
     // drop: ee = l, l unoccupied, PLACE feasible.
     if (r.ee >= 2 && r.ee < 2 + m_) {
       const int l = r.ee - 2;
-      if (r.occ[l] == -1 &&
-          cm.place_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g)) &&
-          scene_->costs.place < kInf && supports_hold(r, i, l)) {
+      const bool place = cm.place_feasible(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g)) &&
+                         primitive_clear(i, static_cast<std::uint32_t>(l), g, r);
+      if (r.occ[l] == -1 && (place || relaxed_) && scene_->costs.place < kInf && supports_hold(r, i, l)) {
         e = RobotEdge{};
         e.action = {RobotAction::Kind::Drop, i, g, l};
-        e.cost = scene_->costs.place;
+        e.cost = scene_->costs.place + (place ? 0.0 : kRelaxedPenalty);
         e.to = successor(s, r, i, l, 2 + m_ + i * g_ + g);
         e.label = label_raw(r, i, l);
         out.push_back(std::move(e));
@@ -426,16 +488,55 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
   }
 }
 
-void Abstraction::human_actions(StateId s, std::vector<HumanEdge>& out) const {
+Abstraction::RobotPlace Abstraction::robot_place(StateId s) const {
+  RobotPlace out;
+  if (!has_robot_blocks_) return out;
+  const Costmap& cm = *costmap_;
+  const int ee = static_cast<int>(s % ee_radix_);
+  if (ee == 0) {
+    out.roadmap = 0;
+    out.endpoint = Costmap::home_endpoint();
+  } else if (ee >= 2 + m_) {
+    const int j = (ee - 2 - m_) / g_;
+    const int lj = static_cast<int>((s / loc_pow_[j]) % loc_radix_);
+    if (lj < m_) {
+      out.roadmap = 0;
+      out.endpoint = cm.endpoint(static_cast<std::uint32_t>(lj), static_cast<std::uint32_t>((ee - 2 - m_) % g_));
+    }
+  } else if (ee >= 2) {
+    for (int i = 0; i < n_; ++i) {
+      const int li = static_cast<int>((s / loc_pow_[i]) % loc_radix_);
+      if (li <= m_) continue;
+      const int g = li - m_ - 1;
+      const std::size_t hr = static_cast<std::size_t>(cm.object_shape[i]) * g_ + g;
+      out.roadmap = hr < cm.holding_roadmap.size() ? cm.holding_roadmap[hr] : -1;
+      out.endpoint = cm.endpoint(static_cast<std::uint32_t>(ee - 2), static_cast<std::uint32_t>(g));
+      break;
+    }
+  }
+  return out;
+}
+
+bool Abstraction::in_the_way(const RobotPlace& place, int object, int location) const {
+  if (place.roadmap < 0 || location < 0) return false;
+  return ((costmap_->end_hit(static_cast<std::size_t>(place.roadmap), place.endpoint, static_cast<std::uint32_t>(location)) >>
+           object) & 1u) != 0;
+}
+
+void Abstraction::human_actions(StateId s, std::vector<HumanEdge>& out, bool robot_in_the_way) const {
   out.clear();
   Raw r;
   decode_raw(s, r);
+  // Where the robot is, when the state says so: a human cannot set an object down where it
+  // would overlap the robot (or the object it holds) there (Costmap::end_hits).
+  const RobotPlace here = robot_in_the_way ? robot_place(s) : RobotPlace{};
   for (int i = 0; i < n_; ++i) {
     const int li = r.loc[i];
     if (li > m_) continue;  // in the hand
     const bool ee_at_i = r.ee >= 2 + m_ && (r.ee - 2 - m_) / g_ == i;
     for (int t = -1; t < m_; ++t) {
       if (t >= 0 && r.occ[t] != -1) continue;  // occupied (also excludes t == loc_i)
+      if (t >= 0 && in_the_way(here, i, t)) continue;  // the robot is in the way
       const int nl = t < 0 ? m_ : t;
       if (!supports_hold(r, i, nl)) continue;  // would leave something resting on nothing
       out.push_back({i, t, successor(s, r, i, nl, ee_at_i ? 1 : r.ee), label_raw(r, i, nl)});

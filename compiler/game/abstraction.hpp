@@ -142,8 +142,23 @@ class Abstraction {
   /// The enabled robot actions from `s` with finite cost, in RobotAction order (replaces
   /// the contents of `out`). With `witnesses`, each edge carries its GetCost pairs.
   void robot_actions(StateId s, std::vector<RobotEdge>& out, bool witnesses = false) const;
-  /// The human moves from `s`, ordered by (object, target) with ELSE (-1) first.
-  void human_actions(StateId s, std::vector<HumanEdge>& out) const;
+  /// The human moves from `s`, ordered by (object, target) with ELSE (-1) first. With
+  /// `robot_in_the_way` false, also the moves that in_the_way forbids (the game computes the
+  /// moves once per object placement and filters them per end-effector value).
+  void human_actions(StateId s, std::vector<HumanEdge>& out, bool robot_in_the_way = true) const;
+
+  /// Where the robot is in a state, when the state says so: roadmap (-1 = not known: the hand
+  /// at ELSE, or aligned with an object in Else) and endpoint of the configuration.
+  struct RobotPlace {
+    int roadmap = -1;
+    std::uint32_t endpoint = 0;
+  };
+  [[nodiscard]] RobotPlace robot_place(StateId s) const;
+  /// The robot at `place` overlaps `object` set down at `location`: the human cannot put it
+  /// there (docs/semantics.md, "Human moves").
+  [[nodiscard]] bool in_the_way(const RobotPlace& place, int object, int location) const;
+  /// Some robot configuration overlaps some location's object (else in_the_way is never true).
+  [[nodiscard]] bool has_robot_blocks() const { return has_robot_blocks_; }
 
   /// rho(v) as a letter over dfa().atoms (bit b = atoms[b] true).
   [[nodiscard]] std::uint64_t label(StateId s) const;
@@ -170,6 +185,14 @@ class Abstraction {
   /// one of its classes).
   [[nodiscard]] bool grasp_applies(int object, int grasp) const;
 
+  /// A copy in which geometry never forbids an action: every rule's condition counts as met,
+  /// end overlaps and primitive sweeps as clear, infeasible GRASP/PLACE primitives and pairs
+  /// without any rule as possible at cost kRelaxedPenalty (explain_missing_motions).
+  [[nodiscard]] Abstraction relaxed() const;
+  static constexpr double kRelaxedPenalty = 1e6;
+
+  friend std::string explain_missing_motions(const Abstraction& abs);
+
  private:
   struct AtomDef {
     bool holding = false;
@@ -185,9 +208,17 @@ class Abstraction {
   // Code of s (decoded as r) with object obj (if >= 0) at new_loc and ee = new_ee.
   [[nodiscard]] StateId successor(StateId s, const Raw& r, int obj, int new_loc, int new_ee) const;
   // GetCost over roadmap r between two endpoint sets, acting on `object`, in state r.
+  // `start_aligned` / `goal_aligned`: the object standing at an end that is an Else sample
+  // (the object the hand is aligned with there), or -1.
   [[nodiscard]] double get_cost(int roadmap, const std::vector<std::uint32_t>& starts,
                                 const std::vector<std::uint32_t>& goals, int object, const Raw& raw,
-                                RobotEdge* edge) const;
+                                RobotEdge* edge, int start_aligned = -1, int goal_aligned = -1) const;
+  // The robot of roadmap r at endpoint e and the object standing at e's position (occupant
+  // of a location, `aligned` at an Else sample) do not overlap (Costmap::end_hits).
+  [[nodiscard]] bool end_clear(int roadmap, std::uint32_t e, int aligned, const Raw& raw) const;
+  // The GRASP/PLACE sweep of `object` at position p with grasp g is clear of every object
+  // that can stand elsewhere in raw (Costmap::primitive_hits).
+  [[nodiscard]] bool primitive_clear(int object, std::uint32_t p, int g, const Raw& raw) const;
   [[nodiscard]] bool rule_satisfied(const CostRule& rule, int object, const Raw& raw) const;
   // Whether every occupied location's `supported_by` locations are occupied after object
   // `object` moves to loc value `new_loc` (a location, ELSE or HAND) in `raw`.
@@ -202,9 +233,11 @@ class Abstraction {
   std::vector<std::uint64_t> loc_pow_;      // ee_radix * loc_radix^i
   std::vector<std::uint8_t> applies_;       // [i*G+g]
   bool has_supports_ = false;               // some location has `supported_by`
+  bool has_robot_blocks_ = false;           // some Costmap::end_hits bit at a location
+  bool relaxed_ = false;                    // relaxed()
   std::vector<AtomDef> atoms_;
   std::vector<std::string> unmatched_;
-  std::vector<std::uint32_t> free_else_starts_;  // every existing pre-grasp endpoint
+  std::vector<std::uint32_t> free_else_starts_;  // pre-grasp endpoints the empty hand can be left at
 };
 
 }  // namespace rsc

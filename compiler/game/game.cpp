@@ -276,7 +276,14 @@ class GameBuilder {
   struct HumanTarget {
     std::uint32_t block;
     std::uint32_t object;
+    std::int32_t target;  // location, -1 = ELSE
   };
+  // Whether the robot, at the end-effector value of state v, leaves the move possible
+  // (Abstraction::in_the_way: the only part of a human move that depends on the hand).
+  [[nodiscard]] bool allowed(StateId v, const HumanTarget& t) const {
+    return t.target < 0 || !abs_.has_robot_blocks() ||
+           !abs_.in_the_way(abs_.robot_place(v), static_cast<int>(t.object), t.target);
+  }
   std::vector<std::uint64_t> hb_begin_;
   std::vector<std::uint32_t> hb_count_;
   std::vector<HumanTarget> hb_;
@@ -342,12 +349,13 @@ std::uint32_t GameBuilder::pair_in(std::uint32_t b, std::uint32_t ee) {
 void GameBuilder::human_targets(std::uint32_t b, StateId v) {
   if (hb_begin_[b] != kNotYet) return;
   std::vector<HumanEdge> hedges;
-  abs_.human_actions(v, hedges);
+  abs_.human_actions(v, hedges, /*robot_in_the_way=*/false);
   const std::uint32_t q = sol_.block_q_[b];
   std::vector<HumanTarget> out;
   out.reserve(hedges.size());
   for (const HumanEdge& e : hedges) {
-    out.push_back({block(e.to / sol_.ee_radix_, step(q, e.label)), static_cast<std::uint32_t>(e.object)});
+    out.push_back({block(e.to / sol_.ee_radix_, step(q, e.label)), static_cast<std::uint32_t>(e.object),
+                   static_cast<std::int32_t>(e.target)});
   }
   hb_begin_[b] = hb_.size();
   hb_count_[b] = static_cast<std::uint32_t>(out.size());
@@ -409,7 +417,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
         const std::uint64_t hb = hb_begin_[b];
         for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
           const HumanTarget t = hb_[hb + j];
-          pair_in(t.block, ee_after_move(ee, t.object));
+          if (allowed(v, t)) pair_in(t.block, ee_after_move(ee, t.object));
         }
         human_edges_ += hb_count_[b];
       }
@@ -513,6 +521,7 @@ void GameBuilder::solve() {
           const HumanTarget t = hb_[hb + j];
           const std::uint32_t* target = &sol_.slots_[static_cast<std::size_t>(t.block) * R];
           for (std::uint32_t x = lo; x < hi; ++x) {
+            if (!allowed(sol_.key_state_[x], t)) continue;
             const auto ee = static_cast<std::uint32_t>(sol_.key_state_[x] % R);
             const double hy = Hp[target[ee_after_move(ee, t.object)] - 1];
             if (hy > node[x].m) node[x].m = hy;

@@ -8,7 +8,8 @@ void Costmap::allocate(std::size_t num_objects) {
   place_ok.assign(flags, 0);
   pregrasp.assign(static_cast<std::size_t>(num_positions) * num_grasps, std::nullopt);
   rules.assign(roadmaps.size() * endpoints() * endpoints(), {});
-  endpoint_blockers.assign(endpoints(), {});
+  end_hits.assign(roadmaps.size() * endpoints() * num_positions, 0);
+  primitive_hits.assign(flags * num_positions, 0);
   paths.clear();
 }
 

@@ -64,11 +64,22 @@ struct Costmap {
   std::vector<std::uint8_t> grasp_ok;
   std::vector<std::uint8_t> place_ok;
 
-  /// Locations (indices < num_locations) whose object-shaped obstacle collides with the
-  /// free-hand configuration of endpoint e, at [e]; sorted. The abstraction uses it to leave
-  /// out, from the free hand's ELSE start set, configurations the hand cannot be in while
-  /// an object stands at such a location (docs/architecture.md).
-  std::vector<std::vector<std::uint32_t>> endpoint_blockers;
+  /// What the robot at an endpoint configuration collides with: at [(r*E + e)*P + p]
+  /// (E = endpoints(), P = num_positions), the objects (bit i = object i) whose shape,
+  /// standing at position p, collides with roadmap r's robot (free hand, or holding r's
+  /// shape with r's grasp) at endpoint e's configuration. Such an object and the robot there
+  /// exclude each other: the abstraction never uses a motion of r starting or ending at e
+  /// while the object stands at e's own position, leaves e out of the free hand's ELSE start
+  /// set while the object stands at p, and forbids a human move that would put the object at
+  /// p while the robot is known to be at e (docs/semantics.md, "Obstacles at the ends").
+  /// Empty: nothing collides (hand-made costmaps of tests).
+  std::vector<std::uint64_t> end_hits;
+  /// What the GRASP / PLACE primitive sweeps through: at [((i*P + p)*G + g)*P + q], the
+  /// objects whose shape standing at position q (q != p) collides with the approach of
+  /// object i at position p with grasp g — free hand or holding i. GRASP and PLACE need the
+  /// same two sweeps; the abstraction enables grab and drop only while no such object stands
+  /// at q. Empty: nothing collides.
+  std::vector<std::uint64_t> primitive_hits;
 
   /// Rules of roadmap r from endpoint a to endpoint b at [(r*E + a)*E + b], E = endpoints();
   /// an empty list means no path.
@@ -91,6 +102,14 @@ struct Costmap {
   }
   [[nodiscard]] bool place_feasible(std::uint32_t i, std::uint32_t p, std::uint32_t g) const {
     return place_ok[(static_cast<std::size_t>(i) * num_positions + p) * num_grasps + g] != 0;
+  }
+  [[nodiscard]] std::uint64_t end_hit(std::size_t r, std::uint32_t e, std::uint32_t p) const {
+    const std::size_t k = (r * endpoints() + e) * num_positions + p;
+    return k < end_hits.size() ? end_hits[k] : 0;
+  }
+  [[nodiscard]] std::uint64_t primitive_hit(std::uint32_t i, std::uint32_t p, std::uint32_t g, std::uint32_t q) const {
+    const std::size_t k = ((static_cast<std::size_t>(i) * num_positions + p) * num_grasps + g) * num_positions + q;
+    return k < primitive_hits.size() ? primitive_hits[k] : 0;
   }
   /// Allocates every table for the sizes set above (rules empty, flags false).
   void allocate(std::size_t num_objects);

@@ -26,6 +26,10 @@ class WorldSpaceChecker : public motion::SpaceChecker {
                                                  const std::vector<std::uint32_t>& candidates) override {
     return checker_->colliding_positions(q.data(), candidates);
   }
+  std::uint64_t colliding_objects(const Config& q, std::uint32_t p) override {
+    return checker_->colliding_objects(q.data(), p);
+  }
+  std::uint64_t position_objects(std::uint32_t p) override { return checker_->position_objects(p); }
   [[nodiscard]] std::size_t checks() const override { return static_cast<std::size_t>(checker_->checks()); }
 
  private:
@@ -34,6 +38,13 @@ class WorldSpaceChecker : public motion::SpaceChecker {
 
 std::uint64_t roadmap_seed(std::uint64_t seed, std::size_t index) {
   return seed * 0x100000001B3ULL + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(index) + 1);
+}
+
+/// Segments so that consecutive joint configurations differ by at most `step` per joint.
+std::size_t motion_steps(const Config& a, const Config& b, double step) {
+  double d = 0;
+  for (std::size_t j = 0; j < a.size() && j < b.size(); ++j) d = std::max(d, std::abs(b[j] - a[j]));
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(d / step)));
 }
 
 std::string roadmap_name(const World& world, int shape, int grasp) {
@@ -73,30 +84,44 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
   cm.allocate(scene.objects.size());
   world.compute_grasps(cm, diags);
   if (cm.home.size() != cm.dof) cm.home = world.home();
-  std::vector<char> own_clear;  // per endpoint: its configuration is clear of its own position's obstacle
+  const std::uint32_t P = cm.num_positions;
+  const auto num_objects = static_cast<std::uint32_t>(scene.objects.size());
   {
-    // Which locations' obstacles each free-hand endpoint configuration collides with.
-    auto checker = world.make_checker();
-    checker->clear_attached();
-    std::vector<std::uint32_t> locations;
-    for (std::uint32_t l = 0; l < cm.num_locations; ++l) locations.push_back(l);
-    cm.endpoint_blockers.assign(cm.endpoints(), {});
-    own_clear.assign(cm.endpoints(), 0);
-    for (std::uint32_t p = 0; p < cm.num_positions; ++p)
-      for (std::uint32_t g = 0; g < cm.num_grasps; ++g) {
-        const auto& cfg = cm.pregrasp[p * cm.num_grasps + g];
-        if (!cfg) continue;
-        std::vector<std::uint32_t> hit = checker->colliding_positions(cfg->data(), locations);
-        std::sort(hit.begin(), hit.end());
-        // An endpoint at a location is where the hand grasps the object standing there.
-        hit.erase(std::remove(hit.begin(), hit.end(), p), hit.end());
-        cm.endpoint_blockers[cm.endpoint(p, g)] = std::move(hit);
-        // The free hand's motions keep the obstacle of their own end where the end
-        // configuration is clear of it (PairQuery::keep_a; docs/costmap.md).
-        own_clear[cm.endpoint(p, g)] = checker->colliding_positions(cfg->data(), {p}).empty() ? 1 : 0;
-      }
+    // What the GRASP / PLACE sweeps collide with at the other positions (free hand, then
+    // holding the object): Costmap::primitive_hits.
+    auto free_ck = world.make_checker();
+    free_ck->clear_attached();
+    const double step = scene.planner.resolution > 0 ? scene.planner.resolution : 0.01;
+    for (std::uint32_t i = 0; i < num_objects; ++i) {
+      auto held_ck = world.make_checker();
+      for (std::uint32_t p = 0; p < P; ++p)
+        for (std::uint32_t g = 0; g < cm.num_grasps; ++g) {
+          const auto& path = world.approach_path(static_cast<int>(i), p, static_cast<int>(g));
+          if (path.empty()) continue;
+          held_ck->set_attached(world.object_shape(static_cast<int>(i)), static_cast<int>(g));
+          // Lifted off its support, as World checks the primitive: resting on the objects
+          // below it (supported_by) is not a collision.
+          Eigen::Isometry3d lift = Eigen::Isometry3d::Identity();
+          lift.translation() = world.position_pose(p).linear() * Eigen::Vector3d(0, 0, world.options().place_lift);
+          held_ck->set_attached_offset(lift);
+          const std::size_t base = ((static_cast<std::size_t>(i) * P + p) * cm.num_grasps + g) * P;
+          Config q(path.front().size());
+          for (std::size_t s = 0; s < path.size(); ++s) {
+            const std::size_t sub = s == 0 ? 1 : motion_steps(path[s - 1], path[s], step);
+            for (std::size_t k = 1; k <= sub; ++k) {
+              const double t = static_cast<double>(k) / static_cast<double>(sub);
+              for (std::size_t j = 0; j < q.size(); ++j)
+                q[j] = s == 0 ? path[0][j] : path[s - 1][j] + t * (path[s][j] - path[s - 1][j]);
+              for (std::uint32_t o = 0; o < P; ++o) {
+                if (o == p) continue;
+                cm.primitive_hits[base + o] |= free_ck->colliding_objects(q.data(), o);
+                cm.primitive_hits[base + o] |= held_ck->colliding_objects(q.data(), o);
+              }
+            }
+          }
+        }
+    }
   }
-
   const int threads = motion::resolve_threads(opts.threads > 0 ? opts.threads : scene.planner.threads);
   const motion::CostMetric metric = motion::CostMetric::from(scene.costs);
   const std::uint32_t E = cm.endpoints();
@@ -161,27 +186,29 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
       return std::nullopt;
     }
 
-    // Ends whose obstacle stays (PairQuery::keep_a): the end configuration, with this
-    // roadmap's attachment, is clear of its own position's obstacle (docs/costmap.md).
-    std::vector<char> keep(E, 0);
-    if (shape < 0) {
-      keep = own_clear;
-    } else {
+    // What the robot at each end collides with (Costmap::end_hits), and so the objects placed
+    // as the obstacle of an end's own position: all the others (PairQuery::mask_a).
+    {
       auto ck = world.make_checker();
-      ck->set_attached(shape, grasp);
-      for (std::uint32_t p = 0; p < cm.num_positions; ++p) {
-        const std::uint32_t e = cm.endpoint(p, static_cast<std::uint32_t>(grasp));
-        if (ends[e]) keep[e] = ck->colliding_positions(ends[e]->data(), {p}).empty() ? 1 : 0;
+      if (shape >= 0) ck->set_attached(shape, grasp);
+      for (std::uint32_t e = 0; e < E; ++e) {
+        if (!ends[e]) continue;
+        for (std::uint32_t p = 0; p < P; ++p)
+          cm.end_hits[(r * E + e) * P + p] = ck->colliding_objects(ends[e]->data(), p);
       }
     }
     // Start-goal pairs: free hand home<->all and (p,g)<->(p',g'); holding (p,g)<->(p',g).
     // Only a < b is planned; b -> a reuses the reversed witness (the metric is symmetric).
     std::vector<motion::PairQuery> queries;
     auto pos_of = [&](std::uint32_t e) { return e == 0 ? -1 : static_cast<int>((e - 1) / cm.num_grasps); };
+    auto mask_of = [&](std::uint32_t e) {
+      const int p = pos_of(e);
+      return p < 0 ? ~std::uint64_t{0} : ~cm.end_hits[(r * E + e) * P + static_cast<std::uint32_t>(p)];
+    };
     for (std::uint32_t a = 0; a < E; ++a)
       for (std::uint32_t b = a + 1; b < E; ++b)
         if (rm.endpoint_vertex[a] != motion::kNoVertex && rm.endpoint_vertex[b] != motion::kNoVertex)
-          queries.push_back({a, b, pos_of(a), pos_of(b), keep[a] != 0, keep[b] != 0});
+          queries.push_back({a, b, pos_of(a), pos_of(b), mask_of(a), mask_of(b)});
 
     motion::PairParams pp;
     pp.algorithm = scene.planner.algorithm;

@@ -147,29 +147,51 @@ std::size_t steps_for(double dist, double step) {
   return std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dist / step - 1e-12)));
 }
 
-/// Positions (ascending) whose obstacles collide at some state a + (b-a) i/n, i = 0..n, with
-/// n such that joint steps are at most `step`. If `require_valid`, returns nullopt as soon
-/// as a state is statically invalid.
-std::optional<std::vector<std::uint32_t>> sweep(SpaceChecker& checker, const double* a, const double* b,
-                                                std::uint32_t dof, std::uint32_t num_positions, double step,
-                                                bool require_valid, Config& q) {
+/// What an edge collides with: positions (ascending) and, for each, the objects whose shape
+/// standing there collides.
+struct Hits {
+  std::vector<std::uint32_t> positions;
+  std::vector<std::uint64_t> masks;
+};
+
+/// The positions (ascending) whose obstacles collide at some state a + (b-a) i/n, i = 0..n,
+/// with n such that joint steps are at most `step`, each with the objects that collide there.
+/// If `require_valid`, returns nullopt as soon as a state is statically invalid.
+std::optional<Hits> sweep(SpaceChecker& checker, const double* a, const double* b, std::uint32_t dof,
+                          std::uint32_t num_positions, double step, bool require_valid, Config& q) {
   const std::size_t n = steps_for(max_norm(a, b, dof), step);
-  std::vector<std::uint32_t> found;
+  std::vector<std::uint64_t> found(num_positions, 0), all(num_positions, 0);
   std::vector<std::uint32_t> rest(num_positions);
-  for (std::uint32_t p = 0; p < num_positions; ++p) rest[p] = p;
+  for (std::uint32_t p = 0; p < num_positions; ++p) {
+    rest[p] = p;
+    all[p] = checker.position_objects(p);
+  }
   for (std::size_t i = 0; i <= n; ++i) {
     interpolate(a, b, dof, static_cast<double>(i) / static_cast<double>(n), q);
     if (require_valid && !checker.valid(q)) return std::nullopt;
     if (rest.empty()) continue;
     const auto hit = checker.colliding_positions(q, rest);
     if (hit.empty()) continue;
-    found.insert(found.end(), hit.begin(), hit.end());
-    std::vector<std::uint32_t> left;
-    std::set_difference(rest.begin(), rest.end(), hit.begin(), hit.end(), std::back_inserter(left));
-    rest = std::move(left);
+    bool complete = false;
+    for (std::uint32_t p : hit) {
+      found[p] |= checker.colliding_objects(q, p);
+      if (found[p] == 0) found[p] = all[p];  // a checker that cannot tell objects apart
+      complete = complete || (found[p] & all[p]) == all[p];
+    }
+    if (complete) {
+      std::vector<std::uint32_t> left;
+      for (std::uint32_t p : rest)
+        if ((found[p] & all[p]) != all[p]) left.push_back(p);
+      rest = std::move(left);
+    }
   }
-  std::sort(found.begin(), found.end());
-  return found;
+  Hits out;
+  for (std::uint32_t p = 0; p < num_positions; ++p)
+    if (found[p] != 0) {
+      out.positions.push_back(p);
+      out.masks.push_back(found[p]);
+    }
+  return out;
 }
 
 }  // namespace
@@ -437,7 +459,9 @@ void EdgeEvaluator::coarse(const std::vector<std::uint32_t>& edges, EdgeKnowledg
       k.coarse[e] = EdgeKnowledge::Invalid;
       return;
     }
-    k.coarse_blockers[e] = *sweep(*wk.checker, a, b, dof, impl_->num_positions, impl_->resolution, false, wk.buf);
+    Hits hits = *sweep(*wk.checker, a, b, dof, impl_->num_positions, impl_->resolution, false, wk.buf);
+    k.coarse_blockers[e] = std::move(hits.positions);
+    k.coarse_masks[e] = std::move(hits.masks);
     k.coarse[e] = EdgeKnowledge::Valid;
   });
   for (std::uint32_t e : edges) {
@@ -458,7 +482,8 @@ void EdgeEvaluator::fine(const std::vector<std::uint32_t>& edges, EdgeKnowledge&
       k.fine[e] = EdgeKnowledge::Invalid;
       return;
     }
-    k.fine_blockers[e] = std::move(*hit);
+    k.fine_blockers[e] = std::move(hit->positions);
+    k.fine_masks[e] = std::move(hit->masks);
     k.fine[e] = EdgeKnowledge::Valid;
   });
   k.fine_checked += edges.size();
@@ -466,6 +491,13 @@ void EdgeEvaluator::fine(const std::vector<std::uint32_t>& edges, EdgeKnowledge&
 
 std::optional<Path> best_path(const Roadmap& rm, const EdgeKnowledge& k, const CostMetric& metric,
                               std::uint32_t from, std::uint32_t to, const std::vector<char>& blocked) {
+  std::vector<std::uint64_t> masks(blocked.size(), 0);
+  for (std::size_t p = 0; p < blocked.size(); ++p) masks[p] = blocked[p] ? ~std::uint64_t{0} : 0;
+  return best_path_masked(rm, k, metric, from, to, masks);
+}
+
+std::optional<Path> best_path_masked(const Roadmap& rm, const EdgeKnowledge& k, const CostMetric& metric,
+                                     std::uint32_t from, std::uint32_t to, const std::vector<std::uint64_t>& blocked) {
   const std::size_t n = rm.num_vertices();
   if (from >= n || to >= n) return std::nullopt;
   if (from == to) return Path{{from}, {}, 0.0};
@@ -492,12 +524,15 @@ std::optional<Path> best_path(const Roadmap& rm, const EdgeKnowledge& k, const C
       const std::uint32_t u = ed.u == v ? ed.v : ed.u;
       if (closed[u] || k.coarse[e] == EdgeKnowledge::Invalid) continue;
       bool free = true;
-      if (k.coarse[e] == EdgeKnowledge::Valid)
-        for (std::uint32_t p : k.coarse_blockers[e])
-          if (blocked[p]) {
+      if (k.coarse[e] == EdgeKnowledge::Valid) {
+        const auto& bp = k.coarse_blockers[e];
+        const auto& bm = k.coarse_masks[e];
+        for (std::size_t j = 0; j < bp.size(); ++j)
+          if ((blocked[bp[j]] & (j < bm.size() ? bm[j] : ~std::uint64_t{0})) != 0) {
             free = false;
             break;
           }
+      }
       if (!free) continue;
       const double ng = gv + ed.cost;
       if (ng < g[u]) {
@@ -565,13 +600,17 @@ struct PairTask {
   std::size_t searches = 0;
   bool truncated = false;
   bool done = false;
-  /// An end of the pair whose obstacle is not placed (Alg. 2 line 5).
+  /// A position of one of the pair's ends: never part of a rule's condition.
   [[nodiscard]] bool is_end(std::uint32_t p) const {
-    return (static_cast<int>(p) == q.pos_a && !q.keep_a) || (static_cast<int>(p) == q.pos_b && !q.keep_b);
+    return static_cast<int>(p) == q.pos_a || static_cast<int>(p) == q.pos_b;
   }
-  /// An end whose obstacle is always placed (PairQuery::keep_a / keep_b).
-  [[nodiscard]] bool is_kept_end(std::uint32_t p) const {
-    return (static_cast<int>(p) == q.pos_a && q.keep_a) || (static_cast<int>(p) == q.pos_b && q.keep_b);
+  /// The objects placed as obstacles at an end position (PairQuery::mask_a / mask_b); an
+  /// object must be clear of both ends to stand there when both ends share the position.
+  [[nodiscard]] std::uint64_t end_mask(std::uint32_t p) const {
+    std::uint64_t m = ~std::uint64_t{0};
+    if (static_cast<int>(p) == q.pos_a) m &= q.mask_a;
+    if (static_cast<int>(p) == q.pos_b) m &= q.mask_b;
+    return m;
   }
 };
 
@@ -579,7 +618,8 @@ struct PairTask {
 void step(PairTask& t, const Roadmap& rm, const EdgeKnowledge& k, const CostMetric& metric,
           std::uint32_t num_positions, const PairParams& params) {
   t.request.clear();
-  std::vector<char> blocked(num_positions, 0);
+  std::vector<std::uint64_t> blocked(num_positions, 0);
+  constexpr std::uint64_t kAll = ~std::uint64_t{0};
   while (!t.done) {
     if (!t.current) {
       if (t.stack.empty()) {
@@ -599,19 +639,20 @@ void step(PairTask& t, const Roadmap& rm, const EdgeKnowledge& k, const CostMetr
     }
     switch (params.algorithm) {
       case PlannerSpec::Algorithm::StartGoal:
-        // Alg. 2 line 5: obstacles at L+ \ {l1, l2}.
-        for (std::uint32_t p = 0; p < num_positions; ++p) blocked[p] = t.is_end(p) ? 0 : 1;
+        // Alg. 2 line 5: obstacles at L+ \ {l1, l2}; at l1 and l2 the objects that can stand
+        // there while the robot is at that end.
+        for (std::uint32_t p = 0; p < num_positions; ++p) blocked[p] = t.is_end(p) ? t.end_mask(p) : kAll;
         break;
       case PlannerSpec::Algorithm::Recursive:
-        // Alg. 3 line 8: obstacles at obs (and at the kept ends).
+        // Alg. 3 line 8: obstacles at obs, and at the ends as above.
         std::fill(blocked.begin(), blocked.end(), 0);
-        for (std::uint32_t p : *t.current) blocked[p] = 1;
+        for (std::uint32_t p : *t.current) blocked[p] = kAll;
         for (std::uint32_t p = 0; p < num_positions; ++p)
-          if (t.is_kept_end(p)) blocked[p] = 1;
+          if (t.is_end(p)) blocked[p] = t.end_mask(p);
         break;
     }
     ++t.searches;
-    auto path = best_path(rm, k, metric, t.va, t.vb, blocked);
+    auto path = best_path_masked(rm, k, metric, t.va, t.vb, blocked);
     if (!path) {
       t.current.reset();
       continue;
@@ -628,7 +669,7 @@ void step(PairTask& t, const Roadmap& rm, const EdgeKnowledge& k, const CostMetr
         for (std::uint32_t e : path->edges)
           for (std::uint32_t p : k.coarse_blockers[e]) hit[p] = 1;
         for (std::uint32_t p = 0; p < num_positions; ++p)
-          if (hit[p] && !blocked[p] && !t.is_end(p)) fresh.push_back(p);
+          if (hit[p] && blocked[p] == 0 && !t.is_end(p)) fresh.push_back(p);
         // Lines 12-13: recurse with obs ∪ {l}; reversed so the smallest l comes first.
         for (auto it = fresh.rbegin(); it != fresh.rend(); ++it) {
           std::vector<std::uint32_t> child = *t.current;
@@ -720,8 +761,14 @@ std::vector<PairResult> solve_pairs(const Roadmap& rm, const CostMetric& metric,
           ok = false;
           break;
         }
-        for (std::uint32_t p : k.fine_blockers[e])
-          if (!t.is_end(p) && !std::binary_search(c.cond.begin(), c.cond.end(), p)) ok = false;
+        const auto& bp = k.fine_blockers[e];
+        const auto& bm = k.fine_masks[e];
+        for (std::size_t j = 0; j < bp.size(); ++j) {
+          const std::uint32_t p = bp[j];
+          const std::uint64_t objs = j < bm.size() ? bm[j] : ~std::uint64_t{0};
+          if (t.is_end(p) ? (objs & t.end_mask(p)) != 0 : !std::binary_search(c.cond.begin(), c.cond.end(), p))
+            ok = false;
+        }
         if (!ok) break;
       }
       if (!ok) {

@@ -30,6 +30,14 @@ class SpaceChecker {
   /// (or its attached object) at `q`, ascending.
   virtual std::vector<std::uint32_t> colliding_positions(const Config& q,
                                                          const std::vector<std::uint32_t>& candidates) = 0;
+  /// The objects (bit i = object i) whose shape standing at position p collides at `q`.
+  /// A checker whose obstacles are not told apart by object (the default) answers
+  /// "every object" when p's obstacle collides.
+  virtual std::uint64_t colliding_objects(const Config& q, std::uint32_t p) {
+    return colliding_positions(q, {p}).empty() ? 0 : ~std::uint64_t{0};
+  }
+  /// Every object that can stand at p: the bits colliding_objects can set.
+  virtual std::uint64_t position_objects(std::uint32_t /*p*/) { return ~std::uint64_t{0}; }
   /// Collision checks (narrow-phase queries) done so far.
   [[nodiscard]] virtual std::size_t checks() const = 0;
 };
@@ -116,14 +124,20 @@ struct EdgeKnowledge {
   enum Status : std::uint8_t { Unknown = 0, Valid = 1, Invalid = 2 };
   /// At the planner resolution: OMPL's discrete motion validator (static obstacles), then
   /// for valid edges the positions whose obstacles collide anywhere along the edge.
+  /// coarse_masks[e][j] is the set of objects (bit i = object i) whose shape standing at
+  /// position coarse_blockers[e][j] collides along the edge (an end obstacle is placed per
+  /// object: PairQuery::mask_a).
   std::vector<std::uint8_t> coarse;
   std::vector<std::vector<std::uint32_t>> coarse_blockers;
+  std::vector<std::vector<std::uint64_t>> coarse_masks;
   /// At the re-check resolution: every state statically valid, and the colliding positions.
   std::vector<std::uint8_t> fine;
   std::vector<std::vector<std::uint32_t>> fine_blockers;
+  std::vector<std::vector<std::uint64_t>> fine_masks;
   std::size_t coarse_checked = 0, coarse_valid = 0, fine_checked = 0;
   explicit EdgeKnowledge(std::size_t edges = 0)
-      : coarse(edges, Unknown), coarse_blockers(edges), fine(edges, Unknown), fine_blockers(edges) {}
+      : coarse(edges, Unknown), coarse_blockers(edges), coarse_masks(edges), fine(edges, Unknown),
+        fine_blockers(edges), fine_masks(edges) {}
 };
 
 /// Checks edges in parallel, one SpaceChecker (and one OMPL SpaceInformation) per thread.
@@ -157,17 +171,23 @@ struct Path {
 /// `blocked` (size num_positions). Ties are broken by vertex id: deterministic.
 std::optional<Path> best_path(const Roadmap& rm, const EdgeKnowledge& k, const CostMetric& metric,
                               std::uint32_t from, std::uint32_t to, const std::vector<char>& blocked);
+/// Same, with the obstacle of each position given per object: an edge is usable unless it
+/// collides, at some position p, with an object in blocked[p] (bit i = object i).
+std::optional<Path> best_path_masked(const Roadmap& rm, const EdgeKnowledge& k, const CostMetric& metric,
+                                     std::uint32_t from, std::uint32_t to, const std::vector<std::uint64_t>& blocked);
 
 /// One start-goal pair of a roadmap: endpoint indices and the positions they stand for
-/// (-1 for home). The obstacles of `pos_a` and `pos_b` are not placed (Alg. 2 line 5),
-/// unless `keep_a` / `keep_b`: then that end's obstacle is always placed and never becomes
-/// part of a rule's condition. The free hand at a pre-grasp has the object it is aligned
-/// with standing there, so the motion leaving (or reaching) it must avoid that object
-/// (docs/costmap.md, "Obstacles at the ends").
+/// (-1 for home). The obstacle at an end's own position is placed for the objects in
+/// `mask_a` / `mask_b` (bit i = object i standing there) and never becomes part of a rule's
+/// condition: the motion leaving (or reaching) a pre-grasp avoids every object that can stand
+/// at that position while the robot is at the end configuration. The objects left out are
+/// those the end configuration itself collides with; the abstraction never uses the pair
+/// while one of them stands there (Costmap::end_hits; docs/semantics.md, "Obstacles at the
+/// ends"). A mask of 0 is the paper's Alg. 2 line 5.
 struct PairQuery {
   std::uint32_t a = 0, b = 0;
   int pos_a = -1, pos_b = -1;
-  bool keep_a = false, keep_b = false;
+  std::uint64_t mask_a = 0, mask_b = 0;
 };
 
 struct FoundRule {

@@ -19,10 +19,12 @@ CollisionChecker::CollisionChecker(const World& world) : impl_(std::make_unique<
     c.statics.back().computeAABB();
   }
   c.positions.resize(w.position_shapes.size());
+  c.position_objects.resize(w.position_shapes.size());
   for (std::size_t p = 0; p < w.position_shapes.size(); ++p)
     for (const PlacedShape& ps : w.position_shapes[p]) {
       c.positions[p].emplace_back(w.shape_geoms[static_cast<std::size_t>(ps.shape)], ps.pose);
       c.positions[p].back().computeAABB();
+      c.position_objects[p].push_back(ps.objects);
     }
   for (const Geometry& g : w.shape_geoms) c.attached_objs.emplace_back(g);
   c.segs.resize(w.links.size());
@@ -210,6 +212,24 @@ std::vector<std::uint32_t> CollisionChecker::colliding_positions(const double* q
       }
   }
   return out;
+}
+
+std::uint64_t CollisionChecker::colliding_objects(const double* q, std::uint32_t p) {
+  impl_->update(q);
+  if (p >= impl_->positions.size()) return 0;
+  std::uint64_t out = 0;
+  const auto& objs = impl_->positions[p];
+  const auto& masks = impl_->position_objects[p];
+  for (std::size_t k = 0; k < objs.size(); ++k)
+    if ((out & masks[k]) != masks[k] && impl_->robot_hits(objs[k], true)) out |= masks[k];
+  return out;
+}
+
+std::uint64_t CollisionChecker::position_objects(std::uint32_t p) const {
+  if (p >= impl_->position_objects.size()) return 0;
+  std::uint64_t all = 0;
+  for (std::uint64_t m : impl_->position_objects[p]) all |= m;
+  return all;
 }
 
 namespace {

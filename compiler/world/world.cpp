@@ -508,10 +508,13 @@ void update_position_shapes(World::Impl& w) {
   for (std::size_t p = 0; p < w.positions.size(); ++p) {
     auto& list = w.position_shapes[p];
     for (std::size_t i = 0; i < w.scene.objects.size(); ++i) {
-      PlacedShape ps{w.object_shape[i], w.positions[p] * w.object_shape_pose[i]};
+      PlacedShape ps{w.object_shape[i], w.positions[p] * w.object_shape_pose[i], std::uint64_t{1} << (i % 64)};
       bool dup = false;
-      for (const PlacedShape& o : list)
-        dup = dup || (o.shape == ps.shape && o.pose.isApprox(ps.pose, 1e-12));
+      for (PlacedShape& o : list)
+        if (!dup && o.shape == ps.shape && o.pose.isApprox(ps.pose, 1e-12)) {
+          dup = true;
+          o.objects |= ps.objects;
+        }
       if (!dup) list.push_back(ps);
     }
   }
@@ -919,6 +922,31 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
         for (std::uint32_t q : others)
           if (collides(q, g, only_p)) return true;
       }
+      // The same for the GRASP/PLACE sweeps (free hand, and holding the object lifted off its
+      // support): an object in Else never stands in the way of a primitive elsewhere, and no
+      // primitive at the sample meets an object elsewhere (Costmap::primitive_hits; every
+      // third waypoint, about 1.5 cm apart: the motion stage checks them all).
+      auto sweep_collides = [&](std::uint32_t at, const std::vector<std::uint32_t>& candidates) {
+        Eigen::Isometry3d lift = Eigen::Isometry3d::Identity();
+        lift.translation() = w.positions[at].linear() * Eigen::Vector3d(0, 0, w.opts.place_lift);
+        for (std::size_t i = 0; i < scene.objects.size(); ++i)
+          for (int g = 0; g < static_cast<int>(G); ++g) {
+            const auto& path = w.approach[w.flag_index(static_cast<int>(i), at, g)];
+            for (std::size_t k = 0; k < path.size(); k += (k + 3 < path.size() ? 3 : 1)) {
+              ck->clear_attached();
+              if (!ck->colliding_positions(path[k].data(), candidates).empty()) return true;
+              ck->set_attached(w.object_shape[i], g);
+              ck->set_attached_offset(lift);
+              const bool hit = !ck->colliding_positions(path[k].data(), candidates).empty();
+              ck->set_attached_offset(Eigen::Isometry3d::Identity());
+              if (hit) return true;
+            }
+          }
+        return false;
+      };
+      if (sweep_collides(p, others)) return true;
+      for (std::uint32_t q : others)
+        if (sweep_collides(q, only_p)) return true;
       return false;
     };
     while (kept < er.samples && draws < opts.else_max_draws) {

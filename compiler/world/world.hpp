@@ -226,6 +226,12 @@ class CollisionChecker {
   /// or the attached object at q, regardless of set_obstacles.
   [[nodiscard]] std::vector<std::uint32_t> colliding_positions(const double* q,
                                                                const std::vector<std::uint32_t>& candidates);
+  /// The objects (bit i = object i) whose shape, standing at position p, collides with the
+  /// robot or the attached object at q, regardless of set_obstacles. Objects of equal shape
+  /// and shape pose share one collision object (and so one answer).
+  [[nodiscard]] std::uint64_t colliding_objects(const double* q, std::uint32_t p);
+  /// Every object that can stand at position p (the bits colliding_objects can set).
+  [[nodiscard]] std::uint64_t position_objects(std::uint32_t p) const;
   /// valid() at a, b and at interpolated configurations no more than `resolution` apart in
   /// the max-norm of joint differences.
   [[nodiscard]] bool motion_valid(const double* a, const double* b, double resolution);

@@ -52,6 +52,7 @@ struct JointInfo {
 struct PlacedShape {
   int shape = 0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  std::uint64_t objects = 0;  ///< bit i: object i standing at the position has this placed shape
 };
 
 struct World::Impl {
@@ -120,6 +121,7 @@ struct CollisionChecker::Impl {
   std::vector<std::vector<fcl::CollisionObjectd>> robot;  ///< [link][part]
   std::vector<fcl::CollisionObjectd> statics;
   std::vector<std::vector<fcl::CollisionObjectd>> positions;  ///< [p][placed shape]
+  std::vector<std::vector<std::uint64_t>> position_objects;   ///< [p][placed shape]: objects it stands for
   std::vector<fcl::CollisionObjectd> attached_objs;           ///< one per shape
   std::vector<fcl::CollisionObjectd> sim;
   std::vector<char> active;  ///< [p]

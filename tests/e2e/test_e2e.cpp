@@ -215,15 +215,21 @@ TEST(Compile, NotWinningExplainsAndWritesNothing) {
 // An Else sample that traps the free hand costs line (seed 1) the win: it is redrawn, the
 // scene compiled again and won; the skipped draw is recorded in the table, and simulating
 // the table against the scene rebuilds the same world (no "does not fit" refusal).
-TEST(Compile, TrapElseSampleRedrawnAndRecorded) {
+// line with 4 Else samples used to lose on its first draw (the free hand "at ELSE" could be
+// at a sample's side pre-grasp that no path leaves) and was only won after redrawing it. With
+// the hand's ELSE start set restricted to where an empty hand can be, and Else samples clear
+// of every primitive sweep, the first draw wins: no redraw, nothing recorded, and the table's
+// Else samples are the scene's.
+TEST(Compile, LineWinsOnItsFirstElseDraw) {
   const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/line.rscene";
   const fs::path dir = temp_dir("trap");
   CmdResult r = run_rsc("compile " + scene + " -o " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("it is redrawn and the scene compiled again"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("it is redrawn and the scene compiled again"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("redraws"), std::string::npos) << r.out;
   CmdResult show = run_rsc("show " + (dir / "line.rstrat").string());
   ASSERT_EQ(show.code, 0) << show.out;
-  EXPECT_NE(show.out.find("param else_excluded: "), std::string::npos) << show.out;
+  EXPECT_EQ(show.out.find("param else_excluded: "), std::string::npos) << show.out;
   EXPECT_NE(show.out.find("else samples: 4"), std::string::npos) << show.out;
   CmdResult sim = run_rsc("simulate " + (dir / "line.rstrat").string() + " --scene " + scene +
                           " --human adversarial --runs 20 -q -o " + (dir / "sim").string());
@@ -231,6 +237,71 @@ TEST(Compile, TrapElseSampleRedrawnAndRecorded) {
   EXPECT_NE(sim.out.find("violations: 0"), std::string::npos) << sim.out;
   fs::remove_all(dir);
 }
+
+// A variant of a regression scene next to it (its file references stay valid), removed after.
+struct SceneVariant {
+  fs::path path;
+  SceneVariant(const std::string& base, const std::string& from, const std::string& to) {
+    std::string text = slurp(fs::path(RSC_E2E_SCENES) / (base + ".rscene"));
+    const auto pos = text.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    if (pos != std::string::npos) text.replace(pos, from.size(), to);
+    path = fs::path(RSC_E2E_SCENES) / (base + "_variant_" + std::to_string(::getpid()) + ".rscene");
+    std::ofstream(path) << text;
+  }
+  ~SceneVariant() { fs::remove(path); }
+};
+
+// An unsatisfiable task is refused before any motion planning, with the formula's place.
+TEST(Compile, UnsatisfiableTaskStopsBeforeTheCostmap) {
+  SceneVariant v("hop", "F(at(a, l3))", "F(at(a, l3)) & G(!at(a, l3))");
+  CmdResult r = run_rsc("compile " + v.path.string() + " -o " + temp_dir("unsat").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("unsatisfiable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(v.path.string() + ":"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("costmap "), std::string::npos) << "no motion planning expected:\n" << r.out;
+}
+
+// E_p = inf even with k = 0 because of geometry: the missing motion is named, with its
+// roadmap and ends, instead of a spoiling play.
+TEST(Compile, ImpossibleWithoutHumanNamesTheMissingMotion) {
+  SceneVariant v("hop", "objects:",
+                 "  - {name: roof, shape: {box: [0.12, 0.12, 0.02]}, pose: {xyz: [0.55, 0.08, 0.30]}}\nobjects:");
+  CmdResult r = run_rsc("compile " + v.path.string() + " -o " + temp_dir("roof").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("no plan reaches the task even without human moves"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("transfer(l3)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("l3:top has no collision-free pre-grasp configuration"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("spoiling play"), std::string::npos) << r.out;
+}
+
+// Regression scenes of the geometry-to-game link (tests/e2e/scenes): each compiles WINNING
+// and its strategy, played in closed loop against random and adversarial humans, never
+// collides and always finishes within E_p.
+class RegressionScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RegressionScene, WinsAndSimulatesWithoutViolation) {
+  const std::string name = GetParam();
+  const std::string scene = std::string(RSC_E2E_SCENES) + "/" + name + ".rscene";
+  const fs::path dir = temp_dir("reg_" + name);
+  CmdResult r = run_rsc("compile " + scene + " -o " + dir.string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("WINNING: E_p"), std::string::npos) << r.out;
+  for (const char* human : {"random", "adversarial"}) {
+    CmdResult sim = run_rsc("simulate " + (dir / (name + ".rstrat")).string() + " --scene " + scene + " --human " +
+                            human + " --runs 40 --seed 1 -q -j2");
+    EXPECT_EQ(sim.code, 0) << human << "\n" << sim.out;
+    EXPECT_NE(sim.out.find("violations: 0"), std::string::npos) << human << "\n" << sim.out;
+    EXPECT_NE(sim.out.find("40 completed"), std::string::npos) << human << "\n" << sim.out;
+  }
+  fs::remove_all(dir);
+}
+
+// hop: a transfer to the pre-place of an occupied location would put the held block inside
+// the one standing there (it used to, in every run). swap: objects of different shapes and
+// grasps; the free hand left over an empty spot used to make it "not winning" for k = 1.
+INSTANTIATE_TEST_SUITE_P(Geometry, RegressionScene, ::testing::Values("hop", "swap"),
+                         [](const auto& info) { return std::string(info.param); });
 
 // Issue 7: an exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
 // while growing a roadmap, with the limit named, and nothing is written.

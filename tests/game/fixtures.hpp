@@ -124,9 +124,12 @@ struct SynthPos {
 /// A costmap with one shape, the free roadmap and one holding roadmap per grasp; costs are
 /// distances (home at `home`), scaled per roadmap; with probability `p_cond` a pair also
 /// gets a cheaper conditional rule (blocked by one random other position).
+/// With `p_hit` > 0, each (roadmap, endpoint, position, object) of Costmap::end_hits and each
+/// (object, position, grasp, position, object) of Costmap::primitive_hits is set with that
+/// probability: the robot at that end (or that primitive's sweep) overlaps that object there.
 inline Costmap synth_costmap(int objects, int locations, int grasps, const std::vector<SynthPos>& pos,
                              std::array<double, 2> home, std::uint64_t seed, double p_cond,
-                             double p_infeasible = 0) {
+                             double p_infeasible = 0, double p_hit = 0) {
   Costmap cm;
   cm.num_locations = static_cast<std::uint32_t>(locations);
   cm.num_positions = static_cast<std::uint32_t>(pos.size());
@@ -205,6 +208,16 @@ inline Costmap synth_costmap(int objects, int locations, int grasps, const std::
         }
       }
     }
+  }
+  if (p_hit > 0) {
+    std::mt19937_64 hr(seed * 0x2545F4914F6CDD1Dull + 17);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (auto& m : cm.end_hits)
+      for (int i = 0; i < objects; ++i)
+        if (u(hr) < p_hit) m |= std::uint64_t{1} << i;
+    for (auto& m : cm.primitive_hits)
+      for (int i = 0; i < objects; ++i)
+        if (u(hr) < p_hit / 2) m |= std::uint64_t{1} << i;
   }
   return cm;
 }

@@ -82,12 +82,60 @@ class Model {
     }
     return true;
   }
+  // The robot of `roadmap` at endpoint e overlaps what stands at e's position: at a location
+  // whatever object the state puts there, at an Else sample the object `aligned` with the
+  // hand (docs/semantics.md, "Obstacles at the ends").
+  bool overlaps_end(int roadmap, std::uint32_t e, int aligned, const OState& s) const {
+    if (e == 0) return false;
+    const int p = static_cast<int>((e - 1) / static_cast<std::uint32_t>(G));
+    int there = -1;
+    if (p < m) {
+      for (int j = 0; j < n; ++j)
+        if (s.loc[j] == p) there = j;
+    } else {
+      there = aligned;
+    }
+    return there >= 0 && ((cm.end_hit(static_cast<std::size_t>(roadmap), e, static_cast<std::uint32_t>(p)) >> there) & 1u) != 0;
+  }
+  // The GRASP/PLACE sweep of object i at position p with grasp g meets another object: one at
+  // a location it collides with, or one in Else when it collides with anything at a sample.
+  bool primitive_blocked(int i, int p, int g, const OState& s) const {
+    for (int q = 0; q < static_cast<int>(cm.num_positions); ++q) {
+      if (q == p) continue;
+      const std::uint64_t hit = cm.primitive_hit(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(p),
+                                                 static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(q));
+      for (int j = 0; j < n; ++j) {
+        if (j == i || ((hit >> j) & 1u) == 0) continue;
+        if (q < m && s.loc[j] == q) return true;
+        if (q >= m && s.loc[j] == -1) return true;
+      }
+    }
+    return false;
+  }
+  // The pre-grasp endpoints an empty hand can be left at: reached by a free-hand rule from
+  // another endpoint, or by a holding rule followed by a feasible drop at a location.
+  bool hand_can_be_at(std::uint32_t e) const {
+    for (std::uint32_t b = 0; b < cm.endpoints(); ++b)
+      if (b != e && !cm.at(0, b, e).empty()) return true;
+    const int p = static_cast<int>((e - 1) / static_cast<std::uint32_t>(G));
+    const int g = static_cast<int>((e - 1) % static_cast<std::uint32_t>(G));
+    if (p >= m) return false;
+    for (int i = 0; i < n; ++i) {
+      const int r = cm.holding_roadmap[static_cast<std::size_t>(cm.object_shape[i] * G + g)];
+      if (r < 0 || !cm.place_feasible(i, p, g)) continue;
+      for (std::uint32_t b = 0; b < cm.endpoints(); ++b)
+        if (b != e && !cm.at(static_cast<std::size_t>(r), b, e).empty()) return true;
+    }
+    return false;
+  }
   double get_cost(int roadmap, const std::vector<std::uint32_t>& from, const std::vector<std::uint32_t>& to, int actor,
-                  const OState& s) const {
+                  const OState& s, int from_aligned = -1, int to_aligned = -1) const {
     if (from.empty() || to.empty()) return kInf;
     double worst = 0;
     for (std::uint32_t a : from) {
+      if (overlaps_end(roadmap, a, from_aligned, s)) return kInf;
       for (std::uint32_t b : to) {
+        if (overlaps_end(roadmap, b, to_aligned, s)) return kInf;
         double best = a == b ? 0 : kInf;
         if (a != b) {
           for (const CostRule& r : cm.at(static_cast<std::size_t>(roadmap), a, b)) {
@@ -106,13 +154,19 @@ class Model {
       std::vector<std::uint32_t> from;
       if (s.ee == 0) from = {0};
       if (s.ee == 1) {
-        for (std::uint32_t e = 1; e < cm.endpoints(); ++e) from.push_back(e);
+        for (std::uint32_t e = 1; e < cm.endpoints(); ++e) {
+          if (!hand_can_be_at(e)) continue;
+          bool consistent = true;  // no object at a location overlaps the hand there
+          for (int j = 0; j < n; ++j)
+            if (s.loc[j] >= 0 && ((cm.end_hit(0, e, static_cast<std::uint32_t>(s.loc[j])) >> j) & 1u) != 0) consistent = false;
+          if (consistent) from.push_back(e);
+        }
       }
       if (s.ee == 3) from = eps_at(s.loc[s.a], s.b);
       for (int i = 0; i < n; ++i) {
         for (int g = 0; g < G; ++g) {
           if (s.ee == 3 && s.a == i && s.b == g) continue;
-          const double c = get_cost(0, from, eps_at(s.loc[i], g), i, s);
+          const double c = get_cost(0, from, eps_at(s.loc[i], g), i, s, s.ee == 3 ? s.a : -1, i);
           if (c == kInf) continue;
           OState t = s;
           t.ee = 3;
@@ -125,10 +179,11 @@ class Model {
         const int i = s.a, g = s.b;
         bool ok = true;
         if (s.loc[i] >= 0) {
-          ok = cm.grasp_feasible(i, s.loc[i], g);
+          ok = cm.grasp_feasible(i, s.loc[i], g) && !primitive_blocked(i, s.loc[i], g, s);
         } else {
           ok = static_cast<int>(cm.num_positions) > m;
-          for (int p = m; p < static_cast<int>(cm.num_positions); ++p) ok = ok && cm.grasp_feasible(i, p, g);
+          for (int p = m; p < static_cast<int>(cm.num_positions); ++p)
+            ok = ok && cm.grasp_feasible(i, p, g) && !primitive_blocked(i, p, g, s);
         }
         if (ok) {
           OState t = s;
@@ -161,7 +216,7 @@ class Model {
         const int l = s.a;
         bool free = true;
         for (int j = 0; j < n; ++j) free = free && s.loc[j] != l;
-        if (free && cm.place_feasible(h, l, g)) {
+        if (free && cm.place_feasible(h, l, g) && !primitive_blocked(h, l, g, s)) {
           OState t = s;
           t.loc[h] = l;
           t.ee = 3;
@@ -173,14 +228,31 @@ class Model {
     }
     return out;
   }
+  // The roadmap and endpoint of the robot's configuration when the state fixes it (home, the
+  // hand at an object standing at a location, holding at a location's pre-place), or -1.
+  std::pair<int, std::uint32_t> robot_at(const OState& s) const {
+    if (s.ee == 0) return {0, 0};
+    if (s.ee == 3 && s.loc[s.a] >= 0) return {0, 1 + static_cast<std::uint32_t>(s.loc[s.a] * G + s.b)};
+    const int h = held(s);
+    if (s.ee == 2 && h >= 0) {
+      const int g = -2 - s.loc[h];
+      return {cm.holding_roadmap[static_cast<std::size_t>(cm.object_shape[h] * G + g)],
+              1 + static_cast<std::uint32_t>(s.a * G + g)};
+    }
+    return {-1, 0};
+  }
   std::vector<OState> human(const OState& s) const {
     std::vector<OState> out;
+    const auto [rmap, rend] = robot_at(s);
     for (int i = 0; i < n; ++i) {
       if (s.loc[i] <= -2) continue;
       for (int t = -1; t < m; ++t) {
         bool free = true;
         for (int j = 0; j < n; ++j) free = free && (t < 0 || s.loc[j] != t);
         if (!free) continue;
+        // A human cannot set the object down inside the robot.
+        if (t >= 0 && rmap >= 0 && ((cm.end_hit(static_cast<std::size_t>(rmap), rend, static_cast<std::uint32_t>(t)) >> i) & 1u) != 0)
+          continue;
         OState u = s;
         u.loc[i] = t;
         if (s.ee == 3 && s.a == i) {

@@ -63,7 +63,8 @@ inline Instance random_instance(std::uint64_t seed, int max_objects = 2) {
   in.dfa = random_dfa(atoms, 2 + static_cast<std::uint32_t>(rng() % 2), rng);
   in.pos = random_positions(m, samples, rng);
   in.home = {5, 5};
-  in.cm = synth_costmap(n, m, G, in.pos, in.home, seed, 0.4, 0.1);
+  // Every other instance has robot/object overlaps at ends and along primitives.
+  in.cm = synth_costmap(n, m, G, in.pos, in.home, seed, 0.4, 0.1, seed % 2 == 0 ? 0.15 : 0.0);
   return in;
 }
 

@@ -70,6 +70,12 @@ std::unique_ptr<CollisionChecker> checker_for(const World& w, const Costmap& cm,
   return c;
 }
 
+double max_step(const Config& a, const Config& b) {
+  double d = 0;
+  for (std::size_t j = 0; j < a.size(); ++j) d = std::max(d, std::abs(b[j] - a[j]));
+  return d;
+}
+
 bool path_free(CollisionChecker& c, const std::vector<Config>& path, double res) {
   for (std::size_t i = 1; i < path.size(); ++i)
     if (!c.motion_valid(path[i - 1].data(), path[i].data(), res)) return false;
@@ -184,44 +190,61 @@ TEST(LineCostmap, WitnessesValidAndConditionsBlock) {
 // with the object at that position, and a transfer may pass through the pre-place of an
 // occupied location (found by `rsc simulate`: a free-hand motion leaving the pre-place of l4
 // swept through the block just placed there, and a transfer leaving the pre-place of an
-// occupied l4 hit the block standing there). Where the end configuration (with the
-// roadmap's attachment) is clear of its own position's obstacle, that obstacle stays in
-// place for every rule of both algorithms (PairQuery::keep_a; docs/costmap.md).
+// occupied l4 hit the block standing there). Every object that the end configuration itself
+// is clear of (Costmap::end_hits) can stand at the end's position while the robot is there,
+// so every rule's witness must avoid it, for both algorithms; the objects the end overlaps
+// are excluded by the abstraction and must be exactly what the world's checker says.
 TEST(LineCostmap, WitnessesAvoidTheObjectsAtTheirEnds) {
   REQUIRE_LINE();
   const double res = f.scene->planner.resolution / 8;
+  const auto n = static_cast<std::uint32_t>(f.scene->objects.size());
   for (const Costmap* cmp : {&*f.sg, &*f.rec}) {
     const Costmap& cm = *cmp;
-    std::size_t checked = 0;
+    std::size_t checked = 0, with_end_objects = 0;
     for (std::size_t r = 0; r < cm.roadmaps.size(); ++r) {
       auto c = checker_for(*f.world, cm, r);
       auto pos = [&](std::uint32_t e) { return e == 0 ? -1 : static_cast<int>((e - 1) / cm.num_grasps); };
-      auto end_kept = [&](std::uint32_t e) {
-        const int p = pos(e);
-        if (p < 0) return false;
-        const auto& cfg = cm.pregrasp[static_cast<std::size_t>(p) * cm.num_grasps + (e - 1) % cm.num_grasps];
-        return cfg && c->colliding_positions(cfg->data(), {static_cast<std::uint32_t>(p)}).empty();
-      };
+      // end_hits agrees with a direct query at every endpoint of this roadmap.
+      for (std::uint32_t e = 1; e < cm.endpoints(); ++e) {
+        const auto& cfg = cm.pregrasp[(e - 1)];
+        if (!cfg || cm.at(r, e, e).empty()) continue;
+        for (std::uint32_t p = 0; p < cm.num_positions; ++p)
+          EXPECT_EQ(cm.end_hit(r, e, p), c->colliding_objects(cfg->data(), p)) << cm.roadmaps[r].name << " " << e;
+      }
       for (std::uint32_t a = 0; a < cm.endpoints(); ++a)
         for (std::uint32_t b = 0; b < cm.endpoints(); ++b) {
-          if (a == b || !(end_kept(a) || end_kept(b))) continue;
+          if (a == b) continue;
           for (const CostRule& rule : cm.at(r, a, b)) {
-            std::vector<std::uint32_t> obstacles = complement(cm, a, b, rule.cond);
-            if (end_kept(a)) obstacles.push_back(static_cast<std::uint32_t>(pos(a)));
-            if (end_kept(b)) obstacles.push_back(static_cast<std::uint32_t>(pos(b)));
-            std::sort(obstacles.begin(), obstacles.end());
-            obstacles.erase(std::unique(obstacles.begin(), obstacles.end()), obstacles.end());
-            c->set_obstacles(obstacles);
+            // Outside the ends: the usual complement of the condition, whole positions.
+            c->set_obstacles(complement(cm, a, b, rule.cond));
             EXPECT_TRUE(path_free(*c, cm.paths[rule.path], res)) << cm.roadmaps[r].name << " " << a << "->" << b;
-            for (std::uint32_t p : rule.cond) {
-              EXPECT_FALSE((static_cast<int>(p) == pos(a) && end_kept(a)) || (static_cast<int>(p) == pos(b) && end_kept(b)))
-                  << "a kept end became a condition";
+            // At the ends: every object the end configuration is clear of, object by object.
+            for (std::uint32_t e : {a, b}) {
+              const int p = pos(e);
+              if (p < 0) continue;
+              EXPECT_FALSE(std::binary_search(rule.cond.begin(), rule.cond.end(), static_cast<std::uint32_t>(p)))
+                  << "an end became a condition";
+              const std::uint64_t may_stand = ~cm.end_hit(r, e, static_cast<std::uint32_t>(p)) & ((std::uint64_t{1} << n) - 1);
+              if (may_stand != 0) ++with_end_objects;
+              const auto& path = cm.paths[rule.path];
+              for (std::size_t i = 0; i < path.size(); ++i) {
+                const std::size_t steps = i == 0 ? 1 : 1 + static_cast<std::size_t>(max_step(path[i - 1], path[i]) / res);
+                for (std::size_t k = 1; k <= steps; ++k) {
+                  Config q = path[i];
+                  if (i > 0)
+                    for (std::size_t j = 0; j < q.size(); ++j)
+                      q[j] = path[i - 1][j] + (path[i][j] - path[i - 1][j]) * static_cast<double>(k) / static_cast<double>(steps);
+                  ASSERT_EQ(c->colliding_objects(q.data(), static_cast<std::uint32_t>(p)) & may_stand, 0u)
+                      << cm.roadmaps[r].name << " " << a << "->" << b << " meets an object at its end " << p;
+                }
+              }
             }
             ++checked;
           }
         }
     }
     EXPECT_GT(checked, 50u);
+    EXPECT_GT(with_end_objects, 50u);
   }
 }
 
