@@ -164,9 +164,23 @@ std::string explain_missing_motions(const Abstraction& abs) {
           for (std::uint32_t end : {w.start, w.goal})
             if (end != Costmap::home_endpoint() && end - 1 < cm.pregrasp.size() && !cm.pregrasp[end - 1])
               lost += (lost.empty() ? "" : " and ") + endpoint_name(end);
+          // Ends inside another position's obstacle: Algorithm 2 places every other position's
+          // obstacle, so no path leaves (or reaches) such an end.
+          std::string inside;
+          for (std::uint32_t end : {w.start, w.goal}) {
+            if (end == Costmap::home_endpoint()) continue;
+            for (std::uint32_t q = 0; q < cm.num_positions; ++q)
+              if (q != (end - 1) / cm.num_grasps && cm.end_hit(static_cast<std::size_t>(e.roadmap), end, q) != 0)
+                inside += (inside.empty() ? "" : "; ") + std::string("the robot at ") + endpoint_name(end) +
+                          " overlaps an object standing at " + position_name(q);
+          }
           if (!lost.empty())
             out << "  " << pair << ": " << lost
                 << " has no collision-free pre-grasp configuration (see the warnings above)\n";
+          else if (!inside.empty() && cm.algorithm == PlannerSpec::Algorithm::StartGoal)
+            out << "  " << pair << ": " << inside
+                << ". Algorithm 2 (start-goal) puts an object at every other position, so no path leaves it; "
+                   "Algorithm 3 (`planner.algorithm: recursive`) makes such a position a condition instead\n";
           else
             out << "  " << pair << ": no collision-free path in the roadmap at all (raise planner.milestones, or "
                                    "check what blocks it in the costmap picture)\n";

@@ -214,6 +214,54 @@ std::vector<std::uint32_t> CollisionChecker::colliding_positions(const double* q
   return out;
 }
 
+std::string CollisionChecker::describe_collision(const double* q) {
+  Impl& c = *impl_;
+  const World::Impl& w = *c.w;
+  for (std::size_t k = 0; k < w.dof; ++k)
+    if (!(q[k] >= w.lower[k] && q[k] <= w.upper[k])) return "a joint is outside its limits";
+  c.update(q);
+  for (const auto& [a, b] : w.self_pairs) {
+    const auto la = static_cast<std::size_t>(a), lb = static_cast<std::size_t>(b);
+    for (std::size_t ka = 0; ka < c.robot[la].size(); ++ka)
+      for (std::size_t kb = 0; kb < c.robot[lb].size(); ++kb)
+        if (c.parts_hit(la, ka, lb, kb)) return "link `" + w.links[la].name + "` touches link `" + w.links[lb].name + "`";
+  }
+  const fcl::CollisionObjectd* held =
+      c.attached_shape >= 0 ? &c.attached_objs[static_cast<std::size_t>(c.attached_shape)] : nullptr;
+  if (held != nullptr)
+    for (std::size_t l = 0; l < c.robot.size(); ++l) {
+      if (!w.link_vs_attached[l]) continue;
+      for (const auto& part : c.robot[l])
+        if (collide(part, *held)) return "the held object touches link `" + w.links[l].name + "`";
+    }
+  auto name_hit = [&](const fcl::CollisionObjectd& o, bool include_root) -> std::string {
+    for (std::size_t l = 0; l < c.robot.size(); ++l) {
+      if (!include_root && !w.link_vs_static[l]) continue;
+      for (const auto& part : c.robot[l])
+        if (collide(part, o)) return "link `" + w.links[l].name + "`";
+    }
+    if (held != nullptr && collide(*held, o)) return "the held object";
+    return "";
+  };
+  for (std::size_t k = 0; k < c.statics.size(); ++k) {
+    const std::string who = name_hit(c.statics[k], false);
+    if (!who.empty())
+      return who + " touches obstacle `" + (k < w.scene.world.size() ? w.scene.world[k].name : std::to_string(k)) + "`";
+  }
+  for (std::size_t p = 0; p < c.positions.size(); ++p) {
+    if (!c.active[p]) continue;
+    for (const auto& o : c.positions[p]) {
+      const std::string who = name_hit(o, true);
+      if (!who.empty()) return who + " touches the object at position " + std::to_string(p);
+    }
+  }
+  for (const auto& o : c.sim) {
+    const std::string who = name_hit(o, true);
+    if (!who.empty()) return who + " touches the object standing there";
+  }
+  return "";
+}
+
 std::uint64_t CollisionChecker::colliding_objects(const double* q, std::uint32_t p) {
   impl_->update(q);
   if (p >= impl_->positions.size()) return 0;

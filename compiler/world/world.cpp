@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -356,7 +357,7 @@ namespace {
 
 /// GRASP/PLACE sweep of (i, p, g) from the canonical pre-grasp (see World::grasp_ok).
 bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, int i, std::uint32_t p, int g,
-           std::vector<Config>& path) {
+           std::vector<Config>& path, std::string* why = nullptr) {
   path.clear();
   const std::optional<Config>& pre = world.pregrasp(p, g);
   if (!pre) return false;
@@ -367,10 +368,13 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
   checker.clear_attached();
   checker.set_objects({{s, obj}});
   const bool clear_of_object = checker.valid(*pre);
+  if (!clear_of_object && why != nullptr)
+    *why = "at the pre-grasp " + checker.describe_collision(pre->data()) + " (a longer approach `distance` clears it)";
   checker.set_objects({});
   if (!clear_of_object) return false;
   checker.set_attached(s, g);
   const bool held_ok = checker.valid(*pre);
+  if (!held_ok && why != nullptr) *why = "holding it at the pre-place, " + checker.describe_collision(pre->data());
   checker.clear_attached();
   if (!held_ok) return false;
 
@@ -390,14 +394,27 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
     target.translation() = (1 - t) * a.translation() + t * b.translation();
     target.linear() = qa.slerp(t, qb).toRotationMatrix();
     Config next = q;
-    if (!w.solve(target, next, w.opts.sweep_iterations)) return false;
+    char at[96];
+    std::snprintf(at, sizeof at, "at step %d of %d of the approach (%.1f cm from the pre-grasp)", k, n, 100 * t * len);
+    if (!w.solve(target, next, w.opts.sweep_iterations)) {
+      if (why != nullptr) *why = std::string("no IK solution ") + at;
+      return false;
+    }
     for (std::size_t j = 0; j < w.dof; ++j)
-      if (std::abs(next[j] - q[j]) > w.opts.max_joint_step) return false;
+      if (std::abs(next[j] - q[j]) > w.opts.max_joint_step) {
+        if (why != nullptr) *why = "joint `" + w.scene.robot.joints[j] + "` jumps by more than " +
+                                   std::to_string(w.opts.max_joint_step).substr(0, 4) + " rad " + at + " (a singularity)";
+        return false;
+      }
     checker.clear_attached();
-    if (!checker.valid(next)) return false;
+    if (!checker.valid(next)) {
+      if (why != nullptr) *why = "the free hand collides " + std::string(at) + ": " + checker.describe_collision(next.data());
+      return false;
+    }
     checker.set_attached(s, g);
     checker.set_attached_offset(lift);
     const bool ok = checker.valid(next);
+    if (!ok && why != nullptr) *why = "holding it, " + std::string(at) + ": " + checker.describe_collision(next.data());
     checker.set_attached_offset(Eigen::Isometry3d::Identity());
     checker.clear_attached();
     if (!ok) return false;
@@ -866,8 +883,28 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
     for (std::size_t g = 0; g < G; ++g) {
       if (w.grasp_reference[g] < 0) continue;
       if (!w.pregrasp[p * G + g]) {
+        // Out of reach, or reachable only in collision: say which.
+        // Any IK solution, from the same seeds as canonical_ik.
+        std::optional<Config> sol;
+        {
+          std::mt19937_64 rng(scene.planner.seed);
+          Config q = w.home;
+          for (int r = 0; r <= w.opts.canonical_restarts && !sol; ++r) {
+            if (r > 0)
+              for (std::size_t k = 0; k < w.dof; ++k) {
+                const double lo = std::max(w.lower[k], -M_PI), hi = std::min(w.upper[k], M_PI);
+                q[k] = lo + (hi - lo) * unit(rng);
+              }
+            if (w.solve(world->pregrasp_tcp(p, static_cast<int>(g)), q, w.opts.ik_iterations)) sol = q;
+          }
+        }
+        std::string why = "the IK solver finds no solution for its pre-grasp within the joint limits (out of reach)";
+        if (sol) {
+          auto ck = world->make_checker();
+          why = "every IK solution of its pre-grasp is in collision, e.g. " + ck->describe_collision(sol->data());
+        }
         w.grasp_diags.warning(loc.loc, "location `" + loc.name + "` is unreachable with grasp `" + scene.grasps[g].name +
-                                           "`: no collision-free IK solution for its pre-grasp");
+                                           "`: " + why);
         continue;
       }
       for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -875,8 +912,13 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
         if (w.feasible[w.flag_index(static_cast<int>(i), p, static_cast<int>(g))]) {
           any = true;
         } else {
+          auto ck = world->make_checker();
+          std::vector<Config> unused;
+          std::string why;
+          sweep(*world, w, *ck, static_cast<int>(i), p, static_cast<int>(g), unused, &why);
           w.grasp_diags.warning(loc.loc, "location `" + loc.name + "` is unreachable with grasp `" + scene.grasps[g].name +
-                                             "` for object `" + scene.objects[i].name + "`");
+                                             "` for object `" + scene.objects[i].name + "`" +
+                                             (why.empty() ? std::string() : ": " + why));
         }
       }
     }

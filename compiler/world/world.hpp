@@ -226,6 +226,9 @@ class CollisionChecker {
   /// or the attached object at q, regardless of set_obstacles.
   [[nodiscard]] std::vector<std::uint32_t> colliding_positions(const double* q,
                                                                const std::vector<std::uint32_t>& candidates);
+  /// What valid(q) finds first, in words ("link `wrist_3_link` touches obstacle `table`",
+  /// "the held object touches link `forearm_link`"); "" when q is valid. For diagnostics.
+  [[nodiscard]] std::string describe_collision(const double* q);
   /// The objects (bit i = object i) whose shape, standing at position p, collides with the
   /// robot or the attached object at q, regardless of set_obstacles. Objects of equal shape
   /// and shape pose share one collision object (and so one answer).
