@@ -15,6 +15,7 @@
 #include "compiler/game/abstraction.hpp"
 #include "compiler/game/game.hpp"
 #include "compiler/game/missing.hpp"
+#include "compiler/motion/lint.hpp"
 #include "compiler/game/game_emit.hpp"
 #include "compiler/motion/motion.hpp"
 #include "compiler/world/world.hpp"
@@ -233,6 +234,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
                            " milestones, " + std::to_string(edges) + " edges, " + std::to_string(checks) +
                            " collision checks, " + std::to_string(rules) + " rules, " +
                            std::to_string(c->costmap->paths.size()) + " witness paths");
+  lint_geometry(scene, world, *c->costmap, diags);
   if (opts.stop_after != StopAfter::All) {
     c->status = CompileResult::Status::Ok;
     return c;
