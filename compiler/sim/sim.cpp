@@ -322,6 +322,14 @@ class Runner {
   void scripted_turn(int step);
   bool free_else_sample(int i, Eigen::Isometry3d& out) const;
   bool random_else_pose(int i, Eigen::Isometry3d& out);
+  // Moving object i to location `tg` (-1: Else) leaves nothing resting on an empty location
+  // (`supported_by`); otherwise false with `why`.
+  bool supports_hold_after(int i, int tg, std::string* why) const;
+  // The adversary's Else sample for object i (moving to abstract state `to`): the free
+  // sample where the robot's answer costs most; false if none is free.
+  bool worst_else_sample(int i, const rt::AbstractState& to, Eigen::Isometry3d& out);
+  // The cost of the robot's answer to object i put on Else sample p (abstract state `to`).
+  double else_answer_cost(int i, std::uint32_t p, const rt::AbstractState& to);
   // Executes the decision; false ends the run.
   bool execute(const rt::Decision& d);
   bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
@@ -636,6 +644,79 @@ bool Runner::free_else_sample(int i, Eigen::Isometry3d& out) const {
   return false;
 }
 
+bool Runner::supports_hold_after(int i, int tg, std::string* why) const {
+  auto occupied_after = [&](std::uint32_t l) { return static_cast<int>(l) == tg || location_occupied(l, i); };
+  for (std::uint32_t l = 0; l < L_; ++l) {
+    if (!occupied_after(l)) continue;
+    for (int sup : scene_.locations[l].supported_by) {
+      if (occupied_after(static_cast<std::uint32_t>(sup))) continue;
+      if (why) {
+        const std::string& ln = scene_.locations[l].name;
+        const std::string& sn = scene_.locations[static_cast<std::size_t>(sup)].name;
+        *why = static_cast<int>(l) == tg
+                   ? ln + " is supported by " + sn + ", which would be empty"
+                   : "moving " + scene_.objects[static_cast<std::size_t>(i)].name + " away from " + sn +
+                         " would leave the object at " + ln + " unsupported";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+// The robot's answer is played forward on a copy of the executive from `to` (no further
+// human moves) until i is dropped at a location, the task is done or 4(n+1) actions have
+// passed; each motion costs its witness from the hand's concrete configuration to the
+// concrete target (i standing at sample p). The game charges a motion from or to ELSE the
+// maximum over the samples (docs/game.md, GetCost): this is the sample that attains it
+// along the robot's own plan.
+double Runner::else_answer_cost(int i, std::uint32_t p, const rt::AbstractState& to) {
+  rt::Executive probe = ex_;
+  if (!probe.observe_state(to).ok) return 0;
+  Config q = w_.q;
+  double cost = 0;
+  const auto dof = static_cast<std::uint32_t>(world_.dof());
+  for (int step = 0; step < 4 * (n_ + 1); ++step) {
+    const rt::Decision d = probe.next();
+    if (d.status != rt::DecisionStatus::Ok || d.row < 0) break;
+    const rt::Action& a = d.action;
+    if (a.kind == rt::ActionKind::Transit || a.kind == rt::ActionKind::Transfer) {
+      int pos = static_cast<int>(a.location);
+      if (a.kind == rt::ActionKind::Transit)
+        pos = static_cast<int>(a.object) == i ? static_cast<int>(p) : position_of(w_.frame[a.object]);
+      const std::vector<double>* cfg = pos < 0 ? nullptr : grasp_config(static_cast<std::uint32_t>(pos), a.grasp, a.object);
+      if (!cfg) break;
+      double best = max_norm(q, *cfg) <= kExact ? 0 : kInfinity;
+      for (std::uint32_t pi : t_.rows[static_cast<std::size_t>(d.row)].paths) {
+        const auto& wp = t_.paths[pi].waypoints;
+        if (wp.empty() || max_norm(wp.front(), q) > kExact || max_norm(wp.back(), *cfg) > kExact) continue;
+        double c = 0;
+        for (std::size_t k = 0; k + 1 < wp.size(); ++k) c += metric_(wp[k].data(), wp[k + 1].data(), dof);
+        best = std::min(best, c);
+      }
+      if (!std::isfinite(best)) break;
+      cost += best;
+      q = *cfg;
+    }
+    probe.action_done();
+    if (a.kind == rt::ActionKind::Drop && static_cast<int>(a.object) == i) break;
+  }
+  return cost;
+}
+
+bool Runner::worst_else_sample(int i, const rt::AbstractState& to, Eigen::Isometry3d& out) {
+  const double sep = scene_.else_region ? scene_.else_region->min_separation / 2 : 0.05;
+  double worst = -1;
+  for (std::uint32_t p = L_; p < P_; ++p) {
+    const Eigen::Isometry3d& f = world_.position_pose(p);
+    if (same_pose(f, w_.frame[static_cast<std::size_t>(i)])) continue;  // moving within Else: another sample
+    if (near_other(f.translation(), i, sep) || !placement_ok(i, f)) continue;
+    const double c = else_answer_cost(i, p, to);
+    if (c > worst + kExact) worst = c, out = f;  // ties: the first sample
+  }
+  return worst >= 0;
+}
+
 // A uniformly random pose in the Else region (region orientation), at least min_separation
 // from every location and every other object (frame origins), not intersecting another
 // object, not touching the robot; up to 50 draws.
@@ -674,16 +755,7 @@ void Runner::random_turn() {
   if (scene_.else_region) targets.push_back(-1);
   // Physically possible moves only: nothing may be left resting on an empty location
   // (`supported_by`, docs/architecture.md) — the same rule the game's human obeys.
-  auto supports_hold = [&](int tg) {
-    auto occupied_after = [&](std::uint32_t l) { return static_cast<int>(l) == tg || location_occupied(l, i); };
-    for (std::uint32_t l = 0; l < L_; ++l) {
-      if (!occupied_after(l)) continue;
-      for (int sup : scene_.locations[l].supported_by)
-        if (!occupied_after(static_cast<std::uint32_t>(sup))) return false;
-    }
-    return true;
-  };
-  targets.erase(std::remove_if(targets.begin(), targets.end(), [&](int tg) { return !supports_hold(tg); }), targets.end());
+  targets.erase(std::remove_if(targets.begin(), targets.end(), [&](int tg) { return !supports_hold_after(i, tg, nullptr); }), targets.end());
   if (targets.empty()) return;
   const int tg = targets[static_cast<std::size_t>(rng_.below(targets.size()))];
   Eigen::Isometry3d f;
@@ -718,7 +790,7 @@ void Runner::adversarial_turn() {
       const int i = static_cast<int>(m.object);
       Eigen::Isometry3d f;
       if (m.target < 0) {
-        if (!free_else_sample(i, f)) continue;
+        if (!worst_else_sample(i, m.to, f)) continue;
       } else {
         f = world_.position_pose(static_cast<std::uint32_t>(m.target));
       }
@@ -747,12 +819,17 @@ void Runner::scripted_turn(int step) {
         continue;
       }
       f = world_.position_pose(static_cast<std::uint32_t>(m.target));
-    } else if (m.else_xy) {
+    }
+    if (std::string why; !supports_hold_after(m.object, m.target, &why)) {
+      event(SimEvent::Kind::Note, "script line " + std::to_string(m.line) + " skipped: " + why);
+      continue;
+    }
+    if (m.target < 0 && m.else_xy) {
       const Eigen::Isometry3d c = scene_.else_region ? iso(scene_.else_region->pose) : Eigen::Isometry3d::Identity();
       f = c;
       f.translation().x() = (*m.else_xy)[0];
       f.translation().y() = (*m.else_xy)[1];
-    } else if (!free_else_sample(m.object, f)) {
+    } else if (m.target < 0 && !free_else_sample(m.object, f)) {
       event(SimEvent::Kind::Note, "script line " + std::to_string(m.line) + " skipped: no free Else sample");
       continue;
     }

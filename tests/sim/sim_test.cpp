@@ -403,5 +403,80 @@ TEST_F(SimTest, MissingWitnessIsDetected) {
   EXPECT_EQ(r.violations, 2);
 }
 
+// The human models on the paper's arch (examples/arch.rscene: `top` rests on both supports).
+class ArchSimTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Diagnostics diags;
+    SourceMap sources;
+    CompileOptions o;
+    o.threads = 1;
+    o.svg = false;
+    compiled_ = compile_in_memory(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene", o, diags, sources);
+    ASSERT_EQ(compiled_->status, CompileResult::Status::Ok) << diags.render(sources);
+    auto t = make_strategy_table(*compiled_->scene, *compiled_->costmap, compiled_->dfa, *compiled_->solution, {}, diags);
+    ASSERT_TRUE(t);
+    table_ = std::make_shared<const rt::StrategyTable>(std::move(*t));
+  }
+  static void TearDownTestSuite() {
+    table_.reset();
+    compiled_.reset();
+  }
+  static SimReport run(const SimOptions& o) {
+    Diagnostics diags;
+    auto rep = simulate(*compiled_->scene, *compiled_->world, table_, &*compiled_->solution, o, diags);
+    EXPECT_TRUE(rep.has_value());
+    return rep ? *rep : SimReport{};
+  }
+  static std::unique_ptr<Compiled> compiled_;
+  static std::shared_ptr<const rt::StrategyTable> table_;
+};
+std::unique_ptr<Compiled> ArchSimTest::compiled_;
+std::shared_ptr<const rt::StrategyTable> ArchSimTest::table_;
+
+TEST_F(ArchSimTest, ScriptedHumanRespectsSupports) {
+  // black starts on support_1, w1 and w2 on the table. Putting black on `top` would leave
+  // top over two empty supports; taking w1 from support_2 once w2 rests on top would pull
+  // a support from under it: both are skipped with a note, the other two moves are made.
+  Diagnostics diags;
+  auto script = parse_human_script("before 1: move black top\nbefore 1: move w1 support_2\nbefore 1: move w2 top\n"
+                                   "before 1: move w1 else\n",
+                                   "s.txt", *compiled_->scene, diags);
+  ASSERT_TRUE(script);
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Scripted;
+  o.human.script = *script;
+  SimReport r = run(o);
+  ASSERT_EQ(r.runs.size(), 1u);
+  EXPECT_EQ(r.runs[0].human_moves, 2) << r.text;
+  EXPECT_NE(r.text.find("script line 1 skipped: top is supported by support_1, which would be empty"), std::string::npos)
+      << r.text;
+  EXPECT_NE(r.text.find("script line 4 skipped: moving w1 away from support_2 would leave the object at top unsupported"),
+            std::string::npos)
+      << r.text;
+  EXPECT_EQ(r.violations, 0) << r.text;
+  EXPECT_TRUE(r.runs[0].completed) << r.text;
+}
+
+TEST_F(ArchSimTest, AdversaryReachesTheBound) {
+  // The game charges a motion from or to ELSE the maximum over the Else samples; the
+  // adversary puts objects on the sample where the robot's answer costs most, and reaches
+  // E_p: the bound is attained, not only respected.
+  SimOptions o;
+  o.runs = 2;
+  o.human.kind = HumanModel::Kind::Adversarial;
+  SimReport r = run(o);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.violations, 0) << r.text;
+  bool to_else = false;
+  for (const SimRun& run : r.runs) {
+    EXPECT_TRUE(run.completed);
+    EXPECT_NEAR(run.cost, r.bound, 1e-6) << r.text;
+    for (const SimEvent& e : run.play) to_else = to_else || e.text.find(" to else sample ") != std::string::npos;
+  }
+  EXPECT_TRUE(to_else) << r.text;  // the spoiling play uses Else
+}
+
 }  // namespace
 }  // namespace rsc
