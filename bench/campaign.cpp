@@ -55,6 +55,7 @@ struct SceneResult {
   bool false_negative = false;
   bool undecided = false;
   std::vector<std::string> direct_plan;
+  double adversary_worst = -1;  // greatest cost of a completed adversarial run without run-time motions
   double seconds = 0;
 };
 
@@ -86,6 +87,9 @@ void simulate_one(SceneResult& r, rsc::Compiled& c, rsc::HumanModel::Kind kind, 
   }
   const char* who = kind == rsc::HumanModel::Kind::Adversarial ? "adversarial" : "random";
   r.runs += static_cast<int>(rep->runs.size());
+  if (kind == rsc::HumanModel::Kind::Adversarial)
+    for (const rsc::SimRun& run : rep->runs)
+      if (run.completed && run.planned_motions == 0) r.adversary_worst = std::max(r.adversary_worst, run.cost);
   for (std::size_t k = 0; k < rep->runs.size(); ++k) {
     const rsc::SimRun& run = rep->runs[k];
     std::map<std::string, int> kinds;
@@ -166,7 +170,7 @@ SceneResult run_scene(const sg::GenScene& g, const std::string& dir, int random_
 
 struct FamilyRow {
   int scenes = 0, winning = 0, runs = 0, violating_runs = 0, violating_scenes = 0, collision = 0, not_completed = 0,
-      over = 0, other = 0, k0_losing = 0, false_neg = 0, undecided = 0, errors = 0;
+      over = 0, other = 0, k0_losing = 0, false_neg = 0, false_neg_sg = 0, undecided = 0, errors = 0, tight = 0;
 };
 
 }  // namespace
@@ -257,18 +261,21 @@ int main(int argc, char** argv) {
       }
       row->k0_losing += (!r.winning && !r.error && !r.k0_winning) ? 1 : 0;
       row->false_neg += r.false_negative ? 1 : 0;
+      row->false_neg_sg += r.false_negative && r.scene.algorithm == "start-goal" ? 1 : 0;
+      row->tight += r.winning && r.violating_runs == 0 && std::abs(r.adversary_worst - r.value) <= 1e-6 ? 1 : 0;
       row->undecided += r.undecided ? 1 : 0;
       row->errors += r.error ? 1 : 0;
     }
   }
 
   std::ostringstream t;
-  t << "| family | scenes | winning | runs | violating runs (scenes) | collision | not completed | over E_p | other | not winning at k = 0 | k = 0 false negatives | undecided | errors |\n";
-  t << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  t << "| family | scenes | winning | runs | violating runs (scenes) | collision | not completed | over E_p | other | adversary reaches E_p | not winning at k = 0 | k = 0 false negatives (of them start-goal) | undecided | errors |\n";
+  t << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto line = [&](const std::string& name, const FamilyRow& f) {
     t << "| " << name << " | " << f.scenes << " | " << f.winning << " | " << f.runs << " | " << f.violating_runs << " ("
       << f.violating_scenes << ") | " << f.collision << " | " << f.not_completed << " | " << f.over << " | " << f.other << " | "
-      << f.k0_losing << " | " << f.false_neg << " | " << f.undecided << " | " << f.errors << " |\n";
+      << f.tight << " | " << f.k0_losing << " | " << f.false_neg << " (" << f.false_neg_sg << ") | " << f.undecided << " | "
+      << f.errors << " |\n";
   };
   for (sg::Family f : families) line(sg::to_string(f), rows[f]);
   line("**all**", total);
