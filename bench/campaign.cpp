@@ -314,8 +314,19 @@ int main(int argc, char** argv) {
     std::ofstream f(doc, std::ios::binary);
     f << md.str();
   }
-  int rc = total.errors > 0 ? 1 : 0;
-  if (max_violations >= 0 && total.violating_runs > max_violations) rc = 1;
-  if (max_false_negatives >= 0 && total.false_neg > max_false_negatives) rc = 1;
+  int rc = 0;
+  if (total.errors > 0) {
+    std::fprintf(stderr, "bench_campaign: %d generated scene(s) refused or failed to simulate\n", total.errors);
+    rc = 1;
+  }
+  if (max_violations >= 0 && total.violating_runs > max_violations) {
+    std::fprintf(stderr, "bench_campaign: %d violating runs, more than --max-violations %ld\n", total.violating_runs, max_violations);
+    rc = 1;
+  }
+  if (max_false_negatives >= 0 && total.false_neg > max_false_negatives) {
+    std::fprintf(stderr, "bench_campaign: %d k = 0 false negatives, more than --max-false-negatives %ld\n", total.false_neg,
+                 max_false_negatives);
+    rc = 1;
+  }
   return rc;
 }
