@@ -2,15 +2,21 @@
 // generator is deterministic and its scenes are valid and physically sensible (objects do
 // not overlap at their start, supports carry what rests on them); the direct search finds
 // the plan of the issue's `hop` scene (carry a over b) and proves an out-of-reach goal
-// impossible.
+// impossible; the adversarial human of the simulator puts objects on the worst Else sample.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
 #include "bench/direct_search.hpp"
 #include "bench/scenegen.hpp"
+#include "compiler/driver/pipeline.hpp"
+#include "compiler/emit/table.hpp"
+#include "compiler/sim/sim.hpp"
 #include "compiler/world/world.hpp"
 #include "lang/ltlf.hpp"
 #include "lang/scene.hpp"
@@ -139,6 +145,101 @@ TEST(DirectSearch, OutOfReachGoalIsImpossible) {
   EXPECT_FALSE(r.solvable);
   EXPECT_FALSE(r.exhausted);
   EXPECT_TRUE(r.plan.empty());
+}
+
+// The simulator's adversary on a generated scene where the Else sample matters (stacks_15:
+// k = 1, 4 Else samples; the worst sample for the robot's answer is not the first). Should a
+// change of the generator or the compiler make the first sample the worst here, choose another
+// generated scene whose adversarial play puts an object on a later sample.
+TEST(Adversary, PicksTheWorstElseSample) {
+  const auto g = scenegen::generate(scenegen::Family::Stacks, 15, kExamples);
+  const std::string path = (std::filesystem::temp_directory_path() / "rsc_campaign_test_stacks_15.rscene").string();
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << g.text;
+  }
+  Diagnostics diags;
+  SourceMap sources;
+  CompileOptions co;
+  co.threads = 1;
+  co.svg = false;
+  auto c = compile_in_memory(path, co, diags, sources);
+  ASSERT_EQ(c->status, CompileResult::Status::Ok) << diags.render(sources);
+  auto t = make_strategy_table(*c->scene, *c->costmap, c->dfa, *c->solution, {}, diags);
+  ASSERT_TRUE(t);
+  auto table = std::make_shared<const rt::StrategyTable>(std::move(*t));
+  auto sim = [&](const SimOptions& o) {
+    Diagnostics d;
+    auto rep = simulate(*c->scene, *c->world, table, &*c->solution, o, d);
+    EXPECT_TRUE(rep);
+    return rep ? *rep : SimReport{};
+  };
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Adversarial;
+  const SimReport adv = sim(o);
+  ASSERT_EQ(adv.runs.size(), 1u);
+  ASSERT_TRUE(adv.runs[0].completed) << adv.text;
+  // The adversary attains the bound.
+  EXPECT_NEAR(adv.runs[0].cost, adv.bound, 1e-6) << adv.text;
+
+  // Its last move to Else, replayed by scripted humans that use each other free sample
+  // (earlier moves as the adversary made them): none makes the robot pay more, and some
+  // make it pay less — the choice matters here, and the first sample is not the worst.
+  struct Move {
+    int before = 1;
+    std::string object, target;  // a location name, or "else sample N"
+  };
+  std::vector<Move> moves;
+  int robot = 0;
+  for (const SimEvent& e : adv.runs[0].play) {
+    if (e.kind == SimEvent::Kind::Robot) ++robot;
+    if (e.kind != SimEvent::Kind::Human) continue;
+    const std::string& x = e.text;  // "human moves OBJ from WHERE to TARGET (value V)"
+    const std::size_t o0 = std::string("human moves ").size(), o1 = x.find(' ', o0);
+    const std::size_t to = x.find(" to ", o1), paren = x.rfind(" (");
+    moves.push_back({robot + 1, x.substr(o0, o1 - o0), x.substr(to + 4, paren - to - 4)});
+  }
+  int last_else = -1;
+  for (std::size_t k = 0; k < moves.size(); ++k)
+    if (moves[k].target.rfind("else sample ", 0) == 0) last_else = static_cast<int>(k);
+  ASSERT_GE(last_else, 0) << adv.text;
+  const int chosen = std::stoi(moves[static_cast<std::size_t>(last_else)].target.substr(12));
+  EXPECT_NE(chosen, 0) << adv.text;
+  const std::uint32_t L = c->world->num_locations();
+  auto sample_xy = [&](int s) {
+    const Eigen::Vector3d x = c->world->position_pose(L + static_cast<std::uint32_t>(s)).translation();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "else %.17g %.17g", x.x(), x.y());
+    return std::string(buf);
+  };
+  int compared = 0, cheaper = 0;
+  for (int s = 0; s < static_cast<int>(c->world->num_positions() - L); ++s) {
+    if (s == chosen) continue;
+    std::string text;
+    for (std::size_t k = 0; k < moves.size(); ++k) {
+      std::string target = moves[k].target;
+      if (target.rfind("else sample ", 0) == 0)
+        target = sample_xy(static_cast<int>(k) == last_else ? s : std::stoi(target.substr(12)));
+      text += "before " + std::to_string(moves[k].before) + ": move " + moves[k].object + " " + target + "\n";
+    }
+    Diagnostics d;
+    auto script = parse_human_script(text, "alt.txt", *c->scene, d);
+    ASSERT_TRUE(script) << text;
+    SimOptions so;
+    so.runs = 1;
+    so.human.kind = HumanModel::Kind::Scripted;
+    so.human.script = *script;
+    const SimReport alt = sim(so);
+    const SimRun& r = alt.runs[0];
+    if (!r.completed || r.planned_motions > 0 || r.human_moves != static_cast<int>(moves.size())) continue;
+    ++compared;
+    EXPECT_LE(r.cost, adv.runs[0].cost + 1e-6) << "sample " << s << " instead of " << chosen << "\n" << alt.text;
+    cheaper += r.cost < adv.runs[0].cost - 1e-6 ? 1 : 0;
+  }
+  EXPECT_GT(compared, 0);
+  EXPECT_GT(cheaper, 0);
+  std::filesystem::remove(path);
 }
 
 }  // namespace
