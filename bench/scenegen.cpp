@@ -322,24 +322,30 @@ void bins(Builder& b) {
 void shelves(Builder& b) {
   const int n = 2 + b.rng.below(2);
   const int m = n + 1;
-  const double h = b.rng.uni(0.06, 0.14);
-  const double spacing = b.rng.uni(0.08, 0.12);
-  const double x0 = b.rng.uni(0.48, 0.56);
-  const auto ids = make_row(b, m, x0, b.rng.uni(-0.03, 0.08), spacing, 0.0);
+  const double h = b.rng.uni(0.09, 0.14);
+  const double spacing = b.rng.uni(0.09, 0.12);
+  const double x0 = b.rng.uni(0.5, 0.58);
+  // On the side away from the arm's home pose (the gripper hangs at y > 0 there).
+  const auto ids = make_row(b, m, x0, b.rng.uni(-0.12, -0.05), spacing, 0.0);
   add_objects(b, n, h, true);
-  // A board over the last one or two locations at height h + gap, on two posts beyond them.
+  // A board over the first one or two locations, on two posts beyond them: low (just above
+  // the objects: only the side grasp reaches under it) or high (above the top pre-grasps:
+  // an obstacle to the arm, not to the grasps).
   const int covered = 1 + b.rng.below(2);
-  const Loc& first = b.locations[static_cast<std::size_t>(ids[static_cast<std::size_t>(m - covered)])];
-  const Loc& last = b.locations[static_cast<std::size_t>(ids[static_cast<std::size_t>(m - 1)])];
-  const double zs = h + b.rng.uni(0.05, 0.22);
+  const Loc& first = b.locations[static_cast<std::size_t>(ids[0])];
+  const Loc& last = b.locations[static_cast<std::size_t>(ids[static_cast<std::size_t>(covered - 1)])];
+  const double top_distance = b.rng.uni(0.06, 0.16);
+  const bool low = b.rng.chance(0.6);
+  const double zs = low ? h + b.rng.uni(0.05, 0.12) : h + top_distance + b.rng.uni(0.25, 0.35);
   const double bx = b.rng.uni(0.1, 0.16);
   const double by = (last.y - first.y) + spacing * 0.9;
   const double cy = (first.y + last.y) / 2;
-  const double cx = x0 + b.rng.uni(-0.01, 0.03);
+  const double cx = x0 - 0.03 + bx / 2;
   b.boxes.push_back({"board", bx, by, 0.012, cx, cy, zs + 0.006});
   for (int s = 0; s < 2; ++s)
     b.boxes.push_back({"post" + std::to_string(s + 1), 0.02, 0.02, zs, cx + bx / 2 - 0.01, cy + (s ? 1 : -1) * (by / 2 - 0.01), zs / 2});
-  grasps_for_height(b, h, true);
+  b.add_top(h, top_distance);
+  b.add_side(h, b.rng.uni(0.06, 0.12), {"tall"});
   shuffle_starts(b, ids);
   b.random_goal(ids);
 }
