@@ -20,13 +20,11 @@ if(RSC_BUILD_TESTS)
 endif()
 
 # The CI slice: the first scene of every family, 20 random and 5 adversarial runs (about
-# 15 s in Release on 2 busy cores). It fails on a refused generated scene, a crash, or more
-# violating runs / k = 0 false negatives than the limits below. The limits are what the
-# compiler before the geometry-game fix gives (docs/campaign.md: rows_1 collides in 17 of
-# its 25 runs, shelves_1 in 5); with the fix both must be 0: configure with
-# -DRSC_CAMPAIGN_SLICE_MAX_VIOLATIONS=0 (then make it the default).
+# 15 s in Release on 2 busy cores). It fails on a refused generated scene, a crash, or any
+# violating run or k = 0 false negative (the compiler before the geometry-game fix had 22
+# violating runs here: rows_1 collided in 17 of its 25 runs, shelves_1 in 5; docs/campaign.md).
 if(RSC_BUILD_TESTS)
-  set(RSC_CAMPAIGN_SLICE_MAX_VIOLATIONS 22 CACHE STRING "campaign.slice: violating runs allowed (0 once the abstraction is sound)")
+  set(RSC_CAMPAIGN_SLICE_MAX_VIOLATIONS 0 CACHE STRING "campaign.slice: violating runs allowed")
   set(RSC_CAMPAIGN_SLICE_MAX_FALSE_NEGATIVES 0 CACHE STRING "campaign.slice: k = 0 false negatives allowed")
   add_test(NAME campaign.slice
            COMMAND bench_campaign --per-family 1 --random-runs 20 --adversarial-runs 5
