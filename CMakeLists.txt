@@ -89,6 +89,7 @@ target_link_libraries(rsc_ompl INTERFACE ${OMPL_LIBRARIES} Boost::serialization 
 
 add_subdirectory(lang)
 add_subdirectory(compiler)
+add_subdirectory(viewer)
 add_subdirectory(tool)
 
 if(RSC_BUILD_TESTS)

@@ -9,11 +9,15 @@ PKGS=(
   libfcl-dev libccd-dev libeigen3-dev libgraphviz-dev graphviz
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   mona clang libclang-rt-14-dev
+  chromium fonts-dejavu-core
 )
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The viewer (viewer/, docs/viewer.md) needs Node.js and npm; a Node.js already installed
+# from elsewhere (it ships its own npm) is kept.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then missing+=(nodejs npm); fi
 if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   echo "rsc setup: installing ${missing[*]}" >&2
@@ -23,3 +27,5 @@ if [ ${#missing[@]} -gt 0 ]; then
 else
   echo "rsc setup: all packages present" >&2
 fi
+# The viewer's npm packages, exactly as viewer/package-lock.json pins them (npm ci).
+bash "$(dirname "$0")/../viewer/install-deps.sh"

@@ -4,3 +4,8 @@ target_link_libraries(rsc PRIVATE rsc_compiler CLI11::CLI11)
 target_include_directories(rsc PRIVATE ${PROJECT_SOURCE_DIR})
 rsc_warnings(rsc)
 install(TARGETS rsc RUNTIME DESTINATION bin)
+# `rsc view` reads the page template built by viewer/ (empty: Node.js missing, viewer disabled).
+target_compile_definitions(rsc PRIVATE RSC_VIEWER_TEMPLATE="${RSC_VIEWER_TEMPLATE}")
+if(TARGET rsc_viewer)
+  add_dependencies(rsc rsc_viewer)
+endif()

@@ -21,6 +21,7 @@
 #include "rsc/strategy_table.hpp"
 #include "tool/commands.hpp"
 #include "tool/progress.hpp"
+#include "tool/view.hpp"
 
 namespace {
 
@@ -183,7 +184,24 @@ struct CompileArgs {
   std::uint64_t max_states = 400'000'000;
   bool density = false;
   bool quiet = false;
+  bool view = false;
 };
+
+// `rsc compile --view`: the page of the directory just written (the scene is compiled
+// again in memory: same input and seed, same strategy).
+int view_after_compile(const CompileArgs& a, const std::string& out_dir) {
+  tool::ViewArgs v;
+  v.input = out_dir;
+  v.scene = a.scene;
+  v.seed = a.seed;
+  v.milestones = a.milestones;
+  v.k = a.k;
+  v.budget = a.budget;
+  v.algorithm = a.algorithm;
+  v.threads = a.threads;
+  v.quiet = a.quiet;
+  return tool::cmd_view(v);
+}
 
 int cmd_compile(const CompileArgs& a) {
   CompileOptions o;
@@ -221,12 +239,16 @@ int cmd_compile(const CompileArgs& a) {
     case CompileResult::Status::Ok:
       std::cout << r.summary;
       for (const std::string& w : r.written) std::cout << "  wrote " << w << "\n";
-      return kOk;
+      return a.view ? view_after_compile(a, o.out_dir) : kOk;
     case CompileResult::Status::NotWinning:
       std::cout << r.summary;
       if (!r.why.empty()) std::cout << r.why;
       for (const std::string& w : r.written) std::cout << "  wrote " << w << " (marked not winning)\n";
       if (r.written.empty()) std::cout << "no outputs written (use --allow-losing to write the table anyway)\n";
+      if (a.view && !r.written.empty()) {
+        const int rc = view_after_compile(a, o.out_dir);
+        if (rc != kOk && rc != kNotWinning) return rc;
+      }
       return kNotWinning;
     case CompileResult::Status::InputError: return kInput;
     case CompileResult::Status::ResourceLimit: return kResource;
@@ -291,6 +313,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   comp->add_flag("--density-check", ca.density, "Rebuild the costmap with 2x milestones and report how costs change");
   comp->add_flag("-q,--quiet", ca.quiet, "No progress or stage figures");
+  comp->add_flag("--view", ca.view, "Also write the viewer page NAME.html (as `rsc view`)");
 
   std::string show_path;
   auto* show = app.add_subcommand("show", "Print the header of a strategy table, checked by the runtime's loader");
@@ -300,6 +323,10 @@ int main(int argc, char** argv) {
   auto* explain = app.add_subcommand("explain", "What the robot does from the start and how it answers each human move");
   explain->add_option("input", ex.input, "A .rstrat table or a .rscene scene")->required();
   explain->add_option("--depth", ex.depth, "Robot actions along every branch")->check(CLI::Range(0, 50));
+
+  tool::ViewArgs view;
+  auto* view_cmd = app.add_subcommand("view", "Write NAME.html: the workcell in 3D and the strategy as a play you steer");
+  tool::add_view_options(*view_cmd, view);
 
   tool::SimulateArgs sim;
   auto* simulate = app.add_subcommand("simulate", "Play a strategy in closed loop against a human model");
@@ -321,6 +348,7 @@ int main(int argc, char** argv) {
     if (*show) return cmd_show(show_path);
     if (*explain) return tool::cmd_explain(ex);
     if (*simulate) return tool::cmd_simulate(sim);
+    if (*view_cmd) return tool::cmd_view(view);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rsc: internal error: %s\n", e.what());
     return kInternal;

@@ -1,0 +1,44 @@
+// `rsc view`: one self-contained HTML page per compiled scene (docs/viewer.md). The page is
+// the bundled viewer (viewer/, three.js + urdf-loader) with the scene's data inlined: the
+// robot's URDF and meshes, the world, the positions, the strategy's reachable play graph
+// with values, the witness motions, the DFA and the cost map.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace rsc {
+struct Compiled;
+}
+
+namespace rsc::tool {
+
+struct ViewArgs {
+  std::string input;  ///< a compile output directory (then --scene) or a .rscene
+  std::string scene;  ///< the scene a directory was compiled from
+  std::string out;    ///< output directory (default: the input directory, or out/NAME)
+  std::optional<std::uint64_t> seed;
+  std::optional<int> milestones;
+  std::optional<int> k;
+  std::optional<double> budget;
+  std::string algorithm;
+  int threads = -1;
+  bool quiet = false;
+};
+void add_view_options(CLI::App& cmd, ViewArgs& args);
+int cmd_view(const ViewArgs& args);
+
+/// The viewer's data (rsc-view/1 JSON) of a compiled scene; empty when the compile did not
+/// reach the game. `error` receives a reason for a failure (unreadable mesh).
+std::string view_data_json(const Compiled& c, std::string* error);
+
+/// The page: the viewer template (bundle inlined) with `data_json` put in. nullopt and
+/// `error` set when the template is missing (the viewer was not built).
+std::optional<std::string> view_page(const std::string& data_json, const std::string& title, std::string* error);
+
+}  // namespace rsc::tool

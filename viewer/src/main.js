@@ -1,0 +1,652 @@
+// The rsc strategy viewer (docs/viewer.md): the workcell in 3D (three.js; the robot from its
+// URDF through urdf-loader, meshes embedded) and the strategy as a play the user steers. All
+// data comes from the rsc-view/1 document `rsc view` inlines into the page; nothing is
+// fetched, so the page works from file:// with no network.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { STLLoader } from 'three/examples/jsm/loaders/STLLoader.js';
+import { OBJLoader } from 'three/examples/jsm/loaders/OBJLoader.js';
+import { ColladaLoader } from 'three/examples/jsm/loaders/ColladaLoader.js';
+import URDFLoader from 'urdf-loader';
+
+const D = JSON.parse(document.getElementById('rsc-data').textContent);
+const $ = (id) => document.getElementById(id);
+
+function fail(msg) {
+  const e = $('error');
+  e.hidden = false;
+  e.textContent = msg;
+}
+
+function fmt(v) {
+  if (v === null || v === undefined || !Number.isFinite(v)) return 'inf';
+  return String(Math.round(v * 1000) / 1000);
+}
+
+// --- geometry helpers -------------------------------------------------------------------
+function poseMatrix(p) {
+  const m = new THREE.Matrix4();
+  m.compose(new THREE.Vector3(...p.p), new THREE.Quaternion(...p.q), new THREE.Vector3(1, 1, 1));
+  return m;
+}
+function applyPose(obj, p) {
+  obj.matrixAutoUpdate = true;
+  poseMatrix(p).decompose(obj.position, obj.quaternion, obj.scale);
+}
+function b64ToBuffer(b64) {
+  const bin = atob(b64);
+  const out = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; ++i) out[i] = bin.charCodeAt(i);
+  return out.buffer;
+}
+// An Object3D of an embedded mesh (STL, OBJ or DAE), in the file's own coordinates.
+function meshObject(key, material) {
+  const m = D.meshes[key];
+  if (!m) throw new Error(`mesh ${key} is not embedded`);
+  const buf = b64ToBuffer(m.b64);
+  if (m.ext === 'stl') {
+    const geom = new STLLoader().parse(buf);
+    geom.computeVertexNormals();
+    return new THREE.Mesh(geom, material);
+  }
+  const text = new TextDecoder().decode(buf);
+  if (m.ext === 'obj') {
+    const o = new OBJLoader().parse(text);
+    o.traverse((c) => { if (c.isMesh) c.material = material; });
+    return o;
+  }
+  if (m.ext === 'dae') return new ColladaLoader().parse(text, '').scene;
+  throw new Error(`mesh format .${m.ext} is not supported by the viewer`);
+}
+// Geometry of a scene shape centred on its frame (cylinders and capsules along z).
+function shapeObject(shape, material) {
+  let mesh;
+  switch (shape.kind) {
+    case 'box': mesh = new THREE.Mesh(new THREE.BoxGeometry(...shape.size), material); break;
+    case 'sphere': mesh = new THREE.Mesh(new THREE.SphereGeometry(shape.radius, 24, 16), material); break;
+    case 'cylinder':
+      mesh = new THREE.Mesh(new THREE.CylinderGeometry(shape.radius, shape.radius, shape.length, 32), material);
+      mesh.rotation.x = Math.PI / 2;
+      break;
+    case 'capsule':
+      mesh = new THREE.Mesh(new THREE.CapsuleGeometry(shape.radius, shape.length, 8, 24), material);
+      mesh.rotation.x = Math.PI / 2;
+      break;
+    case 'mesh':
+      mesh = meshObject(shape.mesh, material);
+      mesh.scale.set(...shape.scale);
+      break;
+    default: throw new Error(`unknown shape ${shape.kind}`);
+  }
+  const g = new THREE.Group();
+  g.add(mesh);
+  return g;
+}
+function textSprite(text, color = '#223') {
+  const c = document.createElement('canvas');
+  const ctx = c.getContext('2d');
+  ctx.font = '28px sans-serif';
+  const w = Math.ceil(ctx.measureText(text).width) + 12;
+  c.width = w;
+  c.height = 40;
+  ctx.font = '28px sans-serif';
+  ctx.fillStyle = 'rgba(255,255,255,0.75)';
+  ctx.fillRect(0, 0, w, 40);
+  ctx.fillStyle = color;
+  ctx.fillText(text, 6, 29);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false }));
+  s.scale.set(0.03 * w / 40, 0.03, 1);
+  s.renderOrder = 10;
+  return s;
+}
+
+// --- scene ------------------------------------------------------------------------------
+THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
+const canvas = $('canvas');
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0xeef0f3);
+const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 50);
+camera.up.set(0, 0, 1);
+const controls = new OrbitControls(camera, canvas);
+function resetCamera() {
+  camera.position.set(1.6, -1.3, 1.2);
+  controls.target.set(0.35, 0, 0.15);
+  controls.update();
+}
+resetCamera();
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8890a0, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+sun.position.set(1, -1, 2);
+scene.add(sun);
+const grid = new THREE.GridHelper(2, 20, 0xbbbbbb, 0xdddddd);
+grid.rotation.x = Math.PI / 2;
+grid.position.z = -0.001;
+scene.add(grid);
+
+const W = D.world;
+const labels = new THREE.Group();
+scene.add(labels);
+for (const o of W.obstacles) {
+  const g = shapeObject(o.shape, new THREE.MeshStandardMaterial({ color: 0xc8b89a, roughness: 0.9 }));
+  applyPose(g, o.pose);
+  scene.add(g);
+}
+// Locations (blue rings), Else samples (orange rings), the Else region, pre-grasp frames.
+const pregraspGroup = new THREE.Group();
+pregraspGroup.visible = false;
+scene.add(pregraspGroup);
+const elseGroup = new THREE.Group();
+scene.add(elseGroup);
+W.positions.forEach((p) => {
+  const ring = new THREE.Mesh(new THREE.RingGeometry(0.028, 0.036, 32),
+    new THREE.MeshBasicMaterial({ color: p.else ? 0xe08a1e : 0x2a62c9, side: THREE.DoubleSide }));
+  applyPose(ring, p.pose);
+  ring.position.z += 0.001;
+  (p.else ? elseGroup : scene).add(ring);
+  const l = textSprite(p.name, p.else ? '#a05a00' : '#1a3f8a');
+  l.position.set(p.pose.p[0], p.pose.p[1] - 0.05, p.pose.p[2] + 0.01);
+  labels.add(l);
+  p.pregrasp.forEach((pg, g) => {
+    if (!pg) return;
+    const a = new THREE.AxesHelper(0.04);
+    applyPose(a, pg);
+    pregraspGroup.add(a);
+    const t = textSprite(`${p.name}/${W.grasps[g].name}`, '#444');
+    t.scale.multiplyScalar(0.6);
+    t.position.set(pg.p[0], pg.p[1], pg.p[2] + 0.02);
+    pregraspGroup.add(t);
+  });
+});
+if (W.else) {
+  const rect = new THREE.Mesh(new THREE.PlaneGeometry(W.else.size[0], W.else.size[1]),
+    new THREE.MeshBasicMaterial({ color: 0xf2b45c, transparent: true, opacity: 0.25, side: THREE.DoubleSide, depthWrite: false }));
+  applyPose(rect, W.else.pose);
+  rect.position.z += 0.0005;
+  elseGroup.add(rect);
+}
+
+// Objects: white/black classes coloured as named, others from a palette.
+const palette = [0xd9534f, 0x3c8dbc, 0x5cb85c, 0xf0ad4e, 0x9b59b6, 0x1abc9c, 0x795548];
+const objects = W.objects.map((o, i) => {
+  let color = palette[i % palette.length];
+  if (o.classes.includes('white') || o.name.startsWith('white')) color = 0xf4f4f0;
+  if (o.classes.includes('black') || o.name.startsWith('black')) color = 0x2b2b2b;
+  const g = shapeObject(o.shape, new THREE.MeshStandardMaterial({ color, roughness: 0.6 }));
+  const holder = new THREE.Group();  // the object's frame (bottom centre)
+  applyPose(g, o.shape_pose);
+  holder.add(g);
+  const l = textSprite(o.name);
+  l.position.set(0, 0, (o.shape.size ? o.shape.size[2] : 0.1) + 0.03);
+  holder.add(l);
+  holder.userData = { index: i, shapeOffset: poseMatrix(o.shape_pose) };
+  scene.add(holder);
+  return holder;
+});
+
+// --- robot ------------------------------------------------------------------------------
+const R = D.robot;
+const loader = new URDFLoader();
+loader.parseVisual = true;
+loader.parseCollision = true;
+loader.workingPath = '';
+loader.loadMeshCb = (path, manager, material, done) => {
+  try {
+    const key = path.replace(/^.*\//, '');
+    done(meshObject(key, material));
+  } catch (e) {
+    done(null, e);
+  }
+};
+const robot = loader.parse(R.urdf);
+applyPose(robot, R.base);
+robot.traverse((c) => {
+  if (c.isMesh) {
+    c.material = new THREE.MeshStandardMaterial({ color: 0x8a96a8, roughness: 0.5, metalness: 0.1 });
+  }
+});
+// Show visuals where a link has them, its collision geometry otherwise.
+for (const link of Object.values(robot.links)) {
+  const kids = link.children;
+  const hasVisual = kids.some((c) => c.isURDFVisual);
+  for (const c of kids) if (c.isURDFCollider) c.visible = !hasVisual;
+}
+scene.add(robot);
+const eeLink = robot.links[R.ee_link];
+if (!eeLink) fail(`ee_link ${R.ee_link} is not a link of the URDF`);
+const tcpFrame = new THREE.Group();
+applyPose(tcpFrame, R.tcp);
+eeLink.add(tcpFrame);
+const graspFrames = W.grasps.map((g) => {
+  const f = new THREE.Group();
+  applyPose(f, g.frame_inv);
+  tcpFrame.add(f);
+  return f;
+});
+let config = R.home.slice();
+function setConfig(q) {
+  config = q.slice();
+  R.joints.forEach((name, i) => robot.setJointValue(name, q[i]));
+}
+setConfig(R.home);
+
+// Places every object as state s says; the held one hangs from the gripper.
+function placeObjects(st) {
+  objects.forEach((holder, i) => {
+    const p = st.pos[i];
+    if (st.held === i) {
+      // Shape centre = TCP * grasp.frame^-1; the holder is the object frame.
+      graspFrames[st.grasp].add(holder);
+      holder.matrixAutoUpdate = true;
+      holder.userData.shapeOffset.clone().invert().decompose(holder.position, holder.quaternion, holder.scale);
+      holder.visible = true;
+    } else if (p >= 0) {
+      scene.add(holder);
+      applyPose(holder, W.positions[p].pose);
+      holder.visible = true;
+    } else {
+      holder.visible = false;
+    }
+  });
+}
+
+function resize() {
+  const w = canvas.clientWidth, h = canvas.clientHeight;
+  if (canvas.width !== Math.floor(w * renderer.getPixelRatio()) || canvas.height !== Math.floor(h * renderer.getPixelRatio())) {
+    renderer.setSize(w, h, false);
+    camera.aspect = w / Math.max(h, 1);
+    camera.updateProjectionMatrix();
+  }
+}
+
+// --- animation ----------------------------------------------------------------------------
+let speed = 1;
+let anim = null;  // {frames: [{q, onReach}], seg, t, resolve}
+function jointDist(a, b) {
+  let d = 0;
+  for (let i = 0; i < a.length; ++i) d = Math.max(d, Math.abs(a[i] - b[i]));
+  return d;
+}
+// The waypoints of a motion entry {path, rev, approach}; approaches go there and back.
+function motionFrames(mo) {
+  if (!mo) return null;
+  let pts = D.paths[mo.path].map((q) => q.slice());
+  if (mo.rev) pts.reverse();
+  return pts;
+}
+// Animates through waypoints (rad/s scaled by speed); calls mid() at the far end of an
+// approach. Resolves when done.
+function animate(points, mid) {
+  return new Promise((resolve) => {
+    if (!points || points.length === 0 || speed === 0) {
+      if (points && points.length) {
+        if (mid) { setConfig(points[points.length - 1]); mid(); }
+        setConfig(mid ? points[0] : points[points.length - 1]);
+      }
+      resolve();
+      return;
+    }
+    const seq = [config.slice(), ...points];
+    const marks = [];
+    if (mid) {
+      const back = points.slice().reverse();
+      marks.push(seq.length - 1);
+      seq.push(...back);
+    }
+    anim = { seq, seg: 0, t: 0, marks, mid, resolve };
+  });
+}
+function stepAnimation(dt) {
+  if (!anim) return;
+  const radPerSec = 1.2 * speed;
+  let budget = dt * radPerSec;
+  while (anim && budget > 0) {
+    const { seq } = anim;
+    if (anim.seg >= seq.length - 1) {
+      setConfig(seq[seq.length - 1]);
+      const r = anim.resolve;
+      anim = null;
+      r();
+      return;
+    }
+    const a = seq[anim.seg], b = seq[anim.seg + 1];
+    const len = Math.max(jointDist(a, b), 1e-6);
+    const remaining = (1 - anim.t) * len;
+    if (budget >= remaining) {
+      budget -= remaining;
+      anim.seg += 1;
+      anim.t = 0;
+      setConfig(b);
+      if (anim.marks.includes(anim.seg) && anim.mid) anim.mid();
+    } else {
+      anim.t += budget / len;
+      budget = 0;
+      setConfig(a.map((v, i) => v + (b[i] - v) * anim.t));
+    }
+  }
+}
+
+// --- the play ---------------------------------------------------------------------------
+const N = D.nodes, S = D.states, A = D.actions;
+const history = [];  // {node, spent, label, config}
+let pos = -1;        // index into history
+let busy = false;
+let stopRequested = false;
+
+function nodeValue(n) { return n.h > 0 ? n.hv : n.rv; }
+function worstMove(n) {
+  // The move the worst-case human makes: the largest value after it, if above passing.
+  let best = -1, bestV = n.rv === null ? Infinity : n.rv;
+  (n.m || []).forEach((mv, i) => {
+    const v = nodeValue(N[mv.n]);
+    const vv = v === null ? Infinity : v;
+    if (vv > bestV) { best = i; bestV = vv; }
+  });
+  return best;
+}
+function current() { return history[pos]; }
+
+function endpointConfig(st) {
+  if (st.ep >= 0 && D.costmap.endpoint_configs[st.ep]) return D.costmap.endpoint_configs[st.ep];
+  return null;
+}
+
+function render() {
+  const cur = current();
+  const n = N[cur.node];
+  const st = S[n.s];
+  $('state').textContent = st.name;
+  $('q').textContent = String(n.q) + (n.acc ? ' (accepting)' : '');
+  $('h').textContent = String(n.h);
+  const v = n.acc ? 0 : nodeValue(n);
+  $('value').textContent = fmt(v);
+  $('spent').textContent = fmt(cur.spent);
+  document.body.dataset.node = String(cur.node);
+  document.body.dataset.stateId = st.id;
+  document.body.dataset.accepting = n.acc ? '1' : '0';
+  const turn = $('turn');
+  turn.className = '';
+  const moves = $('moves');
+  moves.innerHTML = '';
+  if (n.acc) {
+    turn.textContent = `task complete: total cost ${fmt(cur.spent)}`;
+    turn.className = 'done';
+  } else if (n.a === undefined) {
+    turn.textContent = 'the robot has no action that guarantees the task from here';
+    turn.className = 'fail';
+  } else {
+    const act = A[n.a];
+    const rv = fmt(n.rv);
+    if (n.h > 0) {
+      turn.textContent = `human's turn (${n.h} move${n.h === 1 ? '' : 's'} left); then the robot: ${act.name}, cost ${fmt(n.c)}`;
+      const worst = worstMove(n);
+      const pass = button(`pass → robot ${act.name} (value ${rv})`, 'pass', () => doPass());
+      pass.id = 'pass';
+      pass.className = 'pass';
+      moves.appendChild(pass);
+      const w = button(`worst human: ${worst < 0 ? 'pass' : n.m[worst].t}`, 'worst', () => doWorst());
+      w.id = 'worst';
+      w.className = 'worst';
+      moves.appendChild(w);
+      n.m.forEach((mv, i) => {
+        const b = button(`${mv.t} → value ${fmt(nodeValue(N[mv.n]))}`, mv.x, () => doMove(i));
+        b.dataset.move = String(i);
+        b.dataset.label = mv.t;
+        b.dataset.value = fmt(nodeValue(N[mv.n]));
+        moves.appendChild(b);
+      });
+    } else {
+      turn.textContent = `robot's turn (no human moves left): ${act.name}, cost ${fmt(n.c)}`;
+      const b = button(`robot ${act.name} (value ${rv})`, act.text, () => doPass());
+      b.id = 'pass';
+      b.className = 'pass';
+      moves.appendChild(b);
+    }
+  }
+  const log = $('log');
+  log.innerHTML = '';
+  history.forEach((h, i) => {
+    const li = document.createElement('li');
+    li.textContent = h.label;
+    if (i === pos) li.className = 'current';
+    li.onclick = () => { if (!busy) { pos = i; show(); } };
+    log.appendChild(li);
+  });
+  $('back').disabled = pos <= 0 || busy;
+  $('forward').disabled = pos >= history.length - 1 || busy;
+  for (const b of moves.querySelectorAll('button')) b.disabled = busy;
+  renderDfa(n.q);
+  renderCostmap(st);
+}
+function button(text, title, fn) {
+  const b = document.createElement('button');
+  b.textContent = text;
+  b.title = title;
+  b.onclick = fn;
+  return b;
+}
+function show() {
+  const cur = current();
+  const st = S[N[cur.node].s];
+  placeObjects(st);
+  setConfig(cur.config);
+  render();
+}
+function push(entry) {
+  history.length = pos + 1;
+  history.push(entry);
+  pos = history.length - 1;
+}
+async function doPass() {
+  if (busy) return;
+  const cur = current();
+  const n = N[cur.node];
+  if (n.acc || n.a === undefined) return;
+  busy = true;
+  render();
+  const act = A[n.a];
+  const before = S[n.s], after = S[N[n.n].s];
+  placeObjects(before);
+  const pts = motionFrames(n.mo);
+  if (act.kind === 'grab' || act.kind === 'drop') {
+    await animate(pts, () => placeObjects(after));
+    placeObjects(after);
+  } else {
+    await animate(pts);
+    placeObjects(after);
+  }
+  const endQ = endpointConfig(after) || config;
+  if (!pts) setConfig(endQ);
+  push({ node: n.n, spent: cur.spent + n.c, label: `robot ${act.name} (cost ${fmt(n.c)})`, config: config.slice(), action: act.name, cost: n.c });
+  busy = false;
+  show();
+}
+function doMove(i) {
+  if (busy) return;
+  const cur = current();
+  const n = N[cur.node];
+  const mv = n.m[i];
+  push({ node: mv.n, spent: cur.spent, label: `human ${mv.t}`, config: cur.config.slice(), move: mv.t });
+  show();
+}
+async function doWorst() {
+  const n = N[current().node];
+  const w = worstMove(n);
+  if (w < 0) await doPass();
+  else doMove(w);
+}
+async function autoplay(adversarial) {
+  if (busy) return;
+  stopRequested = false;
+  document.body.dataset.autoplay = 'running';
+  for (let steps = 0; steps < 10000 && !stopRequested; ++steps) {
+    const n = N[current().node];
+    if (n.acc || n.a === undefined) break;
+    if (adversarial && n.h > 0) await doWorst();
+    else await doPass();
+    if (speed > 0) await new Promise((r) => setTimeout(r, 150 / speed));
+  }
+  document.body.dataset.autoplay = 'done';
+}
+
+// --- side panels -----------------------------------------------------------------------
+function renderDfa(q) {
+  const box = $('dfa');
+  for (const g of box.querySelectorAll('g.node')) {
+    const t = g.querySelector('title');
+    const on = t && t.textContent === String(q);
+    for (const shape of g.querySelectorAll('ellipse, polygon')) {
+      if (!shape.dataset.fill) shape.dataset.fill = shape.getAttribute('fill') || 'none';
+      shape.setAttribute('fill', on ? '#ffd84d' : shape.dataset.fill);
+    }
+  }
+  for (const tr of $('dfa-edges').querySelectorAll('tr[data-src]')) {
+    tr.className = tr.dataset.src === String(q) ? 'current-q' : '';
+  }
+}
+function renderCostmap(st) {
+  const C = D.costmap;
+  const G = W.grasps.length;
+  let r = 0;
+  if (st.held >= 0) r = C.holding_roadmap[C.object_shape[st.held] * G + st.grasp];
+  $('roadmap').textContent = C.roadmaps[r] || '';
+  const table = $('costmap');
+  table.innerHTML = '';
+  if (st.ep < 0) {
+    $('costmap-note').textContent = 'The hand is somewhere else (ELSE): costs from every pre-grasp apply.';
+    return;
+  }
+  $('costmap-note').textContent = `least cost from ${C.endpoints[st.ep]} (n: number of conditional rules)`;
+  const head = document.createElement('tr');
+  head.innerHTML = '<th>to</th><th>cost</th><th>n</th>';
+  table.appendChild(head);
+  C.cost[r][st.ep].forEach((c, b) => {
+    if (!c || b === st.ep) return;
+    const tr = document.createElement('tr');
+    tr.innerHTML = `<td>${C.endpoints[b]}</td><td>${fmt(c[0])}</td><td>${c[1]}</td>`;
+    table.appendChild(tr);
+  });
+}
+function setupPanels() {
+  $('title').textContent = `rsc view: ${D.name}`;
+  $('summary').textContent = `E_p = ${D.value_text}, budget E = ${fmt(D.budget)}, k = ${D.human_moves}: ` +
+    (D.winning ? 'winning' : 'NOT winning');
+  $('formula').textContent = D.formula;
+  // The DFA picture is Graphviz's SVG (ids and titles are ours: numbers and guards).
+  $('dfa').innerHTML = D.dfa.svg.replace(/^[\s\S]*?(<svg)/, '$1');
+  const t = $('dfa-edges');
+  t.innerHTML = '<tr><th>from</th><th>to</th><th>guard</th></tr>';
+  for (const e of D.dfa.edges) {
+    const tr = document.createElement('tr');
+    tr.dataset.src = String(e.src);
+    const acc = D.dfa.accepting[e.dst] ? ' (accepting)' : (e.dst === D.dfa.sink ? ' (sink)' : '');
+    tr.innerHTML = `<td>${e.src}</td><td>${e.dst}${acc}</td><td class="guard"></td>`;
+    tr.querySelector('.guard').textContent = e.guard;
+    t.appendChild(tr);
+  }
+  if (D.spoil.length) {
+    $('spoil-panel').hidden = false;
+    $('spoil-reason').textContent = D.reason;
+    const ol = $('spoil');
+    for (const s of D.spoil) {
+      const li = document.createElement('li');
+      li.textContent = s.text;
+      ol.appendChild(li);
+    }
+  }
+  $('back').onclick = () => { if (!busy && pos > 0) { pos -= 1; show(); } };
+  $('forward').onclick = () => { if (!busy && pos < history.length - 1) { pos += 1; show(); } };
+  $('play-nominal').onclick = () => autoplay(false);
+  $('play-adversarial').onclick = () => autoplay(true);
+  $('stop').onclick = () => { stopRequested = true; };
+  $('speed').onchange = (e) => { speed = Number(e.target.value); };
+  $('show-pregrasp').onchange = (e) => { pregraspGroup.visible = e.target.checked; };
+  $('show-else').onchange = (e) => { elseGroup.visible = e.target.checked; };
+  $('show-labels').onchange = (e) => { labels.visible = e.target.checked; for (const o of objects) o.children[1].visible = e.target.checked; };
+  $('reset-camera').onclick = resetCamera;
+  $('replay-spoil').onclick = replaySpoil;
+}
+async function replaySpoil() {
+  if (busy) return;
+  busy = true;
+  const items = $('spoil').children;
+  setConfig(R.home);
+  for (let i = 0; i < D.spoil.length; ++i) {
+    const s = D.spoil[i];
+    for (const li of items) li.className = '';
+    if (items[i]) items[i].className = 'current';
+    const before = S[s.s];
+    placeObjects(before);
+    $('state').textContent = before.name;
+    $('q').textContent = String(s.q);
+    $('h').textContent = String(s.h);
+    if (s.kind === 'robot' && s.to !== undefined) {
+      const after = S[s.to];
+      const act = A[s.a];
+      if (act.kind === 'grab' || act.kind === 'drop') await animate(motionFrames(s.mo), () => placeObjects(after));
+      else await animate(motionFrames(s.mo));
+      placeObjects(after);
+    } else if (s.kind === 'human' && s.to !== undefined) {
+      placeObjects(S[s.to]);
+      await new Promise((r) => setTimeout(r, speed > 0 ? 500 / speed : 0));
+    }
+  }
+  busy = false;
+  show();
+}
+
+// --- main loop ----------------------------------------------------------------------------
+let last = performance.now();
+function frame(now) {
+  const dt = Math.min((now - last) / 1000, 0.1);
+  last = now;
+  stepAnimation(dt);
+  resize();
+  controls.update();
+  renderer.render(scene, camera);
+  requestAnimationFrame(frame);
+}
+
+try {
+  setupPanels();
+  const start = 0;
+  const st0 = S[N[start].s];
+  push({ node: start, spent: 0, label: `start: ${st0.name}`, config: R.home.slice() });
+  show();
+  resize();
+  renderer.render(scene, camera);
+  requestAnimationFrame(frame);
+  document.body.dataset.ready = '1';
+} catch (e) {
+  fail(`rsc view: ${e.message}`);
+  throw e;
+}
+
+// A small handle for the browser tests and for scripting from the console.
+window.rscView = {
+  data: D,
+  setSpeed(s) { speed = s; $('speed').value = String(s); },
+  get busy() { return busy; },
+  /// World pose of the TCP as three.js computes it from the URDF (urdf-loader).
+  tcp() {
+    scene.updateMatrixWorld(true);
+    const p = new THREE.Vector3(), q = new THREE.Quaternion(), s = new THREE.Vector3();
+    tcpFrame.matrixWorld.decompose(p, q, s);
+    return { p: p.toArray(), q: q.toArray(), config: config.slice() };
+  },
+  node() { return N[current().node]; },
+  history() {
+    return history.slice(0, pos + 1).map((e) => {
+      const n = N[e.node];
+      return { node: e.node, state: S[n.s].id, name: S[n.s].name, q: n.q, h: n.h, acc: n.acc, spent: e.spent, label: e.label, action: e.action, cost: e.cost, move: e.move };
+    });
+  },
+  spent() { return current().spent; },
+  autoplay,
+  pass: doPass,
+  move: doMove,
+  worst: doWorst,
+};

@@ -1,0 +1,245 @@
+// viewer.browser: `rsc view` pages in a real browser (Debian's chromium, headless, driven by
+// puppeteer-core). For arch, line and a 5-object 8-location scene it checks what the page
+// means against the compiler's own outputs (NAME.strategy.json, NAME.abstraction.json,
+// NAME.dfa.json):
+//   * the page loads from file:// with no console errors and no network request;
+//   * the 3D canvas is not blank (pixels differ from the background in many colours);
+//   * clicking a human-move button changes the state text to the successor that
+//     abstraction.json gives for that move, and the values shown are the table's;
+//   * the nominal autoplay reaches an accepting DFA state, every robot step is the table's
+//     row with its cost, and the total is the sum; the adversarial autoplay's total is E_p.
+// Usage: node browser_test.mjs --rsc RSC --root SRC --work DIR [--screenshots DIR] [--only NAME]
+// Exits 77 (skipped) only when chromium or puppeteer-core is absent.
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const args = {};
+for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+for (const k of ['rsc', 'root', 'work']) {
+  if (!args[k]) {
+    console.error('usage: node browser_test.mjs --rsc RSC --root SRC --work DIR [--screenshots DIR] [--only NAME]');
+    process.exit(2);
+  }
+}
+const chromium = ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => existsSync(p));
+if (!chromium) {
+  console.log('viewer.browser: SKIPPED: no chromium (/usr/bin/chromium); scripts/setup.sh installs it');
+  process.exit(77);
+}
+let puppeteer;
+try {
+  puppeteer = (await import('puppeteer-core')).default;
+} catch (e) {
+  console.log(`viewer.browser: SKIPPED: puppeteer-core is not installed (viewer/install-deps.sh): ${e.message}`);
+  process.exit(77);
+}
+
+const root = resolve(args.root);
+const scenes = [
+  { name: 'arch', scene: join(root, 'examples/arch.rscene') },
+  { name: 'line', scene: join(root, 'examples/line.rscene') },
+  { name: 'five', scene: join(root, 'viewer/test/five.rscene') },
+].filter((s) => !args.only || args.only.split(',').includes(s.name));
+
+let failures = 0;
+function check(cond, what) {
+  if (cond) {
+    console.log(`  ok: ${what}`);
+  } else {
+    console.log(`  FAIL: ${what}`);
+    failures += 1;
+  }
+}
+const close = (a, b) => a !== null && b !== null && Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b));
+const fmt = (v) => (v === null || !Number.isFinite(v) ? 'inf' : String(Math.round(v * 1000) / 1000));
+
+function run(cmd, argv) {
+  const t0 = Date.now();
+  execFileSync(cmd, argv, { stdio: ['ignore', 'ignore', 'inherit'] });
+  return (Date.now() - t0) / 1000;
+}
+
+// The page's state text, computed from abstraction.json's decoded state.
+function stateText(abs, st) {
+  const locs = st.loc.map((l, i) => `${abs.objects[i]}:${l.startsWith('hand:') ? `hand(${l.slice(5)})` : l}`);
+  const ee = st.ee.startsWith('at:') ? `at(${st.ee.slice(3).replace(':', ',')})` : st.ee;
+  return `${locs.join(' ')} | hand ${ee}`;
+}
+
+const browser = await puppeteer.launch({
+  executablePath: chromium,
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--window-size=1400,900'],
+  defaultViewport: { width: 1400, height: 900 },
+});
+
+async function openPage(url) {
+  const page = await browser.newPage();
+  const errors = [];
+  const requests = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('request', (r) => { if (!r.url().startsWith('file:') && !r.url().startsWith('data:') && !r.url().startsWith('blob:')) requests.push(r.url()); });
+  const t0 = Date.now();
+  await page.goto(url, { waitUntil: 'load' });
+  await page.waitForFunction(() => document.body.dataset.ready === '1' || !document.getElementById('error').hidden, { timeout: 60000 });
+  await new Promise((r) => setTimeout(r, 500));  // a few frames
+  return { page, errors, requests, seconds: (Date.now() - t0) / 1000 };
+}
+
+try {
+  for (const sc of scenes) {
+    console.log(`${sc.name}:`);
+    const dir = join(resolve(args.work), sc.name);
+    mkdirSync(dir, { recursive: true });
+    const tc = run(args.rsc, ['compile', sc.scene, '-o', dir, '-q', '--no-svg']);
+    const tv = run(args.rsc, ['view', dir, '--scene', sc.scene, '-q']);
+    const html = join(dir, `${sc.name}.html`);
+    const size = readFileSync(html).length;
+    console.log(`  compile ${tc.toFixed(1)} s, view ${tv.toFixed(1)} s, page ${(size / 1e6).toFixed(2)} MB`);
+    const strategy = JSON.parse(readFileSync(join(dir, `${sc.name}.strategy.json`), 'utf8'));
+    const dfa = JSON.parse(readFileSync(join(dir, `${sc.name}.dfa.json`), 'utf8'));
+    const absPath = join(dir, `${sc.name}.abstraction.json`);
+    const abs = existsSync(absPath) ? JSON.parse(readFileSync(absPath, 'utf8')) : null;
+    const rowOf = new Map(strategy.rows.map((r) => [`${r.state}/${r.q}/${r.h}`, r]));
+    const absState = abs ? new Map(abs.states.map((s) => [String(s.id), s])) : null;
+
+    const { page, errors, requests, seconds } = await openPage(pathToFileURL(html).href);
+    console.log(`  page ready in ${seconds.toFixed(1)} s`);
+    check(errors.length === 0, `no console errors${errors.length ? `: ${errors.slice(0, 3).join(' | ')}` : ''}`);
+    check(requests.length === 0, `no network requests${requests.length ? `: ${requests[0]}` : ''}`);
+    check(await page.$eval('#error', (e) => e.hidden), 'no error banner');
+
+    // The canvas is not blank: many pixels differ from the background, in many colours.
+    const px = await page.evaluate(() => {
+      const c = document.getElementById('canvas');
+      const t = document.createElement('canvas');
+      t.width = c.width; t.height = c.height;
+      const ctx = t.getContext('2d');
+      ctx.drawImage(c, 0, 0);
+      const d = ctx.getImageData(0, 0, t.width, t.height).data;
+      let differ = 0;
+      const colours = new Set();
+      for (let i = 0; i < d.length; i += 4) {
+        if (Math.abs(d[i] - 0xee) + Math.abs(d[i + 1] - 0xf0) + Math.abs(d[i + 2] - 0xf3) > 24) differ += 1;
+        colours.add((d[i] >> 3) << 10 | (d[i + 1] >> 3) << 5 | (d[i + 2] >> 3));
+      }
+      return { frac: differ / (d.length / 4), colours: colours.size };
+    });
+    check(px.frac > 0.05 && px.colours > 40, `canvas drawn (${(100 * px.frac).toFixed(1)}% non-background pixels, ${px.colours} colours)`);
+
+    // The start: the table's start row and value.
+    const startId = await page.$eval('body', (b) => b.dataset.stateId);
+    const q0 = Number(await page.$eval('#q', (e) => e.textContent));
+    const k = strategy.human_moves;
+    const startRow = rowOf.get(`${startId}/${q0}/${k}`);
+    check(startRow !== undefined, `start (${startId}, q ${q0}, h ${k}) is a row of strategy.json`);
+    check(await page.$eval('#value', (e) => e.textContent) === fmt(strategy.value), `start value shown is E_p = ${fmt(strategy.value)}`);
+    if (abs) check(await page.$eval('#state', (e) => e.textContent) === stateText(abs, absState.get(startId)), 'start state text is abstraction.json\'s');
+
+    if (k > 0) {
+      // Every move button: click it, compare with abstraction.json and the table, go back.
+      const moves = await page.$$eval('#moves button[data-move]', (bs) => bs.map((b) => ({ i: b.dataset.move, label: b.dataset.label, value: b.dataset.value })));
+      check(moves.length > 0, `${moves.length} human-move buttons at the start`);
+      let okState = 0, okValue = 0, okPass = 0;
+      const passText = await page.$eval('#pass', (b) => b.textContent);
+      const rv0 = fmt(startRow ? startRow.value : null);
+      check(passText.includes(`(value ${rv0})`), `pass button shows the start row's value ${rv0}`);
+      let maxAfter = startRow ? startRow.value : 0;
+      for (const mv of moves) {
+        await page.click(`#moves button[data-move="${mv.i}"]`);
+        const id = await page.$eval('body', (b) => b.dataset.stateId);
+        const text = await page.$eval('#state', (e) => e.textContent);
+        const q = Number(await page.$eval('#q', (e) => e.textContent.split(' ')[0]));
+        const value = await page.$eval('#value', (e) => e.textContent);
+        if (abs) {
+          const edge = abs.human_actions.find((e) => String(e.from) === startId && e.action === mv.label);
+          if (edge && String(edge.to) === id && text === stateText(abs, absState.get(id))) okState += 1;
+          else console.log(`    move ${mv.label}: page shows ${id} "${text}", abstraction.json ${edge ? edge.to : 'has no such move'}`);
+        }
+        if (value === mv.value) okValue += 1;
+        // The robot's answer after the move is the table's row (state, q, h - 1).
+        const row = rowOf.get(`${id}/${q}/${k - 1}`);
+        const accepting = dfa.accepting.includes(q);
+        const pt = accepting ? null : await page.$eval('#pass', (b) => b.textContent);
+        if (accepting || (row && pt.includes(`robot ${row.action}`) && pt.includes(`(value ${fmt(row.value)})`))) okPass += 1;
+        else console.log(`    move ${mv.label}: pass button "${pt}", table row ${row ? `${row.action} ${row.value}` : 'missing'}`);
+        maxAfter = Math.max(maxAfter, Number(mv.value === 'inf' ? Infinity : mv.value));
+        await page.click('#back');
+      }
+      if (abs) check(okState === moves.length, `after each of ${moves.length} moves the state is abstraction.json's successor (${okState} ok)`);
+      check(okValue === moves.length, `after each move the value shown is the one its button promised (${okValue} ok)`);
+      check(okPass === moves.length, `after each move the robot's answer and value are strategy.json's row (${okPass} ok)`);
+      check(fmt(maxAfter) === fmt(strategy.value), `E_p = max(pass value, values after moves) = ${fmt(maxAfter)}`);
+    }
+
+    // One animated robot step (the witness motion plays, then the state advances).
+    await page.evaluate(() => window.rscView.setSpeed(3));
+    await page.click('#pass');
+    await page.waitForFunction(() => !window.rscView.busy, { timeout: 60000 });
+    const h1 = await page.evaluate(() => window.rscView.history());
+    check(h1.length === 2 && h1[1].action === startRow.action, `animated step: robot ${h1[1] && h1[1].action}`);
+    // The robot drawn from the URDF by urdf-loader ends where the compiler's kinematics put
+    // the TCP: the pre-grasp pose of the new state's end-effector position.
+    const fk = await page.evaluate(() => {
+      const V = window.rscView;
+      const st = V.data.states[V.node().s];
+      if (st.ep <= 0) return null;
+      const G = V.data.world.grasps.length;
+      return { tcp: V.tcp(), expect: V.data.world.positions[Math.floor((st.ep - 1) / G)].pregrasp[(st.ep - 1) % G] };
+    });
+    if (fk) {
+      const dp = Math.hypot(...fk.tcp.p.map((v, i) => v - fk.expect.p[i]));
+      const dq = Math.abs(fk.tcp.q.reduce((a, v, i) => a + v * fk.expect.q[i], 0));
+      check(dp < 1e-4 && dq > 1 - 1e-6, `after the step the drawn TCP is at the compiler's pre-grasp pose (${(dp * 1000).toFixed(3)} mm)`);
+    }
+    await page.click('#back');
+
+    // Nominal and adversarial autoplay (instant), checked against the table.
+    for (const adversarial of [false, true]) {
+      const what = adversarial ? 'adversarial' : 'nominal';
+      await page.evaluate(() => window.rscView.setSpeed(0));
+      await page.evaluate((a) => window.rscView.autoplay(a), adversarial);
+      const hist = await page.evaluate(() => window.rscView.history());
+      const last = hist[hist.length - 1];
+      check(last.acc && dfa.accepting.includes(last.q), `${what} play reaches an accepting DFA state (q ${last.q}) in ${hist.length - 1} steps`);
+      let sum = 0, rowsOk = true, succOk = true;
+      for (let i = 1; i < hist.length; ++i) {
+        const prev = hist[i - 1], cur = hist[i];
+        if (cur.action !== undefined) {
+          const row = rowOf.get(`${prev.state}/${prev.q}/${prev.h}`);
+          if (!row || row.action !== cur.action || !close(row.cost, cur.cost)) rowsOk = false;
+          if (row) sum += row.cost;
+          if (abs && !abs.robot_actions.some((e) => String(e.from) === prev.state && String(e.to) === cur.state && e.action === cur.action)) succOk = false;
+        } else if (abs && !abs.human_actions.some((e) => String(e.from) === prev.state && String(e.to) === cur.state && e.action === cur.move)) {
+          succOk = false;
+        }
+      }
+      check(rowsOk, `${what}: every robot step is strategy.json's row for its (state, q, h), with its cost`);
+      if (abs) check(succOk, `${what}: every step is an action of abstraction.json`);
+      check(close(last.spent, sum), `${what}: total cost ${fmt(last.spent)} = sum of the rows' costs ${fmt(sum)}`);
+      if (adversarial) check(close(last.spent, strategy.value), `adversarial total ${fmt(last.spent)} = E_p ${fmt(strategy.value)}`);
+      else check(last.spent <= strategy.value + 1e-9, `nominal total ${fmt(last.spent)} <= E_p ${fmt(strategy.value)}`);
+      check(await page.$eval('#turn', (e) => e.textContent) === `task complete: total cost ${fmt(last.spent)}`, `${what}: the page says the task is complete`);
+      // Back to the start for the next play.
+      await page.evaluate(() => { while (!document.getElementById('back').disabled) document.getElementById('back').click(); });
+    }
+    check(errors.length === 0, `still no console errors${errors.length ? `: ${errors.slice(0, 3).join(' | ')}` : ''}`);
+    if (args.screenshots) {
+      mkdirSync(args.screenshots, { recursive: true });
+      await page.evaluate(() => window.rscView.setSpeed(0));
+      await page.evaluate(async () => { for (let i = 0; i < 3; ++i) await window.rscView.pass(); });
+      await new Promise((r) => setTimeout(r, 800));
+      const file = join(args.screenshots, `viewer-${sc.name}.png`);
+      await page.screenshot({ path: file });
+      console.log(`  screenshot ${file}`);
+    }
+    await page.close();
+  }
+} finally {
+  await browser.close();
+}
+console.log(failures === 0 ? 'viewer.browser: all checks passed' : `viewer.browser: ${failures} check(s) FAILED`);
+process.exit(failures === 0 ? 0 : 1);
