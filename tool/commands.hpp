@@ -14,6 +14,9 @@ namespace rsc::tool {
 struct ExplainArgs {
   std::string input;  ///< .rscene (recompiled in memory) or .rstrat
   int depth = 3;
+  bool worst = false;     ///< only the worst-case human's choice at each human turn
+  int human_depth = -1;   ///< human moves shown along a branch (-1: all)
+  bool hide_noop = false; ///< leave out human moves that change nothing (Else to Else)
 };
 int cmd_explain(const ExplainArgs& args);
 

@@ -26,15 +26,16 @@ namespace {
 // H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (DESIGN.md "The game").
 class TableExplainer {
  public:
-  explicit TableExplainer(std::shared_ptr<const rt::StrategyTable> t) : t_(std::move(t)), ex_(t_) {}
+  TableExplainer(std::shared_ptr<const rt::StrategyTable> t, const ExplainOptions& o)
+      : t_(std::move(t)), ex_(t_), opts_(o) {}
 
   std::string run(int depth) {
     ex_.reset();
     const rt::StrategyTable& t = *t_;
     out_ << "value E_p = " << format_value(t.value) << ", budget E = " << format_value(t.budget)
          << ", human moves k = " << t.human_moves << ": " << (t.winning ? "winning" : "NOT winning") << "\n";
-    out_ << "start: " << rt::state_name(t, ex_.state()) << " (q = " << ex_.dfa_state() << ")\n";
-    human(ex_.state(), ex_.dfa_state(), t.human_moves, depth, 1);
+    out_ << "start: " << name(ex_.state()) << " (q = " << ex_.dfa_state() << ")\n";
+    human(ex_.state(), ex_.dfa_state(), t.human_moves, depth, 1, 0);
     if (truncated_) out_ << "... (truncated after " << kMaxLines << " lines; lower the depth)\n";
     if (skipped_ > 0) {
       out_ << "(" << skipped_ << " human move(s) with no row in the table left out: moves the compiled game does not"
@@ -45,6 +46,29 @@ class TableExplainer {
 
  private:
   static constexpr int kMaxLines = 5000;  // as the scene explainer
+
+  // A state as the spoiling plays name it: "w1:else w2:table_2 black:hand(top) | ee=at(w1,top)".
+  [[nodiscard]] std::string name(const rt::AbstractState& v) const {
+    const rt::StrategyTable& t = *t_;
+    const auto L = static_cast<std::uint32_t>(t.locations.size());
+    auto at = [](const std::vector<std::string>& names, std::uint32_t i) {
+      return i < names.size() ? names[i] : std::to_string(i);
+    };
+    std::string s;
+    for (std::uint32_t i = 0; i < v.loc.size(); ++i) {
+      if (i > 0) s += ' ';
+      const std::uint32_t l = v.loc[i];
+      s += at(t.objects, i) + ":" + (l < L ? t.locations[l] : l == L ? std::string("else") : "hand(" + at(t.grasps, l - L - 1) + ")");
+    }
+    s += " | ee=";
+    switch (v.ee.kind) {
+      case rt::EeKind::Home: s += "home"; break;
+      case rt::EeKind::At: s += "at(" + at(t.objects, v.ee.object) + "," + at(t.grasps, v.ee.grasp) + ")"; break;
+      case rt::EeKind::Else: s += "else"; break;
+      case rt::EeKind::Location: s += at(t.locations, v.ee.location); break;
+    }
+    return s;
+  }
 
   [[nodiscard]] bool accepting(std::uint32_t q) const {
     return q < t_->dfa.accepting.size() && t_->dfa.accepting[q] != 0;
@@ -121,7 +145,7 @@ class TableExplainer {
     ++lines_;
     out_ << std::string(static_cast<std::size_t>(indent) * 2, ' ') << text << "\n";
   }
-  void human(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h, int depth, int indent) {
+  void human(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h, int depth, int indent, int moved) {
     if (truncated_) return;
     if (accepting(q)) {
       line(indent, "task complete");
@@ -132,42 +156,78 @@ class TableExplainer {
       return;
     }
     if (h == 0) {
-      robot(v, q, h, depth, indent);
+      robot(v, q, h, depth, indent, moved);
       return;
     }
-    line(indent, "if the human does nothing:");
-    robot(v, q, h, depth, indent + 1);
+    if (opts_.human_depth >= 0 && moved >= opts_.human_depth) {
+      line(indent, "(further human moves not shown; with them at most " + format_value(human_value(v, q, h)) + " to finish)");
+      robot(v, q, h, depth, indent, moved);
+      return;
+    }
+    std::vector<Move> shown;
     for (const Move& m : moves(v, q)) {
       if (!known(m)) {
         ++skipped_;
         continue;
       }
+      if (opts_.hide_noop && m.to == v) continue;  // Else to Else with the hand elsewhere: nothing changes
+      shown.push_back(m);
+    }
+    auto text = [&](const Move& m) {
       const std::string target = m.target < t_->locations.size() ? t_->locations[m.target] : std::string("else");
-      line(indent, "if the human moves " + t_->objects[m.object] + " to " + target + " (then at most " +
-                       format_value(human_value(m.to, m.q, h - 1)) + " to finish):");
-      human(m.to, m.q, h - 1, depth, indent + 1);
+      return t_->objects[m.object] + " to " + target;
+    };
+    if (opts_.worst_only) {
+      const double pass = robot_value(v, q, h);
+      int worst = -1;
+      double worst_value = pass;
+      for (std::size_t i = 0; i < shown.size(); ++i) {
+        const double val = human_value(shown[i].to, shown[i].q, h - 1);
+        if (val > worst_value) {
+          worst = static_cast<int>(i);
+          worst_value = val;
+        }
+      }
+      if (worst < 0) {
+        line(indent, "the worst human does nothing:");
+        robot(v, q, h, depth, indent + 1, moved);
+        return;
+      }
+      const Move& m = shown[static_cast<std::size_t>(worst)];
+      line(indent, "the worst human moves " + text(m) + " (then at most " + format_value(worst_value) + " to finish) -> " +
+                       name(m.to) + ":");
+      human(m.to, m.q, h - 1, depth, indent + 1, moved + 1);
+      return;
+    }
+    line(indent, "if the human does nothing:");
+    robot(v, q, h, depth, indent + 1, moved);
+    for (const Move& m : shown) {
+      line(indent, "if the human moves " + text(m) + " (then at most " + format_value(human_value(m.to, m.q, h - 1)) +
+                       " to finish):");
+      human(m.to, m.q, h - 1, depth, indent + 1, moved + 1);
     }
   }
-  void robot(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h, int depth, int indent) {
+  void robot(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h, int depth, int indent, int moved) {
     if (truncated_) return;
     const rt::Row* r = row(v, q, h);
     if (r == nullptr) {
-      line(indent, "no row for " + rt::state_name(*t_, v) + " (q = " + std::to_string(q) + ", h = " + std::to_string(h) +
+      line(indent, "no row for " + name(v) + " (q = " + std::to_string(q) + ", h = " + std::to_string(h) +
                        "): the strategy guarantees nothing here");
       return;
     }
     const std::optional<rt::AbstractState> next = ex_.apply(v, r->action);
     if (!next) {
-      line(indent, "row action " + rt::action_name(*t_, r->action) + " is not enabled in " + rt::state_name(*t_, v));
+      line(indent, "row action " + rt::action_name(*t_, r->action) + " is not enabled in " + name(v));
       return;
     }
     line(indent, "robot " + rt::action_name(*t_, r->action) + ", cost " + format_value(r->cost) + " (at most " +
-                     format_value(r->value) + " from here) -> " + rt::state_name(*t_, *next));
-    human(*next, ex_.step(q, ex_.letter(*next)), h, depth - 1, indent + 1);
+                     format_value(r->value) + " from here) -> " + name(*next));
+    human(*next, ex_.step(q, ex_.letter(*next)), h, depth - 1, indent + 1, moved);
   }
 
   std::shared_ptr<const rt::StrategyTable> t_;
   rt::Executive ex_;
+  ExplainOptions opts_;
   std::ostringstream out_;
   std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> memo_;
   int lines_ = 0;
@@ -175,7 +235,7 @@ class TableExplainer {
   std::size_t skipped_ = 0;
 };
 
-int explain_table(const std::string& path, int depth) {
+int explain_table(const std::string& path, const ExplainOptions& opts) {
   rt::LoadResult lr = rt::load_table_file(path);
   if (!lr.ok()) {
     std::fprintf(stderr, "%s: error: strategy table refused (%s): %s\n", path.c_str(), rt::to_string(lr.error),
@@ -184,15 +244,20 @@ int explain_table(const std::string& path, int depth) {
   }
   auto table = std::make_shared<const rt::StrategyTable>(std::move(lr.table));
   std::cout << rt::describe_table(*table) << "\n";
-  TableExplainer ex(table);
-  std::cout << ex.run(depth);
+  TableExplainer ex(table, opts);
+  std::cout << ex.run(opts.depth);
   return table->winning ? 0 : 3;
 }
 
 }  // namespace
 
 int cmd_explain(const ExplainArgs& args) {
-  if (std::filesystem::path(args.input).extension() == ".rstrat") return explain_table(args.input, args.depth);
+  ExplainOptions eo;
+  eo.depth = args.depth;
+  eo.worst_only = args.worst;
+  eo.human_depth = args.human_depth;
+  eo.hide_noop = args.hide_noop;
+  if (std::filesystem::path(args.input).extension() == ".rstrat") return explain_table(args.input, eo);
   Diagnostics diags;
   SourceMap sources;
   CompileOptions opts;
@@ -200,7 +265,7 @@ int cmd_explain(const ExplainArgs& args) {
   diags.sort();
   std::fputs(diags.render(sources).c_str(), stderr);
   if (!c->solution) return c->status == CompileResult::Status::ResourceLimit ? 4 : 1;
-  std::cout << explain_strategy(*c->solution, args.depth);
+  std::cout << explain_strategy(*c->solution, eo);
   return c->solution->winning ? 0 : 3;
 }
 

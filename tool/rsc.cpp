@@ -323,6 +323,10 @@ int main(int argc, char** argv) {
   auto* explain = app.add_subcommand("explain", "What the robot does from the start and how it answers each human move");
   explain->add_option("input", ex.input, "A .rstrat table or a .rscene scene")->required();
   explain->add_option("--depth", ex.depth, "Robot actions along every branch")->check(CLI::Range(0, 50));
+  explain->add_flag("--worst", ex.worst, "Only the worst-case human's choice at each human turn (one branch)");
+  explain->add_option("--human-depth", ex.human_depth, "Human moves shown along a branch; beyond, the robot alone")
+      ->check(CLI::Range(0, 1000));
+  explain->add_flag("--hide-noop", ex.hide_noop, "Leave out human moves that change no state (Else to Else)");
 
   tool::ViewArgs view;
   auto* view_cmd = app.add_subcommand("view", "Write NAME.html: the workcell in 3D and the strategy as a play you steer");

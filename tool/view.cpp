@@ -292,7 +292,9 @@ class ViewBuilder {
     j["accepting"] = acc;
     j["sink"] = d.sink();
     Json edges = Json::array();
-    for (const DfaEdge& e : d.edges) edges.push_back(Json{{"src", e.src}, {"dst", e.dst}, {"guard", e.guard}});
+    for (const DfaEdge& e : d.edges) {
+      edges.push_back(Json{{"src", e.src}, {"dst", e.dst}, {"guard", readable_guard(e.cubes, d.atoms)}});
+    }
     j["edges"] = edges;
     std::string err;
     auto svg = render_svg(dfa_to_dot(d, sc_.name + " task"), &err);

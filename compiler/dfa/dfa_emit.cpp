@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <bit>
 #include <cstdio>
+#include <functional>
+#include <optional>
+#include <set>
 
 namespace rsc {
 namespace {
@@ -52,7 +56,245 @@ std::string trim(std::string_view s) {
   return out;
 }
 
+
+// --- guard minimisation --------------------------------------------------------------------
+
+// An implicant over the guard's own variables (bit i = vars[i]): `dc` bits free, `value` on
+// the others.
+struct Implicant {
+  std::uint32_t dc = 0;
+  std::uint32_t value = 0;
+  friend bool operator<(const Implicant& a, const Implicant& b) {
+    return a.dc != b.dc ? a.dc < b.dc : a.value < b.value;
+  }
+};
+
+// Least cover of the minterms `on` (local codes over s variables) by prime implicants, or
+// nullopt when the search would be too large.
+std::optional<std::vector<Implicant>> minimal_cover(const std::vector<char>& on, int s) {
+  std::set<Implicant> cur;
+  for (std::uint32_t m = 0; m < on.size(); ++m) {
+    if (on[m] != 0) cur.insert({0, m});
+  }
+  std::vector<Implicant> primes;
+  while (!cur.empty()) {
+    std::set<Implicant> next, used;
+    for (const Implicant& a : cur) {
+      for (int b = 0; b < s; ++b) {
+        const std::uint32_t bit = 1u << b;
+        if ((a.dc & bit) != 0 || (a.value & bit) != 0) continue;
+        const Implicant partner{a.dc, a.value | bit};
+        if (cur.count(partner) == 0) continue;
+        next.insert({a.dc | bit, a.value});
+        used.insert(a);
+        used.insert(partner);
+      }
+    }
+    for (const Implicant& a : cur) {
+      if (used.count(a) == 0) primes.push_back(a);
+    }
+    cur = std::move(next);
+    if (primes.size() > 200) return std::nullopt;
+  }
+  std::vector<std::uint32_t> minterms;
+  for (std::uint32_t m = 0; m < on.size(); ++m) {
+    if (on[m] != 0) minterms.push_back(m);
+  }
+  auto covers = [](const Implicant& p, std::uint32_t m) { return (m & ~p.dc) == p.value; };
+  auto literals = [s](const Implicant& p) { return s - std::popcount(p.dc); };
+  // Branch and bound on (cubes, literals): take the uncovered minterm with fewest primes.
+  std::vector<Implicant> best, chosen;
+  int best_cubes = static_cast<int>(primes.size()) + 1, best_lits = 0;
+  std::size_t budget = 200000;
+  std::vector<int> covered(minterms.size(), 0);
+  std::function<bool(int)> search = [&](int lits) -> bool {
+    if (budget-- == 0) return false;
+    const int cubes = static_cast<int>(chosen.size());
+    if (cubes > best_cubes || (cubes == best_cubes && lits >= best_lits)) return true;
+    std::size_t pick = minterms.size();
+    int fewest = 1 << 30;
+    for (std::size_t i = 0; i < minterms.size(); ++i) {
+      if (covered[i] != 0) continue;
+      int n = 0;
+      for (const Implicant& p : primes) n += covers(p, minterms[i]) ? 1 : 0;
+      if (n < fewest) {
+        fewest = n;
+        pick = i;
+      }
+    }
+    if (pick == minterms.size()) {
+      best = chosen;
+      best_cubes = cubes;
+      best_lits = lits;
+      return true;
+    }
+    if (cubes + 1 > best_cubes) return true;
+    for (const Implicant& p : primes) {
+      if (!covers(p, minterms[pick])) continue;
+      chosen.push_back(p);
+      for (std::size_t i = 0; i < minterms.size(); ++i) covered[i] += covers(p, minterms[i]) ? 1 : 0;
+      const bool ok = search(lits + literals(p));
+      for (std::size_t i = 0; i < minterms.size(); ++i) covered[i] -= covers(p, minterms[i]) ? 1 : 0;
+      chosen.pop_back();
+      if (!ok) return false;
+    }
+    return true;
+  };
+  if (!search(0) || best.empty()) return std::nullopt;
+  std::sort(best.begin(), best.end());
+  return best;
+}
+
+// The minimal form of the function `on` over `vars` as cubes over the DFA's atoms; nullopt
+// when not computed.
+std::optional<std::vector<Cube>> minimise_over(const std::vector<int>& vars, const std::vector<char>& on) {
+  const int s = static_cast<int>(vars.size());
+  bool any = false, all = true;
+  for (char c : on) {
+    any = any || c != 0;
+    all = all && c != 0;
+  }
+  if (!any) return std::vector<Cube>{};
+  if (all) return std::vector<Cube>{Cube{}};
+  auto cover = minimal_cover(on, s);
+  if (!cover) return std::nullopt;
+  std::vector<Cube> out;
+  for (const Implicant& p : *cover) {
+    Cube c;
+    for (int i = 0; i < s; ++i) {
+      if ((p.dc >> i) & 1u) continue;
+      c.care |= std::uint64_t{1} << vars[static_cast<std::size_t>(i)];
+      if ((p.value >> i) & 1u) c.value |= std::uint64_t{1} << vars[static_cast<std::size_t>(i)];
+    }
+    out.push_back(c);
+  }
+  // Fewest literals first, then by the atoms they mention.
+  std::stable_sort(out.begin(), out.end(), [](const Cube& a, const Cube& b) {
+    const int la = std::popcount(a.care), lb = std::popcount(b.care);
+    if (la != lb) return la < lb;
+    return a.care != b.care ? a.care < b.care : a.value < b.value;
+  });
+  return out;
+}
+
+struct Truth {
+  std::vector<int> vars;
+  std::vector<char> on;
+};
+
+std::optional<Truth> truth_table(const std::vector<Cube>& cubes) {
+  std::uint64_t support = 0;
+  for (const Cube& c : cubes) support |= c.care;
+  Truth t;
+  for (int i = 0; i < 64; ++i) {
+    if ((support >> i) & 1u) t.vars.push_back(i);
+  }
+  if (t.vars.size() > 12) return std::nullopt;
+  const std::uint32_t n = 1u << t.vars.size();
+  t.on.assign(n, 0);
+  for (std::uint32_t m = 0; m < n; ++m) {
+    std::uint64_t letter = 0;
+    for (std::size_t i = 0; i < t.vars.size(); ++i) {
+      if ((m >> i) & 1u) letter |= std::uint64_t{1} << t.vars[i];
+    }
+    for (const Cube& c : cubes) {
+      if (c.matches(letter)) {
+        t.on[m] = 1;
+        break;
+      }
+    }
+  }
+  return t;
+}
+
+std::string literal(const std::vector<std::string>& atoms, int i, bool positive) {
+  return (positive ? "" : "!") + atoms[static_cast<std::size_t>(i)];
+}
+
+// "common & (rest | rest)" for a sum of products.
+std::string factored(const std::vector<Cube>& cubes, const std::vector<std::string>& atoms) {
+  if (cubes.empty()) return "false";
+  if (cubes.size() == 1) return guard_to_string(cubes, atoms);
+  std::uint64_t common_care = ~std::uint64_t{0};
+  for (const Cube& c : cubes) common_care &= c.care;
+  std::uint64_t common = 0;  // care bits with one value in every cube
+  for (int i = 0; i < 64; ++i) {
+    const std::uint64_t bit = std::uint64_t{1} << i;
+    if ((common_care & bit) == 0) continue;
+    bool same = true;
+    for (const Cube& c : cubes) same = same && ((c.value & bit) == (cubes[0].value & bit));
+    if (same) common |= bit;
+  }
+  if (common == 0) return guard_to_string(cubes, atoms);
+  std::string out;
+  for (int i = 0; i < 64; ++i) {
+    if (((common >> i) & 1u) == 0) continue;
+    if (!out.empty()) out += " & ";
+    out += literal(atoms, i, ((cubes[0].value >> i) & 1u) != 0);
+  }
+  std::vector<Cube> rest;
+  for (const Cube& c : cubes) rest.push_back({c.care & ~common, c.value & ~common});
+  return out + " & (" + guard_to_string(rest, atoms) + ")";
+}
+
+// Splits a label into lines of about `width` characters at spaces.
+std::string wrap(const std::string& text, std::size_t width) {
+  std::string out, line;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t sp = text.find(' ', start);
+    if (sp == std::string::npos) sp = text.size();
+    const std::string word = text.substr(start, sp - start);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += (out.empty() ? "" : "\n") + line;
+      line = word;
+    } else {
+      line += (line.empty() ? "" : " ") + word;
+    }
+    start = sp + 1;
+  }
+  if (!line.empty()) out += (out.empty() ? "" : "\n") + line;
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<Cube> minimise_guard(const std::vector<Cube>& cubes) {
+  const std::optional<Truth> t = truth_table(cubes);
+  if (!t) return cubes;
+  std::optional<std::vector<Cube>> m = minimise_over(t->vars, t->on);
+  return m ? *m : cubes;
+}
+
+std::string readable_guard(const std::vector<Cube>& cubes, const std::vector<std::string>& atoms) {
+  const std::optional<Truth> t = truth_table(cubes);
+  if (!t) return guard_to_string(cubes, atoms);
+  const std::optional<std::vector<Cube>> m = minimise_over(t->vars, t->on);
+  const std::string pos = factored(m ? *m : cubes, atoms);
+  std::vector<char> off(t->on.size());
+  for (std::size_t i = 0; i < off.size(); ++i) off[i] = t->on[i] != 0 ? 0 : 1;
+  const std::optional<std::vector<Cube>> c = minimise_over(t->vars, off);
+  // (A complement of one literal gives a one-literal positive form: nothing to gain.)
+  if (c && !c->empty() && !(c->size() == 1 && std::popcount(c->front().care) <= 1)) {
+    const std::string neg = "!(" + factored(*c, atoms) + ")";
+    if (neg.size() * 4 < pos.size() * 3) return neg;
+  }
+  return pos;
+}
 
 std::string dfa_to_json(const Dfa& dfa) {
   std::string out = "{\"format\":\"rsc-dfa/1\",\"atoms\":[";
@@ -81,11 +323,38 @@ std::string dfa_to_json(const Dfa& dfa) {
 }
 
 std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
+  constexpr std::size_t kWidth = 40;     // characters per label line
+  constexpr std::size_t kMaxLines = 5;   // longer guards go to the table of edges
+  constexpr std::size_t kOtherwise = 40; // a state's longest guard above this is "otherwise"
+  std::vector<std::string> text(dfa.edges.size());
+  for (std::size_t i = 0; i < dfa.edges.size(); ++i) text[i] = readable_guard(dfa.edges[i].cubes, dfa.atoms);
+  std::vector<std::string> label(text);
+  for (std::uint32_t q = 0; q < dfa.num_states && q + 1 < dfa.edge_begin.size(); ++q) {
+    const std::uint32_t b = dfa.edge_begin[q], e = dfa.edge_begin[q + 1];
+    if (e - b < 2) continue;
+    // The self-loop ("nothing decisive happened") if it is long, else the longest guard.
+    std::uint32_t pick = b;
+    for (std::uint32_t i = b; i < e; ++i) {
+      if (text[i].size() > text[pick].size()) pick = i;
+    }
+    for (std::uint32_t i = b; i < e; ++i) {
+      if (dfa.edges[i].dst == q && text[i].size() > kOtherwise) pick = i;
+    }
+    if (text[pick].size() > kOtherwise) label[pick] = "otherwise";
+  }
+  std::vector<std::size_t> tabled;
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    label[i] = wrap(label[i], kWidth);
+    if (static_cast<std::size_t>(std::count(label[i].begin(), label[i].end(), '\n')) + 1 > kMaxLines) {
+      tabled.push_back(i);
+      label[i] = "e" + std::to_string(tabled.size());
+    }
+  }
   std::string out = "digraph ";
   dot_string(out, title.empty() ? std::string("dfa") : title);
-  out += " {\n  rankdir=LR;\n  labelloc=t;\n  label=";
+  out += " {\n  rankdir=TB;\n  labelloc=t;\n  label=";
   dot_string(out, title);
-  out += ";\n  node [shape=circle, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\"];\n";
+  out += ";\n  node [shape=circle, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\", fontsize=10];\n";
   out += "  __start [shape=point, width=0.1, label=\"\"];\n";
   const int sink = dfa.sink();
   for (std::uint32_t q = 0; q < dfa.num_states; ++q) {
@@ -95,11 +364,27 @@ std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
     out += "label=\"" + std::to_string(q) + "\"];\n";
   }
   out += "  __start -> " + std::to_string(dfa.initial) + ";\n";
-  for (const DfaEdge& e : dfa.edges) {
+  for (std::size_t i = 0; i < dfa.edges.size(); ++i) {
+    const DfaEdge& e = dfa.edges[i];
     out += "  " + std::to_string(e.src) + " -> " + std::to_string(e.dst) + " [label=";
-    dot_string(out, e.guard);
+    dot_string(out, label[i]);
     if (static_cast<int>(e.dst) == sink) out += ", color=grey50, fontcolor=grey40";
     out += "];\n";
+  }
+  if (!tabled.empty()) {
+    out += "  edges [shape=plaintext, fontsize=10, label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\">"
+           "<TR><TD><B>edge</B></TD><TD><B>from → to</B></TD><TD ALIGN=\"LEFT\"><B>guard</B></TD></TR>";
+    for (std::size_t k = 0; k < tabled.size(); ++k) {
+      const DfaEdge& e = dfa.edges[tabled[k]];
+      std::string g = html_escape(wrap(text[tabled[k]], 70));
+      std::string cell;
+      for (char c : g) cell += c == '\n' ? std::string("<BR ALIGN=\"LEFT\"/>") : std::string(1, c);
+      out += "<TR><TD>e" + std::to_string(k + 1) + "</TD><TD>" + std::to_string(e.src) + " → " + std::to_string(e.dst) +
+             "</TD><TD ALIGN=\"LEFT\">" + cell + "<BR ALIGN=\"LEFT\"/></TD></TR>";
+    }
+    out += "</TABLE>>];\n";
+    // Below the graph.
+    for (std::uint32_t q = 0; q < dfa.num_states; ++q) out += "  " + std::to_string(q) + " -> edges [style=invis];\n";
   }
   out += "}\n";
   return out;

@@ -10,6 +10,7 @@
 #include "compiler/dfa/dfa_emit.hpp"
 #include "compiler/emit/output.hpp"
 #include "compiler/emit/render.hpp"
+#include "compiler/emit/scene_svg.hpp"
 #include "compiler/emit/table.hpp"
 #include "compiler/game/abstraction.hpp"
 #include "compiler/game/game.hpp"
@@ -235,6 +236,32 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   return c;
 }
 
+// The costliest motion of the nominal play (the human never moves), for NAME.scene.svg.
+std::optional<SceneSvgMotion> costliest_nominal_motion(const GameSolution& sol, const Costmap& cm) {
+  const Abstraction& abs = sol.abstraction();
+  std::optional<SceneSvgMotion> best;
+  double best_cost = -1;
+  StateId s = sol.start_state;
+  std::uint32_t q = sol.start_q;
+  for (int step = 1; step <= 1000 && !sol.accepting(q); ++step) {
+    const std::optional<StrategyRow> row = sol.choice(s, q, sol.human_moves);
+    if (!row) break;
+    if (row->roadmap >= 0 && row->argmax >= 0 && row->cost > best_cost) {
+      const WitnessPair& wp = row->witnesses[static_cast<std::size_t>(row->argmax)];
+      if (wp.path < cm.paths.size() && !cm.paths[wp.path].empty()) {
+        best_cost = row->cost;
+        best = SceneSvgMotion{cm.paths[wp.path], cm.roadmaps[static_cast<std::size_t>(row->roadmap)].shape,
+                              cm.roadmaps[static_cast<std::size_t>(row->roadmap)].grasp,
+                              "step " + std::to_string(step) + " of the nominal play: " + abs.action_name(row->action) +
+                                  ", cost " + format_value(row->cost) + " (the costliest motion)"};
+      }
+    }
+    s = row->next;
+    q = row->next_q;
+  }
+  return best;
+}
+
 }  // namespace
 
 std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,
@@ -375,9 +402,17 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
   std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes);
   if (opts.svg) {
     add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
-    // Graphviz's layout is superlinear: the picture shows the first nodes of the strategy
-    // graph (breadth-first from the start), the DOT file has all of them up to the cap.
-    add_svg(out, stem + ".strategy.svg", strategy_to_dot(sol, opts.max_svg_nodes), diags);
+    // The picture is the play tree (nominal play, worst deviations, answers), which people
+    // can follow; NAME.strategy.dot keeps the raw graph up to its cap, NAME.play.dot is the
+    // picture's source.
+    PlayTreeOptions popts;
+    popts.max_nodes = opts.max_svg_nodes;
+    std::string play_dot = strategy_play_tree_dot(sol, popts);
+    add_svg(out, stem + ".strategy.svg", play_dot, diags);
+    out.add(stem + ".play.dot", std::move(play_dot));
+    // Top and side views with the swept volume of the nominal play's costliest motion.
+    const std::optional<SceneSvgMotion> motion = costliest_nominal_motion(sol, *c->costmap);
+    out.add(stem + ".scene.svg", scene_to_svg(*c->world, motion ? &*motion : nullptr));
   }
   out.add(stem + ".dfa.dot", std::move(dfa_dot));
   out.add(stem + ".strategy.dot", std::move(strat_dot));

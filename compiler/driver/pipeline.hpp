@@ -42,7 +42,7 @@ struct CompileOptions {
   std::uint64_t max_game_nodes = 400'000'000;
   bool svg = true;                  ///< render SVGs next to the DOT files
   std::size_t max_dot_nodes = 2000; ///< nodes of the strategy graph in NAME.strategy.dot
-  std::size_t max_svg_nodes = 150;  ///< nodes of the strategy graph drawn in NAME.strategy.svg
+  std::size_t max_svg_nodes = 120;  ///< node budget of the play tree drawn in NAME.strategy.svg (and NAME.play.dot)
   bool density_check = false;       ///< rebuild the costmap with 2x milestones, report change
   /// Progress of long stages (stage name, done, total); called from the calling thread.
   std::function<void(std::string_view, std::size_t, std::size_t)> progress;

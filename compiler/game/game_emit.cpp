@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <deque>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace rsc {
 
@@ -215,9 +217,162 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
 
 namespace {
 
+// "w2: table_2 → hand(top)", "hand: home → at(w2,top)": the parts of b that differ from a.
+std::string state_change(const Abstraction& abs, StateId from, StateId to) {
+  const AbsState a = abs.decode(from), b = abs.decode(to);
+  auto loc = [&](int v) {
+    std::string n = abs.loc_name(v);
+    if (n.rfind("hand:", 0) == 0) n = "hand(" + n.substr(5) + ")";
+    return n;
+  };
+  auto ee = [&](const EndEffector& e) {
+    if (e.kind == EndEffector::Kind::At) {
+      return "at(" + abs.scene().objects[static_cast<std::size_t>(e.object)].name + "," +
+             abs.scene().grasps[static_cast<std::size_t>(e.grasp)].name + ")";
+    }
+    return abs.ee_name(e);
+  };
+  std::string out;
+  for (std::size_t i = 0; i < a.loc.size(); ++i) {
+    if (a.loc[i] == b.loc[i]) continue;
+    if (!out.empty()) out += "\n";
+    out += abs.scene().objects[i].name + ": " + loc(a.loc[i]) + " → " + loc(b.loc[i]);
+  }
+  if (!(a.ee == b.ee)) {
+    if (!out.empty()) out += "\n";
+    out += "hand: " + ee(a.ee) + " → " + ee(b.ee);
+  }
+  return out.empty() ? std::string("(no change)") : out;
+}
+
+// Full state, one object per line (for the root of the tree).
+std::string state_lines(const Abstraction& abs, StateId s) {
+  std::string name = abs.state_name(s);
+  std::string out;
+  for (char c : name) out += c == ' ' ? '\n' : c;
+  // "...\n|\nee=home" -> "...\nhand home"
+  const std::size_t bar = out.find("\n|\nee=");
+  if (bar != std::string::npos) out.replace(bar, 6, "\nhand ");
+  return out;
+}
+
+}  // namespace
+
+std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOptions& opts) {
+  const Abstraction& abs = sol.abstraction();
+  std::ostringstream nodes, edges;
+  std::size_t count = 0;
+  auto node = [&](const std::string& label, const char* attrs) {
+    const std::size_t id = count++;
+    nodes << "  n" << id << " [label=\"" << dot_escape(label) << "\"" << attrs << "];\n";
+    return id;
+  };
+  const char* kRobot = ", shape=box, style=\"rounded,filled\", fillcolor=\"#dde8ff\"";
+  const char* kDone = ", shape=box, style=\"rounded,filled\", fillcolor=\"#c8f0c8\"";
+  const char* kHuman = ", shape=box, style=\"rounded,filled\", fillcolor=\"#ffe2dc\", color=\"#c03030\"";
+  const char* kMore = ", shape=plaintext, fontcolor=\"#555555\"";  // "… at most V more"
+
+  // A deviation's subtree: the robot's answers for `depth` steps with the human passing.
+  // Keyed by (game node, depth): equal subtrees are drawn once.
+  std::map<std::tuple<StateId, std::uint32_t, int, int>, std::size_t> drawn;
+  std::function<void(std::size_t, StateId, std::uint32_t, int, int)> answers =
+      [&](std::size_t from, StateId s, std::uint32_t q, int h, int depth) {
+        if (sol.accepting(q)) return;
+        if (depth <= 0) {
+          const std::size_t m = node("… at most " + format_value(sol.human_value(s, q, h)) + " more", kMore);
+          edges << "  n" << from << " -> n" << m << " [style=dotted, arrowhead=none];\n";
+          return;
+        }
+        const std::optional<StrategyRow> row = sol.choice(s, q, h);
+        if (!row) return;
+        const auto key = std::make_tuple(row->next, row->next_q, h, depth - 1);
+        const auto it = drawn.find(key);
+        if (it != drawn.end()) {
+          edges << "  n" << from << " -> n" << it->second << " [color=\"#2040a0\", label=\""
+                << dot_escape(abs.action_name(row->action) + " " + format_value(row->cost)) << "\"];\n";
+          return;
+        }
+        const bool done = sol.accepting(row->next_q);
+        const std::size_t n = node(state_change(abs, s, row->next) + (done ? "\ntask complete" : ""), done ? kDone : kRobot);
+        drawn.emplace(key, n);
+        edges << "  n" << from << " -> n" << n << " [color=\"#2040a0\", label=\""
+              << dot_escape(abs.action_name(row->action) + " " + format_value(row->cost)) << "\"];\n";
+        answers(n, row->next, row->next_q, h, depth - 1);
+      };
+
+  StateId s = sol.start_state;
+  std::uint32_t q = sol.start_q;
+  const int h = sol.human_moves;
+  std::size_t prev = node("start\n" + state_lines(abs, s) + "\nguaranteed " + format_value(sol.human_value(s, q, h)),
+                          ", shape=box, style=filled, fillcolor=\"#eeeeee\", group=spine");
+  std::vector<HumanEdge> hedges;
+  double total = 0;
+  for (int step = 0; step < 1000 && !sol.accepting(q); ++step) {
+    // The robot's step of the nominal play.
+    const std::optional<StrategyRow> row = sol.choice(s, q, h);
+    if (!row) {
+      const std::size_t n = node("no action guarantees the task", kHuman);
+      edges << "  n" << prev << " -> n" << n << ";\n";
+      break;
+    }
+    total += row->cost;
+    const bool done = sol.accepting(row->next_q);
+    const std::size_t n =
+        node(state_change(abs, s, row->next) + "\n" +
+                 (done ? "task complete, total " + format_value(total)
+                       : "spent " + format_value(total) + ", guaranteed " +
+                             format_value(sol.human_value(row->next, row->next_q, h))),
+             done ? ", shape=box, style=\"rounded,filled,bold\", fillcolor=\"#c8f0c8\", group=spine"
+                  : ", shape=box, style=\"rounded,filled,bold\", fillcolor=\"#dde8ff\", group=spine");
+    edges << "  n" << prev << " -> n" << n << " [weight=20, penwidth=2, color=\"#2040a0\", label=\""
+          << dot_escape(std::to_string(step + 1) + ". " + abs.action_name(row->action) + " " + format_value(row->cost))
+          << "\"];\n";
+    // The human's worst moves before that step (drawn right of the spine: ordering=out).
+    if (h > 0) {
+      abs.human_actions(s, hedges);
+      struct Dev {
+        double value;
+        std::size_t index;
+      };
+      std::vector<Dev> devs;
+      for (std::size_t i = 0; i < hedges.size(); ++i) {
+        devs.push_back({sol.human_value(hedges[i].to, sol.step(q, hedges[i].to), h - 1), i});
+      }
+      std::stable_sort(devs.begin(), devs.end(), [](const Dev& a, const Dev& b) { return a.value > b.value; });
+      std::size_t shown = 0;
+      for (const Dev& d : devs) {
+        if (static_cast<int>(shown) >= opts.deviations || count >= opts.max_nodes) break;
+        const HumanEdge& e = hedges[d.index];
+        const std::uint32_t q2 = sol.step(q, e.to);
+        const std::string of = devs.size() > 1 ? (shown == 0 ? " (worst of " + std::to_string(devs.size()) + ")" : "") : "";
+        const std::size_t hn = node(abs.action_name(e) + of + "\nguaranteed " + format_value(d.value), kHuman);
+        edges << "  n" << prev << " -> n" << hn << " [style=dashed, color=\"#c03030\"];\n";
+        answers(hn, e.to, q2, h - 1, opts.depth);
+        ++shown;
+      }
+    }
+    prev = n;
+    s = row->next;
+    q = row->next_q;
+  }
+  std::ostringstream out;
+  out << "digraph strategy {\n  rankdir=TB;\n  ordering=out;\n  nodesep=0.25;\n  ranksep=0.3;\n"
+      << "  node [fontname=\"Helvetica\", fontsize=10];\n  edge [fontname=\"Helvetica\", fontsize=9];\n"
+      << "  labelloc=t;\n  label=\"" << dot_escape(abs.scene().name) << " strategy: E_p = " << format_value(sol.value)
+      << ", budget " << format_value(sol.budget) << ", k = " << sol.human_moves
+      << (sol.winning ? ", winning" : ", NOT winning")
+      << "\\nblue: the nominal play (the human never moves); red dashed: the human's "
+      << (opts.deviations == 1 ? "worst move" : "worst moves") << " at each step and the robot's answers\";\n";
+  out << nodes.str() << edges.str() << "}\n";
+  return out.str();
+}
+
+namespace {
+
 struct Explainer {
   const GameSolution& sol;
   const Abstraction& abs;
+  ExplainOptions opts;
   std::ostringstream out;
   std::size_t lines = 0;
   static constexpr std::size_t kMaxLines = 5000;
@@ -232,8 +387,9 @@ struct Explainer {
     out << std::string(static_cast<std::size_t>(indent) * 2, ' ') << s << "\n";
   }
 
-  // A HUMAN node: what the robot does if the human passes, and after each move.
-  void human(StateId s, std::uint32_t q, int h, int depth, int indent) {
+  // A HUMAN node: what the robot does if the human passes, and after each move. `moved`:
+  // human moves shown so far along this branch.
+  void human(StateId s, std::uint32_t q, int h, int depth, int indent, int moved) {
     if (truncated) return;
     if (sol.accepting(q)) {
       line(indent, "task complete");
@@ -244,22 +400,55 @@ struct Explainer {
       return;
     }
     if (h == 0) {
-      robot(s, q, h, depth, indent);
+      robot(s, q, h, depth, indent, moved);
+      return;
+    }
+    if (opts.human_depth >= 0 && moved >= opts.human_depth) {
+      line(indent, "(further human moves not shown; with them at most " + format_value(sol.human_value(s, q, h)) +
+                       " to finish)");
+      robot(s, q, h, depth, indent, moved);
+      return;
+    }
+    std::vector<HumanEdge> hedges;
+    abs.human_actions(s, hedges);
+    if (opts.hide_noop) {
+      hedges.erase(std::remove_if(hedges.begin(), hedges.end(), [&](const HumanEdge& e) { return e.to == s; }), hedges.end());
+    }
+    if (opts.worst_only) {
+      // The worst-case human: the move of highest value, unless passing is as bad.
+      const double pass = sol.robot_value(s, q, h);
+      int worst = -1;
+      double worst_value = pass;
+      for (std::size_t i = 0; i < hedges.size(); ++i) {
+        const double v = sol.human_value(hedges[i].to, sol.step(q, hedges[i].to), h - 1);
+        if (v > worst_value) {
+          worst = static_cast<int>(i);
+          worst_value = v;
+        }
+      }
+      if (worst < 0) {
+        line(indent, "the worst human does nothing:");
+        robot(s, q, h, depth, indent + 1, moved);
+        return;
+      }
+      const HumanEdge& e = hedges[static_cast<std::size_t>(worst)];
+      const std::uint32_t q2 = sol.step(q, e.to);
+      line(indent, "the worst human moves " + abs.action_text(e) + " (then at most " + format_value(worst_value) +
+                       " to finish) -> " + abs.state_name(e.to) + ":");
+      human(e.to, q2, h - 1, depth, indent + 1, moved + 1);
       return;
     }
     line(indent, "if the human does nothing:");
-    robot(s, q, h, depth, indent + 1);
-    std::vector<HumanEdge> hedges;
-    abs.human_actions(s, hedges);
+    robot(s, q, h, depth, indent + 1, moved);
     for (const HumanEdge& e : hedges) {
       const std::uint32_t q2 = sol.step(q, e.to);
       line(indent, "if the human moves " + abs.action_text(e) + " (then at most " +
                        format_value(sol.human_value(e.to, q2, h - 1)) + " to finish):");
-      human(e.to, q2, h - 1, depth, indent + 1);
+      human(e.to, q2, h - 1, depth, indent + 1, moved + 1);
     }
   }
 
-  void robot(StateId s, std::uint32_t q, int h, int depth, int indent) {
+  void robot(StateId s, std::uint32_t q, int h, int depth, int indent, int moved) {
     if (truncated) return;
     const std::optional<StrategyRow> row = sol.choice(s, q, h);
     if (!row) {
@@ -268,7 +457,7 @@ struct Explainer {
     }
     line(indent, "robot " + abs.action_name(row->action) + " — " + abs.action_text(row->action) + ", cost " + format_value(row->cost) +
                      " (at most " + format_value(row->value) + " from here) -> " + abs.state_name(row->next));
-    human(row->next, row->next_q, h, depth - 1, indent + 1);
+    human(row->next, row->next_q, h, depth - 1, indent + 1, moved);
   }
 };
 
@@ -283,7 +472,14 @@ std::string spoil_text(const GameSolution& sol) {
 }
 
 std::string explain_strategy(const GameSolution& sol, int depth) {
-  Explainer ex{sol, sol.abstraction(), {}, 0, false};
+  ExplainOptions o;
+  o.depth = depth;
+  return explain_strategy(sol, o);
+}
+
+std::string explain_strategy(const GameSolution& sol, const ExplainOptions& opts) {
+  Explainer ex{sol, sol.abstraction(), opts, {}, 0, false};
+  const int depth = opts.depth;
   ex.out << "value E_p = " << format_value(sol.value) << ", budget E = " << format_value(sol.budget) << ", human moves k = " << sol.human_moves
          << ": " << (sol.winning ? "winning" : "NOT winning") << "\n";
   if (!sol.winning) {
@@ -294,7 +490,7 @@ std::string explain_strategy(const GameSolution& sol, int depth) {
     }
   }
   ex.out << "start: " << ex.abs.state_name(sol.start_state) << " (q = " << sol.start_q << ")\n";
-  ex.human(sol.start_state, sol.start_q, sol.human_moves, depth, 1);
+  ex.human(sol.start_state, sol.start_q, sol.human_moves, depth, 1, 0);
   if (ex.truncated) ex.out << "... (truncated after " << Explainer::kMaxLines << " lines; lower the depth)\n";
   return ex.out.str();
 }

@@ -29,9 +29,33 @@ std::string strategy_to_json(const GameSolution& sol);
 /// human edges dashed ("pass" dotted). At most `max_nodes` nodes (then a note node).
 std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes = 2000);
 
+/// What the strategy SVG draws (strategy_play_tree_dot).
+struct PlayTreeOptions {
+  int deviations = 1;           ///< human moves drawn at each step of the nominal play: the worst ones
+  int depth = 2;                ///< robot steps drawn after each deviation (then its value)
+  std::size_t max_nodes = 120;  ///< node budget; deviations beyond it are counted in a note
+};
+
+/// The strategy as a play tree (DOT, top to bottom): the nominal play (the human never
+/// moves) as a spine with one node per robot step, labelled with what the step changed and
+/// the cost still guaranteed; at each step the `deviations` human moves of highest value
+/// (dashed red) with the robot's answers for `depth` steps. Equal subtrees (the same game
+/// node at the same remaining depth) are drawn once. Deterministic.
+std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOptions& opts = {});
+
+/// What `rsc explain` shows.
+struct ExplainOptions {
+  int depth = 3;            ///< robot actions along every branch
+  bool worst_only = false;  ///< at each human turn only the worst-case human's choice
+  int human_depth = -1;     ///< human moves shown along a branch (-1: all k); beyond, the robot alone
+  bool hide_noop = false;   ///< leave out human moves that change no abstract state (Else to Else)
+};
+
 /// Readable text: the value, what the robot does from the start and how it answers each
 /// possible human move, to `depth` robot actions along every branch. When not winning,
-/// the reason and the spoiling play.
+/// the reason and the spoiling play. States are named as in the spoiling play
+/// ("w1:else w2:table_2 black:hand(top) | ee=support_1").
+std::string explain_strategy(const GameSolution& sol, const ExplainOptions& opts);
 std::string explain_strategy(const GameSolution& sol, int depth = 3);
 
 /// The spoiling play alone, one step per line (empty when winning).

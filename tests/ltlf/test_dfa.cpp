@@ -399,7 +399,81 @@ TEST(DfaEmit, DotMarksAcceptingSinkAndInitial) {
   ASSERT_GE(dfa.sink(), 0);
   EXPECT_NE(dot.find("  " + std::to_string(dfa.sink()) + " [style=filled, fillcolor=lightgrey"), std::string::npos);
   EXPECT_NE(dot.find("__start -> 0;"), std::string::npos);
-  for (const DfaEdge& e : dfa.edges) EXPECT_NE(dot.find("label=\"" + e.guard + "\""), std::string::npos);
+  for (const DfaEdge& e : dfa.edges) EXPECT_NE(dot.find("label=\"" + readable_guard(e.cubes, dfa.atoms) + "\""), std::string::npos);
+  EXPECT_NE(dot.find("rankdir=TB"), std::string::npos);
+}
+
+// The guards people read are the automaton's: minimise_guard and readable_guard keep every
+// letter's truth value, and the minimal form is never larger.
+TEST(DfaEmit, ReadableGuardsMeanTheSame) {
+  FormulaManager fm;
+  FormulaManager gm;
+  for (const char* text : {"F(at(black, top) & at(white, support_1) & at(white, support_2)) & "
+                           "G(!(at(block, support_1) & at(block, support_2)) -> !at(block, top))",
+                           "F(a & b) & F c & G(!d | X e)", "a U (b & !c)", "G(a -> F(b | c)) & F d", "(a | b) U (c & X d)"}) {
+    Dfa dfa = dfa_of(fm, parse_ok(fm, text));
+    ASSERT_LE(dfa.atoms.size(), 10u) << text;
+    for (const DfaEdge& e : dfa.edges) {
+      const std::vector<Cube> m = minimise_guard(e.cubes);
+      EXPECT_LE(m.size(), e.cubes.size()) << e.guard;
+      const std::string readable = readable_guard(e.cubes, dfa.atoms);
+      EXPECT_LE(readable.size(), e.guard.size()) << e.guard;
+      Diagnostics d;
+      Formula g = parse_ltlf(readable, gm, d).formula;
+      ASSERT_FALSE(g.is_null()) << readable;
+      for (std::uint64_t l = 0; l < (std::uint64_t{1} << dfa.atoms.size()); ++l) {
+        bool orig = false, min = false;
+        for (const Cube& c : e.cubes) orig = orig || c.matches(l);
+        for (const Cube& c : m) min = min || c.matches(l);
+        ASSERT_EQ(orig, min) << e.guard << " letter " << l;
+        ASSERT_EQ(orig, evaluate(g, {names_of(dfa, l)})) << readable << " (" << e.guard << ") letter " << l;
+      }
+    }
+  }
+}
+
+TEST(DfaEmit, GuardMinimisationFindsTheSmallestForm) {
+  const std::vector<std::string> atoms{"a", "b", "c"};
+  // (a & b) | (a & !b) = a
+  EXPECT_EQ(readable_guard({Cube{3, 3}, Cube{3, 1}}, atoms), "a");
+  // (!a & c) | (!b & c) = c & (!a | !b); its complement's form !(a & b) ... is not shorter.
+  EXPECT_EQ(readable_guard({Cube{5, 4}, Cube{6, 4}}, atoms), "c & (!a | !b)");
+  // Consensus: (a & b) | (!a & c) | (b & c) = (a & b) | (!a & c)
+  EXPECT_EQ(minimise_guard({Cube{3, 3}, Cube{5, 4}, Cube{6, 6}}).size(), 2u);
+  // Everything but a & b & c: seven minterms become three literals.
+  std::vector<Cube> all_but;
+  for (std::uint64_t l = 0; l < 7; ++l) all_but.push_back(Cube{7, l});
+  EXPECT_EQ(readable_guard(all_but, atoms), "!a | !b | !c");
+  EXPECT_EQ(readable_guard({Cube{0, 0}}, atoms), "true");
+  EXPECT_EQ(readable_guard({}, atoms), "false");
+}
+
+// The arch task's picture: top to bottom, every label at most five short lines.
+TEST(DfaEmit, ArchDotIsReadable) {
+  FormulaManager fm;
+  Dfa dfa = dfa_of(fm, parse_ok(fm, "F(at(black, top) & at(white, support_1) & at(white, support_2)) & "
+                                    "G(!(at(block, support_1) & at(block, support_2)) -> !at(block, top))"));
+  const std::string dot = dfa_to_dot(dfa, "arch task");
+  std::size_t p = 0;
+  while ((p = dot.find("label=\"", p)) != std::string::npos) {
+    const std::size_t end = dot.find('"', p + 7);
+    const std::string label = dot.substr(p + 7, end - p - 7);
+    std::size_t lines = 1, longest = 0, cur = 0;
+    for (std::size_t i = 0; i < label.size(); ++i) {
+      if (label.compare(i, 2, "\\n") == 0) {
+        ++lines;
+        longest = std::max(longest, cur);
+        cur = 0;
+        ++i;
+      } else {
+        ++cur;
+      }
+    }
+    longest = std::max(longest, cur);
+    EXPECT_LE(lines, 5u) << label;
+    EXPECT_LE(longest, 48u) << label;
+    p = end;
+  }
 }
 
 TEST(DfaEmit, ParseTrace) {
