@@ -28,4 +28,8 @@ else
   echo "rsc setup: all packages present" >&2
 fi
 # The viewer's npm packages, exactly as viewer/package-lock.json pins them (npm ci).
-bash "$(dirname "$0")/../viewer/install-deps.sh"
+if command -v npm >/dev/null; then
+  bash "$(dirname "$0")/../viewer/install-deps.sh"
+else
+  echo "rsc setup: no npm: the viewer (rsc view) will be disabled" >&2
+fi

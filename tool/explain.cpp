@@ -190,13 +190,13 @@ class TableExplainer {
       }
       if (worst < 0) {
         line(indent, "the worst human does nothing:");
-        robot(v, q, h, depth, indent + 1, moved);
+        robot(v, q, h, depth, indent, moved);
         return;
       }
       const Move& m = shown[static_cast<std::size_t>(worst)];
       line(indent, "the worst human moves " + text(m) + " (then at most " + format_value(worst_value) + " to finish) -> " +
                        name(m.to) + ":");
-      human(m.to, m.q, h - 1, depth, indent + 1, moved + 1);
+      human(m.to, m.q, h - 1, depth, indent, moved + 1);
       return;
     }
     line(indent, "if the human does nothing:");
@@ -222,7 +222,7 @@ class TableExplainer {
     }
     line(indent, "robot " + rt::action_name(*t_, r->action) + ", cost " + format_value(r->cost) + " (at most " +
                      format_value(r->value) + " from here) -> " + name(*next));
-    human(*next, ex_.step(q, ex_.letter(*next)), h, depth - 1, indent + 1, moved);
+    human(*next, ex_.step(q, ex_.letter(*next)), h, depth - 1, opts_.worst_only ? indent : indent + 1, moved);  // one branch: flat
   }
 
   std::shared_ptr<const rt::StrategyTable> t_;

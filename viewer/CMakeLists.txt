@@ -39,9 +39,14 @@ install(FILES ${template} DESTINATION share/rsc)
 if(RSC_BUILD_TESTS)
   enable_testing()
   # The page in a real browser: Debian's chromium driven by puppeteer-core (test/browser_test.mjs).
+  # Under the sanitizers (a slow rsc, the same page) only arch: CI's time stays small.
+  set(only)
+  if(RSC_SANITIZE)
+    set(only --only arch)
+  endif()
   add_test(NAME viewer.browser
            COMMAND ${RSC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/browser_test.mjs --rsc $<TARGET_FILE:rsc>
-                   --root ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test-out)
+                   --root ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test-out ${only})
   set_tests_properties(viewer.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
                        ENVIRONMENT "RSC_VIEWER_TEMPLATE=${template}")
 endif()

@@ -428,14 +428,14 @@ struct Explainer {
       }
       if (worst < 0) {
         line(indent, "the worst human does nothing:");
-        robot(s, q, h, depth, indent + 1, moved);
+        robot(s, q, h, depth, indent, moved);
         return;
       }
       const HumanEdge& e = hedges[static_cast<std::size_t>(worst)];
       const std::uint32_t q2 = sol.step(q, e.to);
       line(indent, "the worst human moves " + abs.action_text(e) + " (then at most " + format_value(worst_value) +
                        " to finish) -> " + abs.state_name(e.to) + ":");
-      human(e.to, q2, h - 1, depth, indent + 1, moved + 1);
+      human(e.to, q2, h - 1, depth, indent, moved + 1);
       return;
     }
     line(indent, "if the human does nothing:");
@@ -457,7 +457,7 @@ struct Explainer {
     }
     line(indent, "robot " + abs.action_name(row->action) + " — " + abs.action_text(row->action) + ", cost " + format_value(row->cost) +
                      " (at most " + format_value(row->value) + " from here) -> " + abs.state_name(row->next));
-    human(row->next, row->next_q, h, depth - 1, indent + 1, moved);
+    human(row->next, row->next_q, h, depth - 1, opts.worst_only ? indent : indent + 1, moved);  // one branch: flat
   }
 };
 

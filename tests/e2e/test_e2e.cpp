@@ -337,3 +337,50 @@ TEST_P(ExampleDeterminism, SameBytesAcrossRunsAndThreads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleDeterminism, ::testing::Values("arch", "line"));
+
+// rsc explain's options, from the table and from the scene: --worst keeps one branch (the
+// worst-case human's, ending with the task done at E_p), --human-depth 0 shows no human
+// move, --hide-noop drops moves that change nothing; both explainers agree on every number.
+TEST(Explain, OptionsWorstHumanDepthHideNoop) {
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+  };
+  const std::string table = (tiny_out() / "tiny.rstrat").string();
+  CmdResult all = run_rsc("explain " + kTiny + " --depth 8");  // (truncated: a bushy tree)
+  CmdResult worst = run_rsc("explain " + kTiny + " --depth 50 --worst");
+  CmdResult worst_t = run_rsc("explain " + table + " --depth 50 --worst");
+  ASSERT_EQ(worst.code, 0) << worst.out;
+  ASSERT_EQ(worst_t.code, 0) << worst_t.out;
+  EXPECT_EQ(count(worst.out, "if the human"), 0u) << worst.out;
+  EXPECT_EQ(count(worst.out, "task complete"), 1u) << worst.out;
+  EXPECT_LT(count(worst.out, "\n"), count(all.out, "\n"));
+  EXPECT_EQ(count(worst.out, "the worst human"), count(worst_t.out, "the worst human"));
+  EXPECT_EQ(count(worst_t.out, "task complete"), 1u) << worst_t.out;
+  // The worst-case play costs exactly E_p: the sum of its robot steps' costs.
+  auto total = [](const std::string& text) {
+    double sum = 0;
+    for (std::size_t p = text.find(", cost "); p != std::string::npos; p = text.find(", cost ", p + 1)) {
+      sum += std::stod(text.substr(p + 7));
+    }
+    return sum;
+  };
+  const std::size_t ep = worst.out.find("value E_p = ");
+  ASSERT_NE(ep, std::string::npos);
+  const double value = std::stod(worst.out.substr(ep + 12));
+  EXPECT_NEAR(total(worst.out), value, 0.01) << worst.out;
+  EXPECT_NEAR(total(worst_t.out), value, 0.01) << worst_t.out;
+  // Table states are named like the spoiling play's: "o:loc ... | ee=...".
+  EXPECT_NE(worst_t.out.find(" | ee="), std::string::npos) << worst_t.out;
+  CmdResult none = run_rsc("explain " + kTiny + " --depth 8 --human-depth 0");
+  ASSERT_EQ(none.code, 0) << none.out;
+  EXPECT_EQ(count(none.out, "if the human moves"), 0u) << none.out;
+  EXPECT_EQ(count(none.out, "task complete"), 1u) << none.out;
+  CmdResult noop = run_rsc("explain " + kTiny + " --depth 3 --hide-noop");
+  CmdResult noop_t = run_rsc("explain " + table + " --depth 3 --hide-noop");
+  ASSERT_EQ(noop.code, 0) << noop.out;
+  CmdResult full = run_rsc("explain " + kTiny + " --depth 3");
+  EXPECT_LE(count(noop.out, "if the human moves"), count(full.out, "if the human moves"));
+  EXPECT_EQ(count(noop.out, "if the human moves"), count(noop_t.out, "if the human moves"));
+}

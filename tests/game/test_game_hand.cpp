@@ -241,5 +241,23 @@ TEST(GameHand, EmitsAreDeterministicAndWellFormed) {
   EXPECT_NE(dot.find("style=dashed"), std::string::npos);
 }
 
+// The strategy picture: a spine of one node per robot step of the nominal play, ending with
+// the task done at the play's total, and the worst human move per step in red.
+TEST(GameHand, PlayTreeFollowsTheNominalPlay) {
+  Line line;
+  GameSolution sol = line.solve(1);
+  const std::string dot = strategy_play_tree_dot(sol);
+  std::size_t spine = 0;
+  for (std::size_t p = dot.find("group=spine"); p != std::string::npos; p = dot.find("group=spine", p + 1)) ++spine;
+  // start + transit, grab, transfer, drop (13 without the human).
+  EXPECT_EQ(spine, 5u) << dot;
+  EXPECT_NE(dot.find("task complete, total 13"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("1. transit(o0,g0) 1"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("style=dashed, color=\"#c03030\""), std::string::npos) << dot;
+  EXPECT_NE(dot.find("move(o0,else)"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("E_p = 27"), std::string::npos) << dot;
+  EXPECT_EQ(dot, strategy_play_tree_dot(line.solve(1)));
+}
+
 }  // namespace
 }  // namespace rsc
