@@ -372,7 +372,7 @@ class ViewBuilder {
   }
 
   const Config& endpoint_config(std::uint32_t e) const {
-    if (e == Costmap::home_endpoint()) return cm_.home;
+    if (e == Costmap::home_endpoint() || e > cm_.pregrasp.size() || !cm_.pregrasp[e - 1]) return cm_.home;
     return *cm_.pregrasp[e - 1];
   }
 

@@ -384,3 +384,20 @@ TEST(Explain, OptionsWorstHumanDepthHideNoop) {
   EXPECT_LE(count(noop.out, "if the human moves"), count(full.out, "if the human moves"));
   EXPECT_EQ(count(noop.out, "if the human moves"), count(noop_t.out, "if the human moves"));
 }
+
+// The pictures for people: the strategy SVG is the play tree (its spine ends with the task
+// done), the scene SVG has both views, every location by name and the swept volume of a
+// motion of the nominal play with the TCP's trace.
+TEST(Compile, PicturesForPeople) {
+  const fs::path& d = tiny_out();
+  ASSERT_TRUE(fs::exists(d / "tiny.play.dot"));
+  const std::string play = slurp(d / "tiny.play.dot");
+  EXPECT_NE(play.find("group=spine"), std::string::npos) << play;
+  EXPECT_NE(play.find("task complete, total"), std::string::npos) << play;
+  EXPECT_NE(slurp(d / "tiny.strategy.svg").find("task complete, total"), std::string::npos);
+  const std::string scene = slurp(d / "tiny.scene.svg");
+  EXPECT_EQ(scene.rfind("<svg", 0), 0u);
+  for (const char* s : {"top view", "side view", "swept volume of step", "<polyline"}) EXPECT_NE(scene.find(s), std::string::npos) << s;
+  auto j = nlohmann::json::parse(slurp(d / "tiny.abstraction.json"));
+  for (const auto& l : j["locations"]) EXPECT_NE(scene.find(">" + l.get<std::string>() + "<"), std::string::npos) << l;
+}
