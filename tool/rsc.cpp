@@ -185,6 +185,10 @@ struct CompileArgs {
   bool density = false;
   bool quiet = false;
   bool view = false;
+  int play_deviations = 1;
+  int play_depth = 2;
+  int play_nodes = 120;
+  int scene_step = 0;
 };
 
 // `rsc compile --view`: the page of the directory just written (the scene is compiled
@@ -224,6 +228,10 @@ int cmd_compile(const CompileArgs& a) {
   o.force_abstraction_json = a.force_abstraction_json;
   o.max_game_nodes = a.max_states;
   o.density_check = a.density;
+  o.play_deviations = a.play_deviations;
+  o.play_depth = a.play_depth;
+  o.max_svg_nodes = static_cast<std::size_t>(a.play_nodes);
+  o.scene_svg_step = a.scene_step;
   tool::Progress progress(!a.quiet);
   o.progress = [&](std::string_view stage, std::size_t done, std::size_t total) { progress.update(stage, done, total); };
 
@@ -314,6 +322,14 @@ int main(int argc, char** argv) {
   comp->add_flag("--density-check", ca.density, "Rebuild the costmap with 2x milestones and report how costs change");
   comp->add_flag("-q,--quiet", ca.quiet, "No progress or stage figures");
   comp->add_flag("--view", ca.view, "Also write the viewer page NAME.html (as `rsc view`)");
+  comp->add_option("--play-deviations", ca.play_deviations, "Strategy SVG: worst human moves drawn at each step (default 1)")
+      ->check(CLI::Range(0, 100));
+  comp->add_option("--play-depth", ca.play_depth, "Strategy SVG: robot steps drawn after each human move (default 2)")
+      ->check(CLI::Range(0, 50));
+  comp->add_option("--play-nodes", ca.play_nodes, "Strategy SVG: node budget (default 120)")->check(CLI::Range(10, 5000));
+  comp->add_option("--scene-step", ca.scene_step,
+                   "Scene SVG: sweep the motion of this step of the nominal play (default 0: the costliest)")
+      ->check(CLI::Range(0, 1000));
 
   std::string show_path;
   auto* show = app.add_subcommand("show", "Print the header of a strategy table, checked by the runtime's loader");

@@ -236,8 +236,9 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   return c;
 }
 
-// The costliest motion of the nominal play (the human never moves), for NAME.scene.svg.
-std::optional<SceneSvgMotion> costliest_nominal_motion(const GameSolution& sol, const Costmap& cm) {
+// A motion of the nominal play (the human never moves) for NAME.scene.svg: that of robot
+// step `chosen` (1-based), or the costliest when `chosen` is 0.
+std::optional<SceneSvgMotion> nominal_motion(const GameSolution& sol, const Costmap& cm, int chosen) {
   const Abstraction& abs = sol.abstraction();
   std::optional<SceneSvgMotion> best;
   double best_cost = -1;
@@ -246,14 +247,15 @@ std::optional<SceneSvgMotion> costliest_nominal_motion(const GameSolution& sol, 
   for (int step = 1; step <= 1000 && !sol.accepting(q); ++step) {
     const std::optional<StrategyRow> row = sol.choice(s, q, sol.human_moves);
     if (!row) break;
-    if (row->roadmap >= 0 && row->argmax >= 0 && row->cost > best_cost) {
+    const bool take = chosen > 0 ? step == chosen : row->cost > best_cost;
+    if (row->roadmap >= 0 && row->argmax >= 0 && take) {
       const WitnessPair& wp = row->witnesses[static_cast<std::size_t>(row->argmax)];
       if (wp.path < cm.paths.size() && !cm.paths[wp.path].empty()) {
         best_cost = row->cost;
         best = SceneSvgMotion{cm.paths[wp.path], cm.roadmaps[static_cast<std::size_t>(row->roadmap)].shape,
                               cm.roadmaps[static_cast<std::size_t>(row->roadmap)].grasp,
                               "step " + std::to_string(step) + " of the nominal play: " + abs.action_name(row->action) +
-                                  ", cost " + format_value(row->cost) + " (the costliest motion)"};
+                                  ", cost " + format_value(row->cost) + (chosen > 0 ? "" : " (the costliest motion)")};
       }
     }
     s = row->next;
@@ -407,11 +409,13 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     // picture's source.
     PlayTreeOptions popts;
     popts.max_nodes = opts.max_svg_nodes;
+    popts.deviations = opts.play_deviations;
+    popts.depth = opts.play_depth;
     std::string play_dot = strategy_play_tree_dot(sol, popts);
     add_svg(out, stem + ".strategy.svg", play_dot, diags);
     out.add(stem + ".play.dot", std::move(play_dot));
     // Top and side views with the swept volume of the nominal play's costliest motion.
-    const std::optional<SceneSvgMotion> motion = costliest_nominal_motion(sol, *c->costmap);
+    const std::optional<SceneSvgMotion> motion = nominal_motion(sol, *c->costmap, opts.scene_svg_step);
     out.add(stem + ".scene.svg", scene_to_svg(*c->world, motion ? &*motion : nullptr));
   }
   out.add(stem + ".dfa.dot", std::move(dfa_dot));

@@ -43,6 +43,9 @@ struct CompileOptions {
   bool svg = true;                  ///< render SVGs next to the DOT files
   std::size_t max_dot_nodes = 2000; ///< nodes of the strategy graph in NAME.strategy.dot
   std::size_t max_svg_nodes = 120;  ///< node budget of the play tree drawn in NAME.strategy.svg (and NAME.play.dot)
+  int play_deviations = 1;          ///< play tree: worst human moves drawn at each step
+  int play_depth = 2;               ///< play tree: robot steps drawn after each deviation
+  int scene_svg_step = 0;           ///< NAME.scene.svg: step of the nominal play whose motion is swept (0 = the costliest)
   bool density_check = false;       ///< rebuild the costmap with 2x milestones, report change
   /// Progress of long stages (stage name, done, total); called from the calling thread.
   std::function<void(std::string_view, std::size_t, std::size_t)> progress;
