@@ -62,8 +62,6 @@ function(rsc_stage_library name)
   endif()
 endfunction()
 
-set(RSC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The project's shared/ folder (paper, LTLf cases)")
-
 add_subdirectory(runtime)
 if(RSC_RUNTIME_ONLY)
   return()

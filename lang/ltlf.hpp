@@ -2,7 +2,7 @@
 // handles (STYLE.md 1-2). A FormulaManager owns the nodes; a Formula is a cheap handle
 // whose equality is pointer equality. Smart constructors canonicalise, so two formulas
 // that differ only by flattening/ordering/idempotence/constant folding of & and | are
-// the same handle. Syntax (DESIGN.md), loosest to tightest:
+// the same handle. Syntax (docs/semantics.md), loosest to tightest:
 //   <->   ->(right)   | ||   & &&   U W (right)   R (right)   ! X X[!] WX F G (unary)
 // constants true/false, parentheses, atoms: identifiers, at(NAME, LOC), holding(NAME).
 #pragma once

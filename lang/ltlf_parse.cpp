@@ -1,4 +1,4 @@
-// Parser for the LTLf syntax of DESIGN.md ("LTLf"). An operator-precedence (shunting-yard)
+// Parser for the LTLf syntax of docs/semantics.md ("LTLf"). An operator-precedence (shunting-yard)
 // parser with explicit stacks: nothing recurses, so no input can overflow the stack; chains
 // of &, | and -> are built n-ary in one constructor call (linear time on long chains);
 // nesting beyond FormulaManager::kMaxDepth is refused with an error.

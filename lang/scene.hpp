@@ -63,7 +63,7 @@ struct Location {
   Pose pose;               ///< pose of an object's frame when it stands here
   double tolerance = 0.02; ///< m: an object whose origin is within this counts as here
   double angle_tolerance = 0.2; ///< rad, rotation about the vertical
-  /// Locations this one rests on (extension of DESIGN.md, docs/architecture.md): an object
+  /// Locations this one rests on (extension of docs/semantics.md, docs/architecture.md): an object
   /// can stand here only while each of them holds an object. Indices into Scene::locations.
   std::vector<int> supported_by;
   SrcLoc loc;
@@ -166,7 +166,7 @@ struct Scene {
   [[nodiscard]] std::vector<std::string> classes() const;
 };
 
-/// Resource limits (issue 7; docs/rscene.md "Limits"): scenes beyond them are refused with
+/// Resource limits (docs/rscene.md "Resource limits"): scenes beyond them are refused with
 /// a diagnostic naming the place, the value found, the limit and what to reduce, instead
 /// of exhausting memory or time. Generous for real workcells (the examples use a small
 /// fraction of each). The loader checks the scene's counts and file sizes; the world and

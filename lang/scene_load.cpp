@@ -564,7 +564,7 @@ std::optional<std::string> Loader::file_path(const YAML::Node& n, const SrcLoc& 
       error(vloc(n, ctx), std::string(kind) + " file " + quote(*s) + " cannot be read");
       return std::nullopt;
     }
-    // Checked before anything parses the file (issue 7: huge inputs are refused).
+    // Checked before anything parses the file (huge inputs are refused).
     const std::uintmax_t size = fs::file_size(p, ec);
     if (max_bytes > 0 && !ec && size > max_bytes) {
       limit_error(vloc(n, ctx),

@@ -23,7 +23,7 @@ namespace {
 // The strategy tree of a table, as the runtime sees it: at every robot turn the row of
 // (state, q, h), and for h > 0 the answer to every human move the table has a row for.
 // Values are recomputed from the rows: R(x, h) is the row's value, the human value
-// H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (DESIGN.md "The game").
+// H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (docs/semantics.md "The game").
 class TableExplainer {
  public:
   explicit TableExplainer(std::shared_ptr<const rt::StrategyTable> t) : t_(std::move(t)), ex_(t_) {}
@@ -70,7 +70,7 @@ class TableExplainer {
     rt::AbstractState to;
     std::uint32_t q;
   };
-  // DESIGN.md "Human actions": move(i, t) for an object not in the hand to a free location or
+  // docs/semantics.md "Human actions": move(i, t) for an object not in the hand to a free location or
   // to Else, also within Else (a move the game has, though a controller sees no change unless
   // it misaligns the hand).
   // Moves onto a location whose supports are empty have no row and are left out by callers.

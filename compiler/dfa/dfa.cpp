@@ -1,4 +1,4 @@
-// LTLf -> complete minimal DFA (DESIGN.md "LTLf"; issue 3).
+// LTLf -> complete minimal DFA (docs/semantics.md "LTLf").
 //
 // Method: formula progression with a symbolic alphabet.
 //  * A DFA state is a Boolean function, kept as a BDD, over "obligation" variables, one per

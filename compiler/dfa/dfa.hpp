@@ -1,4 +1,4 @@
-// LTLf -> complete minimal DFA (DESIGN.md "LTLf"). The alphabet is symbolic: a letter is a
+// LTLf -> complete minimal DFA (docs/semantics.md "LTLf"). The alphabet is symbolic: a letter is a
 // bit set over `atoms` (bit i = atoms[i] true); guards are stored as sets of cubes.
 #pragma once
 

@@ -1,4 +1,4 @@
-// rsc-dfa/1 JSON, DOT, and `--accepts` traces (DESIGN.md "Interchange formats").
+// rsc-dfa/1 JSON, DOT, and `--accepts` traces (docs/semantics.md "Interchange formats").
 #include "compiler/dfa/dfa_emit.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Printing and reading around a Dfa: the `rsc-dfa/1` JSON of DESIGN.md, DOT for people,
+// Printing and reading around a Dfa: the `rsc-dfa/1` JSON of docs/semantics.md, DOT for people,
 // guards in the LTLf propositional syntax, and traces written as `a,b;b;;c`.
 #pragma once
 
@@ -16,7 +16,7 @@ namespace rsc {
 /// "true" for the empty cube, "false" for no cube.
 std::string guard_to_string(const std::vector<Cube>& cubes, const std::vector<std::string>& atoms);
 
-/// The automaton in DESIGN.md's `rsc-dfa/1` format, keys in the order format, atoms,
+/// The automaton in docs/semantics.md's `rsc-dfa/1` format, keys in the order format, atoms,
 /// initial, accepting, states, edges; one edge per line; ends with a newline.
 std::string dfa_to_json(const Dfa& dfa);
 

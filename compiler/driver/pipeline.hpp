@@ -1,4 +1,4 @@
-// The pipeline of DESIGN.md, composed in one place (STYLE.md 6):
+// The pipeline of docs/semantics.md, composed in one place (STYLE.md 6):
 //   scene -> world -> costmap -> DFA -> abstraction -> game -> outputs.
 // Never prints and never exits: returns a result with a status the `rsc` tool maps to an
 // exit code, the outputs to write, and a report.

@@ -1,6 +1,6 @@
 // The abstraction IR G = (V, v0, As, Ae, F, Pi, rho) of the paper (Sec. IV-A/B, Algorithm 1),
 // with the action costs F bound to a costmap by GetCost (Sec. IV-C, Algorithms 2 and 3).
-// Semantics exactly as DESIGN.md "Abstract states", "Robot actions", "Human actions",
+// Semantics exactly as docs/semantics.md "Abstract states", "Robot actions", "Human actions",
 // "Labels", "Costmap conditions".
 //
 // Compact representation: a state is a 64-bit mixed-radix code (StateId); successors are
@@ -26,7 +26,7 @@ namespace rsc {
 /// A state of the abstraction, as its mixed-radix code (see the file comment).
 using StateId = std::uint64_t;
 
-/// Where the end-effector is (DESIGN.md "Abstract states").
+/// Where the end-effector is (docs/semantics.md "Abstract states").
 struct EndEffector {
   enum class Kind : std::uint8_t {
     Home,      ///< hand empty, home configuration
@@ -131,7 +131,7 @@ class Abstraction {
 
   [[nodiscard]] AbsState decode(StateId s) const;
   [[nodiscard]] StateId encode(const AbsState& s) const;
-  /// Validity (DESIGN.md): no two objects at one location, at most one in the hand, ee
+  /// Validity (docs/semantics.md): no two objects at one location, at most one in the hand, ee
   /// consistent with the hand; and (extension, docs/architecture.md) every occupied
   /// location's `supported_by` locations are occupied. Actions whose successor would break
   /// the support rule are not enabled, for the robot and the human alike.

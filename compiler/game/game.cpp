@@ -1,4 +1,4 @@
-// The min-max reachability game of DESIGN.md "The game" (paper Sec. V-A, its ref. [6]),
+// The min-max reachability game of docs/semantics.md "The game" (paper Sec. V-A, its ref. [6]),
 // built on the fly and solved layer by layer with a Dijkstra-style propagation.
 #include "compiler/game/game.hpp"
 

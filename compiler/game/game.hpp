@@ -1,4 +1,4 @@
-// The quantitative game of DESIGN.md "The game" (paper Sec. V-A, its reference [6]):
+// The quantitative game of docs/semantics.md "The game" (paper Sec. V-A, its reference [6]):
 // nodes (v, q, h, turn) of the product of the abstraction, the task's DFA and the human
 // budget. Built on the fly from the start node (the reachable (v, q) pairs are explored
 // first), then solved layer by layer h = 0..k with a Dijkstra-style propagation:

@@ -1,4 +1,4 @@
-// JSON, DOT and text outputs of the abstraction and the solved game (DESIGN.md formats).
+// JSON, DOT and text outputs of the abstraction and the solved game (docs/semantics.md formats).
 #include "compiler/game/game_emit.hpp"
 
 #include <algorithm>

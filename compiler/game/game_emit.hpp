@@ -1,4 +1,4 @@
-// Outputs of the game stage: the abstraction and the strategy as JSON (DESIGN.md
+// Outputs of the game stage: the abstraction and the strategy as JSON (docs/semantics.md
 // "Interchange formats": rsc-abstraction/1, rsc-strategy/1), the strategy graph as DOT,
 // and a readable explanation of the strategy (for `rsc explain`). Deterministic output.
 #pragma once
@@ -20,7 +20,7 @@ std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnosti
                                                std::uint64_t max_states = 100'000,
                                                bool force = false);
 
-/// rsc-strategy/1 exactly as DESIGN.md: format, value (null when infinite), budget,
+/// rsc-strategy/1 exactly as docs/semantics.md: format, value (null when infinite), budget,
 /// winning, human_moves, rows {state, q, h, action, cost, value} (value null when infinite).
 std::string strategy_to_json(const GameSolution& sol);
 

@@ -20,7 +20,7 @@ namespace rsc {
 
 using Config = std::vector<double>;
 
-/// A conditional cost (DESIGN.md "Costmap conditions"): valid in a state where no object
+/// A conditional cost (docs/semantics.md "Costmap conditions"): valid in a state where no object
 /// other than the one acted on stands at any location in `cond`, and, if `cond` holds an
 /// Else sample, no other object is in Else. An empty `cond` is unconditional.
 struct CostRule {

@@ -136,7 +136,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     if (opts.progress) rp.progress = [&](std::size_t d, std::size_t t) { opts.progress(stage, d, t); };
     motion::Roadmap rm = motion::build_roadmap(space, ends, rp);
     if (rm.short_of_target) {
-      // Bounded growth (issue 7): a roadmap this sparse cannot stand for the free space.
+      // Bounded growth: a roadmap this sparse cannot stand for the free space.
       std::size_t valid_endpoints = 0;
       for (std::uint32_t v : rm.endpoint_vertex) valid_endpoints += v != motion::kNoVertex ? 1 : 0;
       const std::size_t kept = rm.num_vertices() - valid_endpoints;

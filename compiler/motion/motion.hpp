@@ -77,7 +77,7 @@ std::optional<Costmap> build_costmap(const Scene& scene, const World& world, Dia
 /// Same, with positions and grasps by name and the figures of `stats` if given.
 [[nodiscard]] std::string costmap_report(const Costmap& cm, const Scene& scene, const CostmapStats* stats = nullptr);
 
-/// Result of rebuilding the costmap with twice the milestones (issue 4: costs should stop
+/// Result of rebuilding the costmap with twice the milestones (costs should stop
 /// improving noticeably when the roadmap doubles).
 struct DensityCheck {
   std::size_t compared = 0;        ///< (roadmap, a, b) entries finite in both costmaps

@@ -63,7 +63,7 @@ struct RoadmapParams {
   int threads = 1;
   CostMetric metric;
   ProgressFn progress;
-  /// Sampling attempts at most (a deterministic bound on growth, issue 7); 0 means
+  /// Sampling attempts at most (a deterministic bound on growth); 0 means
   /// limits::kSampleAttemptsPerMilestone * milestones + limits::kSampleAttemptsBase.
   std::size_t max_attempts = 0;
 };

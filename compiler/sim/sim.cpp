@@ -127,7 +127,7 @@ class ValueOracle {
   }
 
   /// HUMAN(v, q, h) = max(ROBOT(v, q, h), max over moves HUMAN(v', δ(q, ρ(v')), h-1))
-  /// (DESIGN.md "The game").
+  /// (docs/semantics.md "The game").
   [[nodiscard]] double human(const rt::AbstractState& v, std::uint32_t q, int h) {
     if (accepting(q)) return 0;
     if (sol_) return sol_->human_value(encode(v), q, h);
@@ -702,7 +702,7 @@ void Runner::random_turn() {
 }
 
 void Runner::adversarial_turn() {
-  // The spoiling strategy (DESIGN.md "The game"): at each HUMAN node, pass or move, whichever
+  // The spoiling strategy (docs/semantics.md "The game"): at each HUMAN node, pass or move, whichever
   // gives the node of greatest value; ties go to the first (pass, then the moves in order).
   while (run_.human_moves < static_cast<int>(t_.human_moves)) {
     const rt::AbstractState v = ex_.state();

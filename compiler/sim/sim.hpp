@@ -1,4 +1,4 @@
-// Closed-loop simulation of a compiled strategy (issue 6, `rsc simulate`; docs/simulate.md).
+// Closed-loop simulation of a compiled strategy (`rsc simulate`; docs/simulate.md).
 //
 // Each run plays the runtime Executive (runtime/include/rsc/executive.hpp) exactly as a
 // controller would: it is fed CONTINUOUS observations (object frame poses, joints, the held
@@ -6,7 +6,7 @@
 // motion (joint waypoints) in the continuous world, every executed segment is
 // collision-checked against the ACTUAL object poses (CollisionChecker::set_objects, the held
 // object attached), and its cost is measured with the scene's metric. A human model moves
-// objects between the robot's actions (DESIGN.md "Human actions"; paper Sec. V).
+// objects between the robot's actions (docs/semantics.md "Human actions"; paper Sec. V).
 // Motions no compiled witness serves (an object at an Else pose that is not a sample, a hand
 // where no witness starts after such a motion, a witness blocked only by off-sample objects)
 // are planned at run time (paper Sec. V-B) over a seeded PRM of the static world, lazily

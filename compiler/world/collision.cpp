@@ -1,5 +1,5 @@
 // CollisionChecker: FCL objects created once per checker and moved per query (paper Alg. 2
-// line 2: collision against static obstacles; position obstacles of DESIGN.md on demand).
+// line 2: collision against static obstacles; position obstacles of docs/semantics.md on demand).
 #include <algorithm>
 #include <cmath>
 

@@ -94,7 +94,7 @@ Geometry load_mesh(const std::string& path, const std::array<double, 3>& scale, 
     if (triangles) *triangles = it->second.triangles;
     return it->second.geom;
   }
-  // The size first: assimp reads the whole file into memory (issue 7: huge meshes are
+  // The size first: assimp reads the whole file into memory (huge meshes are
   // refused with the reason, before any work).
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);

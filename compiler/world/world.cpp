@@ -1,5 +1,5 @@
 // World::build: robot from URDF (urdfdom), collision geometry, kinematics (Eigen), positions
-// L+ and the GRASP/PLACE primitive geometry (paper Sec. IV-B/C; DESIGN.md "Costmap conditions").
+// L+ and the GRASP/PLACE primitive geometry (paper Sec. IV-B/C; docs/semantics.md "Costmap conditions").
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -529,7 +529,7 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
 
   const MeshLimits mesh_limits = MeshLimits::from(opts);
   {
-    // The URDF is parsed in memory as a whole: refuse a huge one first (issue 7).
+    // The URDF is parsed in memory as a whole: refuse a huge one first.
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(scene.robot.urdf, ec);
     if (!ec && size > opts.max_urdf_bytes) {
@@ -892,7 +892,7 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
     // A sample is kept only if no pre-grasp (= pre-place) configuration at it, with the hand
     // free or holding any object its grasp applies to, collides with an object standing at
     // another position, and no other position's such configuration collides with an object
-    // standing at it. Otherwise the hand "somewhere else" (DESIGN.md: every pre-grasp
+    // standing at it. Otherwise the hand "somewhere else" (docs/semantics.md: every pre-grasp
     // configuration) could only leave under the condition that another Else sample is
     // empty, which never holds once two objects are in Else.
     auto blocks_other_positions = [&](std::uint32_t p) {

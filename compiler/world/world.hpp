@@ -1,4 +1,4 @@
-// The world model (DESIGN.md pipeline "Scene ─▶ World"; paper Sec. IV-C): the robot from its
+// The world model (docs/semantics.md pipeline "Scene ─▶ World"; paper Sec. IV-C): the robot from its
 // URDF (urdfdom) with FCL collision geometry (meshes through assimp), forward and inverse
 // kinematics (Eigen), the static obstacles, the movable objects' shapes, the positions L+
 // (locations of interest, then sampled Else positions), and the GRASP/PLACE primitive
@@ -15,15 +15,6 @@
 //   object frame * Object::shape_pose. A grasp frame is the TCP pose relative to the shape
 //   centre, so a held object's shape centre is  TCP * grasp.frame^-1.
 // * Position p of L+: position_pose(p) is the pose of an object's frame standing there.
-//
-// Changes after first publication are listed here:
-//   01:50 UTC  added WorldOptions::pregrasp_lift (pre-grasps are raised 1 cm off the surface)
-//              and CollisionChecker::set_attached_offset (additions only).
-//   02:30 UTC  World::build also warns when the home configuration is in collision.
-//   04:50 UTC  resource limits (issue 7, additions only): WorldOptions::max_urdf_bytes,
-//              max_mesh_*, max_ik_iterations, ik_iterations, sweep_iterations; build() refuses
-//              huge URDFs/meshes and stops when the IK work budget is spent, with errors whose
-//              message starts with kResourceLimitPrefix (lang/scene.hpp).
 #pragma once
 
 #include <array>
@@ -120,7 +111,7 @@ class World {
   /// slower than the ~10 ms the restarts take). Collision is NOT checked. Tolerance
   /// 1e-7 m / 1e-7 rad. Deterministic: same arguments, same result.
   [[nodiscard]] std::optional<Config> ik(const Eigen::Isometry3d& tcp, const Config& seed) const;
-  /// The canonical solution (DESIGN.md "each (position, grasp) has one canonical joint
+  /// The canonical solution (docs/semantics.md "each (position, grasp) has one canonical joint
   /// configuration"): among all IK solutions found from home and options().canonical_restarts
   /// deterministic seeds (each joint also tried shifted by ±2π within limits), the one
   /// collision-free (self + static obstacles; with the object of shape `attached_shape` held
@@ -193,7 +184,7 @@ class World {
 };
 
 /// Collision queries for one thread (paper Alg. 2 line 2: roadmaps against static obstacles;
-/// the position obstacles of DESIGN.md "Costmap conditions" on demand). Not thread-safe;
+/// the position obstacles of docs/semantics.md "Costmap conditions" on demand). Not thread-safe;
 /// create one per thread with World::make_checker().
 class CollisionChecker {
  public:

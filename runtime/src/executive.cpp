@@ -1,5 +1,5 @@
 // The executive (docs/runtime.md): γ, DFA tracking, human-move counting, row lookup.
-// Semantics: DESIGN.md "Abstract states", "Robot actions", "Human actions", "The game".
+// Semantics: docs/semantics.md "Abstract states", "Robot actions", "Human actions", "The game".
 #include "rsc/executive.hpp"
 
 #include <algorithm>
@@ -190,7 +190,7 @@ ObserveResult Executive::observe_continuous(const ContinuousObs& obs) {
 }
 
 // The state after `b` by the human moves that explain the object changes towards `v`, the
-// moved objects, and how many differences remain unexplained (DESIGN.md "Human actions":
+// moved objects, and how many differences remain unexplained (docs/semantics.md "Human actions":
 // objects move only between L and ELSE, never in or out of the hand).
 namespace {
 struct Explanation {

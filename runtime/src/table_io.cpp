@@ -517,7 +517,7 @@ bool state_valid(const StrategyTable& t, const AbstractState& v, std::string* wh
   return *why = "bad ee kind", false;
 }
 
-// Whether `a` is enabled in `v` (DESIGN.md "Robot actions"), with canonical fields.
+// Whether `a` is enabled in `v` (docs/semantics.md "Robot actions"), with canonical fields.
 bool action_enabled(const StrategyTable& t, const AbstractState& v, const Action& a, std::string* why) {
   const std::uint32_t L = static_cast<std::uint32_t>(t.locations.size());
   const std::uint32_t G = static_cast<std::uint32_t>(t.grasps.size());

@@ -154,7 +154,7 @@ TEST(Compile, TableAgreesWithStrategyJson) {
   for (std::size_t i = 0; i < lr.table.rows.size(); ++i) {
     EXPECT_NEAR(js["rows"][i]["value"].get<double>(), lr.table.rows[i].value, 1e-9);
     EXPECT_NEAR(js["rows"][i]["cost"].get<double>(), lr.table.rows[i].cost, 1e-9);
-    // strategy.json names grab/drop bare (DESIGN.md); the runtime's readable name adds
+    // strategy.json names grab/drop bare (docs/semantics.md); the runtime's readable name adds
     // the object/location. Same action either way.
     std::string json_name = js["rows"][i]["action"].get<std::string>();
     std::string rt_name = rsc::rt::action_name(lr.table, lr.table.rows[i].action);
@@ -232,7 +232,7 @@ TEST(Compile, TrapElseSampleRedrawnAndRecorded) {
   fs::remove_all(dir);
 }
 
-// Issue 7: an exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
+// An exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
 // while growing a roadmap, with the limit named, and nothing is written.
 TEST(Limits, ExitFourWithTheReason) {
   const std::string root = RSC_SOURCE_DIR;
@@ -312,7 +312,7 @@ TEST(Explain, TableTreeAgreesWithTheGame) {
   }
 }
 
-// Issue 7: each example compiled twice, with 1 and 2 threads: every output byte for byte
+// Each example compiled twice, with 1 and 2 threads: every output byte for byte
 // the same (only the report's timings may differ), none embeds the output directory.
 class ExampleDeterminism : public ::testing::TestWithParam<const char*> {};
 

@@ -1,4 +1,4 @@
-// An independent model of DESIGN.md's abstraction and game, written from the text of the
+// An independent model of docs/semantics.md's abstraction and game, written from the text of the
 // spec for tiny instances: its own state type, its own successor and GetCost code, and a
 // bounded-horizon min-max (value with at most t robot actions, iterated in t until it no
 // longer changes). Shares no code with compiler/game.

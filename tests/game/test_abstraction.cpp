@@ -1,4 +1,4 @@
-// The abstraction IR against DESIGN.md: encoding, validity, successors and costs compared
+// The abstraction IR against docs/semantics.md: encoding, validity, successors and costs compared
 // with the independent oracle model, labels with classes, GetCost rule choice and witnesses.
 #include <gtest/gtest.h>
 

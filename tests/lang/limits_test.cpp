@@ -1,4 +1,4 @@
-// Resource limits of the scene loader (issue 7; lang/scene.hpp `limits`, docs/rscene.md
+// Resource limits of the scene loader (lang/scene.hpp `limits`, docs/rscene.md
 // "Limits"): each count is accepted at its limit and refused one past it, huge files are
 // refused by size before anything parses them (sparse files, so the test writes nothing
 // big), and the errors carry kResourceLimitPrefix. The golden tests limit_* show the

@@ -1,6 +1,8 @@
-# LTLf parser/printer/evaluator and LTLf -> DFA tests (issue 3). The cases file is read
-# from the project's shared folder (RSC_SHARED_DIR).
-set(RSC_LTLF_CASES_FILE "${RSC_SHARED_DIR}/ltlf/cases.tsv")
+# LTLf parser/printer/evaluator and LTLf -> DFA tests. cases.tsv: one formula a row,
+# `states<TAB>accepting<TAB>formula`, the size of the complete minimal DFA (sink counted) and
+# its accepting states, computed by an independent translator (a first-order encoding run
+# through MONA), not by this project.
+set(RSC_LTLF_CASES_FILE "${CMAKE_CURRENT_SOURCE_DIR}/cases.tsv")
 
 add_executable(test_ltlf test_ltlf_parse.cpp)
 target_link_libraries(test_ltlf PRIVATE rsc_lang GTest::gtest_main)

@@ -1,4 +1,4 @@
-// LTLf -> minimal DFA: the sizes of shared/ltlf/cases.tsv, agreement with the direct
+// LTLf -> minimal DFA: the sizes of tests/ltlf/cases.tsv, agreement with the direct
 // evaluator, complementation, validity, minimality (by an explicit table-filling check),
 // completeness of the guards, the rsc-dfa/1 JSON, DOT and --accepts traces.
 #include <gtest/gtest.h>

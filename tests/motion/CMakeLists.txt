@@ -11,7 +11,7 @@ target_compile_definitions(rsc_motion_costmap_tests PRIVATE RSC_EXAMPLES_DIR="${
 rsc_warnings(rsc_motion_costmap_tests)
 gtest_discover_tests(rsc_motion_costmap_tests DISCOVERY_TIMEOUT 60)
 
-# Resource limits of the motion stage (issue 7): bounded roadmap growth on toy spaces and on
+# Resource limits of the motion stage: bounded roadmap growth on toy spaces and on
 # a UR5 scene whose free space is (almost) empty.
 add_executable(rsc_motion_limits_tests limits_test.cpp)
 target_link_libraries(rsc_motion_limits_tests PRIVATE rsc_motion rsc_world rsc_lang GTest::gtest_main)

@@ -1,4 +1,4 @@
-// Bounded roadmap growth (issue 7; lang/scene.hpp `limits`): a joint space whose free part
+// Bounded roadmap growth (lang/scene.hpp `limits`): a joint space whose free part
 // is tiny makes the sampler give up after a deterministic number of attempts, and the
 // costmap stage reports it as a resource-limit error instead of sampling for a long time.
 // Toy spaces give an independent oracle (the free fraction is known analytically).

@@ -3,7 +3,7 @@
 // buffer is needed to undo a blocking human move), 2 grasps (top, side),
 // 1 Else sample, a 2-joint "robot" whose configurations are points in the plane.
 // Task: F(at(a,l1) & at(b,l0)) with the extra atom holding(block); k = 2.
-// The game follows DESIGN.md ("Abstract states", "Robot actions", "Human actions", "The
+// The game follows docs/semantics.md ("Abstract states", "Robot actions", "Human actions", "The
 // game") with its own code: enumeration, costs (GetCost = max over configuration pairs),
 // value iteration, the strategy (first minimal action in a fixed order), and the rows of
 // every ROBOT node reachable when the robot follows it.

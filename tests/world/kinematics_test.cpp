@@ -1,5 +1,5 @@
 // Forward kinematics of the example UR5 against the UR5 Denavit-Hartenberg form, and inverse
-// kinematics round trips (issue 4 "Checked by").
+// kinematics round trips.
 #include <gtest/gtest.h>
 
 #include <cmath>

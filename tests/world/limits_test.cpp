@@ -1,4 +1,4 @@
-// Resource limits of the world stage (issue 7; lang/scene.hpp `limits`, docs/rscene.md
+// Resource limits of the world stage (lang/scene.hpp `limits`, docs/rscene.md
 // "Limits"): huge meshes and URDFs are refused with the reason at the scene's place of the
 // reference, corrupt meshes are errors (never crashes), and IK work is bounded by a
 // deterministic iteration budget whose message names the query it stopped before.

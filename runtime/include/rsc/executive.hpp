@@ -1,6 +1,6 @@
 // The executive: what a robot controller calls in its loop (docs/runtime.md).
-// It maps observations to abstract states (γ, DESIGN.md "Abstract states"), tracks the DFA
-// state along the trace of abstract states (DESIGN.md "The game": every abstract state the
+// It maps observations to abstract states (γ, docs/semantics.md "Abstract states"), tracks the DFA
+// state along the trace of abstract states (docs/semantics.md "The game": every abstract state the
 // play passes through is one letter), counts human moves, and answers the strategy row.
 // C++ standard library only; never throws on bad observations (they return an error).
 #pragma once
@@ -122,7 +122,7 @@ class Executive {
   [[nodiscard]] std::uint64_t letter(const AbstractState& v) const;
   /// δ(q, letter); returns q itself if no edge matches (an incomplete DFA; flagged).
   [[nodiscard]] std::uint32_t step(std::uint32_t q, std::uint64_t letter, bool* matched = nullptr) const;
-  /// The successor of v by robot action a (DESIGN.md "Robot actions"); nullopt if not enabled.
+  /// The successor of v by robot action a (docs/semantics.md "Robot actions"); nullopt if not enabled.
   [[nodiscard]] std::optional<AbstractState> apply(const AbstractState& v, const Action& a) const;
   /// Index of v in the table's states, or -1.
   [[nodiscard]] int state_index(const AbstractState& v) const;

@@ -1,8 +1,8 @@
 // The in-memory strategy table of the runtime: what a `.rstrat` file holds (docs/rstrat.md).
-// The compiler fills it from the solved game (DESIGN.md "The game"); the runtime loads it
+// The compiler fills it from the solved game (docs/semantics.md "The game"); the runtime loads it
 // and the executive (rsc/executive.hpp) answers from it. C++ standard library only.
 //
-// Abstract states follow DESIGN.md "Abstract states": v = (loc_1 .. loc_n, ee). Object
+// Abstract states follow docs/semantics.md "Abstract states": v = (loc_1 .. loc_n, ee). Object
 // locations are encoded as one integer (see `LocCode`), the end-effector as `Ee`.
 #pragma once
 
@@ -35,7 +35,7 @@ struct LocCode {
   }
 };
 
-/// What the end-effector abstract value is (DESIGN.md "Abstract states").
+/// What the end-effector abstract value is (docs/semantics.md "Abstract states").
 enum class EeKind : std::uint8_t {
   Home = 0,      ///< hand empty, at the home configuration
   At = 1,        ///< hand empty, at the pre-grasp of grasp `grasp` for object `object`
@@ -65,7 +65,7 @@ struct AbstractState {
   friend auto operator<=>(const AbstractState&, const AbstractState&) = default;
 };
 
-/// A robot action (DESIGN.md "Robot actions"). Canonical field use, checked by the loader:
+/// A robot action (docs/semantics.md "Robot actions"). Canonical field use, checked by the loader:
 ///   transit(i,g): object = i, grasp = g, location = 0;
 ///   grab:         object, grasp = those of the state's ee = AT(i,g), location = 0;
 ///   transfer(l):  object, grasp = the held object and its grasp, location = l;
@@ -88,7 +88,7 @@ struct Action {
   friend bool operator==(const Action&, const Action&) = default;
 };
 
-/// A proposition of the task, one per DFA atom, in atom order (DESIGN.md "Labels").
+/// A proposition of the task, one per DFA atom, in atom order (docs/semantics.md "Labels").
 enum class PropKind : std::uint8_t { At = 0, Holding = 1 };
 
 struct Proposition {
@@ -121,7 +121,7 @@ struct Dfa {
   friend bool operator==(const Dfa&, const Dfa&) = default;
 };
 
-/// One strategy row: at ROBOT node (state, q, h) play `action` (DESIGN.md "The game").
+/// One strategy row: at ROBOT node (state, q, h) play `action` (docs/semantics.md "The game").
 struct Row {
   std::uint32_t state = 0;  ///< index into StrategyTable::states
   std::uint32_t q = 0;      ///< DFA state
