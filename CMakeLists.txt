@@ -46,18 +46,28 @@ function(rsc_warnings target)
   target_compile_options(${target} PRIVATE ${RSC_WARNINGS})
 endfunction()
 
-# Defines a stage library from the *.cpp files of the calling directory, with the project
-# root on its include path. `deps` are linked publicly.
+# Defines a stage library from the *.cpp files of the calling directory. `deps` are linked
+# publicly. Its include path exposes its own directory only, under its path in the source
+# tree (build/stage_include/NAME/compiler/world -> compiler/world), so a stage can include
+# the headers of the stages it links and no others: the link graph says what each stage
+# may use (scripts/check_includes.sh checks the same on the sources).
 function(rsc_stage_library name)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(inc ${PROJECT_BINARY_DIR}/stage_include/${name})
+  get_filename_component(parent ${inc}/${rel} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(NOT EXISTS ${inc}/${rel})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${inc}/${rel} SYMBOLIC)
+  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   if(srcs)
     add_library(${name} STATIC ${srcs})
-    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_include_directories(${name} PUBLIC ${inc})
     target_link_libraries(${name} PUBLIC ${ARGN})
     rsc_warnings(${name})
   else()
     add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_include_directories(${name} INTERFACE ${inc})
     target_link_libraries(${name} INTERFACE ${ARGN})
   endif()
 endfunction()

@@ -33,11 +33,20 @@ void Diagnostics::warning(SrcLoc loc, std::string message, std::string hint) {
 void Diagnostics::note(SrcLoc loc, std::string message, std::string hint) {
   items_.push_back({Severity::Note, std::move(loc), std::move(message), std::move(hint)});
 }
+void Diagnostics::limit_error(SrcLoc loc, std::string_view message, std::string hint) {
+  items_.push_back({Severity::Error, std::move(loc), std::string(kResourceLimitPrefix) + std::string(message),
+                    std::move(hint), DiagCode::ResourceLimit});
+}
 void Diagnostics::append(const Diagnostics& other) {
   items_.insert(items_.end(), other.items_.begin(), other.items_.end());
 }
 
 bool Diagnostics::has_errors() const { return error_count() > 0; }
+
+bool Diagnostics::has_error(DiagCode code) const {
+  return std::any_of(items_.begin(), items_.end(),
+                     [&](const Diagnostic& d) { return d.severity == Severity::Error && d.code == code; });
+}
 
 std::size_t Diagnostics::error_count() const {
   return static_cast<std::size_t>(std::count_if(items_.begin(), items_.end(),

@@ -212,19 +212,6 @@ inline constexpr std::size_t kSampleAttemptsBase = 10'000;
 inline constexpr std::uint64_t kMaxIkIterations = 20'000'000;
 }  // namespace limits
 
-/// Every diagnostic that reports an exceeded resource limit starts its message with this
-/// (docs/exit-codes.md: such a failure is exit code 4, not 1).
-inline constexpr std::string_view kResourceLimitPrefix = "resource limit: ";
-
-/// True if `diags` holds an error whose message starts with kResourceLimitPrefix.
-[[nodiscard]] inline bool has_resource_limit_error(const Diagnostics& diags) {
-  for (const Diagnostic& d : diags.items())
-    if (d.severity == Severity::Error && std::string_view(d.message).substr(0, kResourceLimitPrefix.size()) ==
-                                             kResourceLimitPrefix)
-      return true;
-  return false;
-}
-
 /// Everything `load_scene` needs besides the file.
 struct LoadOptions {
   bool check_files = true;  ///< require that URDF and mesh files exist and are readable

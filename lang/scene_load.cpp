@@ -222,10 +222,9 @@ class Loader {
   void error(const SrcLoc& l, std::string msg, std::string hint = {}) {
     diags.error(l, std::move(msg), std::move(hint));
   }
-  /// An exceeded resource limit (lang/scene.hpp `limits`): the message gets
-  /// kResourceLimitPrefix so the driver can tell it from other input errors.
+  /// An exceeded resource limit (lang/scene.hpp `limits`): code DiagCode::ResourceLimit.
   void limit_error(const SrcLoc& l, const std::string& msg, std::string hint) {
-    diags.error(l, std::string(kResourceLimitPrefix) + msg, std::move(hint));
+    diags.limit_error(l, msg, std::move(hint));
   }
   /// A whole number >= lo of entry `x` that must not exceed `limit` (a resource limit).
   std::optional<long long> bounded_count(const Entry& x, std::string_view what, long long lo, long long limit,

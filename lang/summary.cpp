@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "lang/text.hpp"
+
 namespace rsc {
 namespace {
 
@@ -69,23 +71,6 @@ std::string shape(const Shape& s) {
       if (s.scale != std::array<double, 3>{1, 1, 1}) out += " scale " + vec(s.scale.data(), 3);
       return out;
     }
-  }
-  return "?";
-}
-
-const char* metric(CostSpec::Metric m) {
-  switch (m) {
-    case CostSpec::Metric::L2: return "l2";
-    case CostSpec::Metric::L1: return "l1";
-    case CostSpec::Metric::Max: return "max";
-  }
-  return "?";
-}
-
-const char* algorithm(PlannerSpec::Algorithm a) {
-  switch (a) {
-    case PlannerSpec::Algorithm::StartGoal: return "start-goal";
-    case PlannerSpec::Algorithm::Recursive: return "recursive";
   }
   return "?";
 }
@@ -165,7 +150,7 @@ std::string describe_scene(const Scene& s) {
       << (objs.empty() ? std::string("no object") : join(objs)) << "\n";
   }
   o << "costs: grasp " << num(s.costs.grasp) << ", place " << num(s.costs.place) << ", per radian "
-    << num(s.costs.per_radian) << ", metric " << metric(s.costs.metric);
+    << num(s.costs.per_radian) << ", metric " << metric_name(s.costs.metric);
   if (!s.costs.joint_weights.empty()) {
     std::vector<std::string> w;
     for (double x : s.costs.joint_weights) w.push_back(num(x));
@@ -181,7 +166,7 @@ std::string describe_scene(const Scene& s) {
     o << "    " << p.atom << ": " << (objs.empty() ? std::string("no object") : join(objs)) << "\n";
   }
   const PlannerSpec& pl = s.planner;
-  o << "planner: " << algorithm(pl.algorithm) << ", " << pl.milestones << " milestones, " << pl.neighbors
+  o << "planner: " << algorithm_name(pl.algorithm) << ", " << pl.milestones << " milestones, " << pl.neighbors
     << " neighbors, seed " << pl.seed << ", resolution " << num(pl.resolution) << " rad, threads "
     << (pl.threads == 0 ? std::string("all") : std::to_string(pl.threads)) << ", ik timeout " << num(pl.ik_timeout)
     << " s\n";

@@ -20,6 +20,8 @@ done
 JOBS=${RSC_JOBS:-$(nproc)}
 t0=$(date +%s)
 bash scripts/setup.sh
+echo "== include check"
+bash scripts/check_includes.sh
 bash scripts/build.sh
 echo "== tests (Release)"
 (cd "${RSC_BUILD_DIR:-build}" && ctest --output-on-failure -j "$JOBS" -E '^fuzz\.' "${args[@]}")

@@ -15,6 +15,7 @@
 #include "rsc/executive.hpp"
 #include "rsc/strategy_table.hpp"
 #include "tool/commands.hpp"
+#include "tool/common.hpp"
 
 namespace rsc::tool {
 
@@ -176,17 +177,13 @@ class TableExplainer {
 };
 
 int explain_table(const std::string& path, int depth) {
-  rt::LoadResult lr = rt::load_table_file(path);
-  if (!lr.ok()) {
-    std::fprintf(stderr, "%s: error: strategy table refused (%s): %s\n", path.c_str(), rt::to_string(lr.error),
-                 lr.message.c_str());
-    return 6;
-  }
-  auto table = std::make_shared<const rt::StrategyTable>(std::move(lr.table));
+  Exit e = Exit::Ok;
+  auto table = load_table(path, e);
+  if (!table) return code(e);
   std::cout << rt::describe_table(*table) << "\n";
   TableExplainer ex(table);
   std::cout << ex.run(depth);
-  return table->winning ? 0 : 3;
+  return code(table->winning ? Exit::Ok : Exit::NotWinning);
 }
 
 }  // namespace
@@ -197,11 +194,10 @@ int cmd_explain(const ExplainArgs& args) {
   SourceMap sources;
   CompileOptions opts;
   std::unique_ptr<Compiled> c = compile_in_memory(args.input, opts, diags, sources);
-  diags.sort();
-  std::fputs(diags.render(sources).c_str(), stderr);
-  if (!c->solution) return c->status == CompileResult::Status::ResourceLimit ? 4 : 1;
+  print_diags(diags, sources);
+  if (!c->solution) return code(exit_for(c->status));
   std::cout << explain_strategy(*c->solution, args.depth);
-  return c->solution->winning ? 0 : 3;
+  return code(c->solution->winning ? Exit::Ok : Exit::NotWinning);
 }
 
 }  // namespace rsc::tool

@@ -20,31 +20,17 @@
 #include "lang/summary.hpp"
 #include "rsc/strategy_table.hpp"
 #include "tool/commands.hpp"
+#include "tool/common.hpp"
 #include "tool/progress.hpp"
 
 namespace {
 
 using namespace rsc;
 
-enum Exit : int {
-  kOk = 0,
-  kInput = 1,
-  kUsage = 2,
-  kNotWinning = 3,
-  kResource = 4,
-  kOutput = 5,
-  kBadTable = 6,
-  kViolations = 7,
-  kInternal = 70,
-};
-
-void print_diags(Diagnostics& diags, const SourceMap& sources) {
-  diags.sort();
-  std::string text = diags.render(sources);
-  if (!text.empty()) std::fputs(text.c_str(), stderr);
-  std::size_t errors = diags.error_count();
-  if (errors > 0) std::fprintf(stderr, "%zu error%s\n", errors, errors == 1 ? "" : "s");
-}
+using tool::code;
+using tool::Exit;
+using tool::exit_for;
+using tool::print_diags;
 
 int cmd_check(const std::string& path) {
   Diagnostics diags;
@@ -53,16 +39,16 @@ int cmd_check(const std::string& path) {
   std::optional<Scene> scene = load_scene(path, fm, diags, sources);
   if (!scene) {
     print_diags(diags, sources);
-    return has_resource_limit_error(diags) ? kResource : kInput;
+    return code(exit_for(failure_status(diags)));
   }
   WorldOptions wopts;
   wopts.compute_grasps = false;
   std::unique_ptr<World> world = World::build(*scene, diags, wopts);
   print_diags(diags, sources);
-  if (!world) return has_resource_limit_error(diags) ? kResource : kInput;
+  if (!world) return code(exit_for(failure_status(diags)));
   std::cout << describe_scene(*scene) << describe_world(*world);
   std::cout << "ok: " << path << " is a valid scene\n";
-  return kOk;
+  return code(Exit::Ok);
 }
 
 struct DfaArgs {
@@ -84,13 +70,13 @@ int cmd_dfa(const DfaArgs& a) {
   int sources_given = (!a.formula.empty()) + (!a.file.empty()) + (!a.scene.empty());
   if (sources_given != 1) {
     std::fprintf(stderr, "rsc dfa: give exactly one of FORMULA, --file F or --scene S\n");
-    return kUsage;
+    return code(Exit::Usage);
   }
   if (!a.scene.empty()) {
     std::optional<Scene> scene = load_scene(a.scene, fm, diags, sources);
     if (!scene) {
       print_diags(diags, sources);
-      return kInput;
+      return code(exit_for(failure_status(diags)));
     }
     f = scene->task.formula;
     title = scene->name + " task";
@@ -99,7 +85,7 @@ int cmd_dfa(const DfaArgs& a) {
     if (!a.file.empty()) {
       if (!read_file(a.file, text)) {
         std::fprintf(stderr, "%s: error: cannot read the file\n", a.file.c_str());
-        return kInput;
+        return code(Exit::Input);
       }
       name = a.file;
       title = std::filesystem::path(a.file).stem().string();
@@ -108,24 +94,24 @@ int cmd_dfa(const DfaArgs& a) {
     ParseResult pr = parse_ltlf(text, fm, diags, {name, 1, 1});
     if (pr.formula.is_null() || diags.has_errors()) {
       print_diags(diags, sources);
-      return kInput;
+      return code(Exit::Input);
     }
     f = pr.formula;
   }
   Dfa dfa = build_dfa(f, fm, diags);
   print_diags(diags, sources);
-  if (dfa.num_states == 0) return kResource;
+  if (dfa.num_states == 0) return code(exit_for(failure_status(diags)));
 
   if (a.accepts_given) {
     std::string err;
     auto trace = parse_trace(a.accepts, dfa, &err);
     if (!trace) {
       std::fprintf(stderr, "<trace>: error: %s\n", err.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
     bool ok = dfa.accepts(*trace);
     std::cout << (ok ? "accepted" : "rejected") << "\n";
-    return ok ? kOk : kInput;
+    return ok ? code(Exit::Ok) : code(Exit::Input);
   }
 
   std::string out;
@@ -143,17 +129,17 @@ int cmd_dfa(const DfaArgs& a) {
       auto svg = render_svg(out, &err);
       if (!svg) {
         std::fprintf(stderr, "rsc dfa: %s\n", err.c_str());
-        return kInternal;
+        return code(Exit::Internal);
       }
       out = std::move(*svg);
     }
   } else {
     std::fprintf(stderr, "rsc dfa: unknown format `%s` (use text, json, dot or svg)\n", a.format.c_str());
-    return kUsage;
+    return code(Exit::Usage);
   }
   if (a.output.empty()) {
     std::cout << out;
-    return kOk;
+    return code(Exit::Ok);
   }
   std::filesystem::path p(a.output);
   OutputSet set(p.has_parent_path() ? p.parent_path().string() : ".");
@@ -161,9 +147,9 @@ int cmd_dfa(const DfaArgs& a) {
   Diagnostics wd;
   if (!set.commit(wd)) {
     print_diags(wd, sources);
-    return kOutput;
+    return code(Exit::Output);
   }
-  return kOk;
+  return code(Exit::Ok);
 }
 
 struct CompileArgs {
@@ -180,7 +166,7 @@ struct CompileArgs {
   bool no_svg = false;
   bool no_abstraction_json = false;
   bool force_abstraction_json = false;
-  std::uint64_t max_states = 400'000'000;
+  std::uint64_t max_states = CompileOptions{}.max_game_nodes;
   bool density = false;
   bool quiet = false;
 };
@@ -192,7 +178,7 @@ int cmd_compile(const CompileArgs& a) {
   else if (a.stop_after == "costmap") o.stop_after = StopAfter::Costmap;
   else {
     std::fprintf(stderr, "rsc compile: --stop-after takes `costmap`\n");
-    return kUsage;
+    return code(Exit::Usage);
   }
   if (!a.algorithm.empty()) o.algorithm = a.algorithm;
   o.seed = a.seed;
@@ -217,34 +203,23 @@ int cmd_compile(const CompileArgs& a) {
   if (!a.quiet && !r.stages.empty()) {
     for (const StageFigure& s : r.stages) std::fprintf(stdout, "  %-10s %8.3f s  %s\n", s.stage.c_str(), s.seconds, s.sizes.c_str());
   }
-  switch (r.status) {
-    case CompileResult::Status::Ok:
-      std::cout << r.summary;
-      for (const std::string& w : r.written) std::cout << "  wrote " << w << "\n";
-      return kOk;
-    case CompileResult::Status::NotWinning:
-      std::cout << r.summary;
-      if (!r.why.empty()) std::cout << r.why;
-      for (const std::string& w : r.written) std::cout << "  wrote " << w << " (marked not winning)\n";
-      if (r.written.empty()) std::cout << "no outputs written (use --allow-losing to write the table anyway)\n";
-      return kNotWinning;
-    case CompileResult::Status::InputError: return kInput;
-    case CompileResult::Status::ResourceLimit: return kResource;
-    case CompileResult::Status::OutputError: return kOutput;
+  if (r.status == CompileResult::Status::Ok || r.status == CompileResult::Status::NotWinning) {
+    const bool winning = r.status == CompileResult::Status::Ok;
+    std::cout << r.summary;
+    if (!winning && !r.why.empty()) std::cout << r.why;
+    if (!a.quiet)
+      for (const std::string& w : r.written) std::cout << "  wrote " << w << (winning ? "" : " (marked not winning)") << "\n";
+    if (!winning && r.written.empty()) std::cout << "no outputs written (use --allow-losing to write the table anyway)\n";
   }
-  return kInternal;
+  return code(exit_for(r.status));
 }
 
 int cmd_show(const std::string& path) {
-  rt::LoadResult lr = rt::load_table_file(path);
-  if (!lr.ok()) {
-    std::fprintf(stderr, "%s: error: strategy table refused (%s): %s\n", path.c_str(), rt::to_string(lr.error),
-                 lr.message.c_str());
-    std::fprintf(stderr, "  hint: recompile the scene with `rsc compile`; never run a table the loader refused\n");
-    return kBadTable;
-  }
-  std::cout << rt::describe_table(lr.table);
-  return kOk;
+  Exit e = Exit::Ok;
+  auto table = tool::load_table(path, e);
+  if (!table) return code(e);
+  std::cout << rt::describe_table(*table);
+  return code(Exit::Ok);
 }
 
 }  // namespace
@@ -278,8 +253,10 @@ int main(int argc, char** argv) {
   comp->add_option("--algorithm", ca.algorithm, "Override planner.algorithm: recursive | start-goal")
       ->check(CLI::IsMember({"recursive", "start-goal"}));
   comp->add_option("--seed", ca.seed, "Override planner.seed");
-  comp->add_option("--milestones", ca.milestones, "Override planner.milestones")->check(CLI::Range(10, 1000000));
-  comp->add_option("-k,--human-moves", ca.k, "Override task.human_moves")->check(CLI::Range(0, 1000));
+  comp->add_option("--milestones", ca.milestones, "Override planner.milestones")
+      ->check(CLI::Range(1, static_cast<int>(limits::kMaxMilestones)));
+  comp->add_option("-k,--human-moves", ca.k, "Override task.human_moves")
+      ->check(CLI::Range(0, static_cast<int>(limits::kMaxHumanMoves)));
   comp->add_option("-E,--budget", ca.budget, "Override task.budget")->check(CLI::PositiveNumber);
   comp->add_option("-j,--threads", ca.threads, "Worker threads (0 = all cores; results do not depend on it)")
       ->check(CLI::Range(0, 256));
@@ -287,10 +264,12 @@ int main(int argc, char** argv) {
   comp->add_flag("--no-svg", ca.no_svg, "Do not render SVGs");
   comp->add_flag("--no-abstraction-json", ca.no_abstraction_json, "Do not write NAME.abstraction.json");
   comp->add_flag("--force-abstraction-json", ca.force_abstraction_json, "Write NAME.abstraction.json however large");
-  comp->add_option("--max-states", ca.max_states, "Refuse games estimated above this many nodes")
+  comp->add_option("--max-states", ca.max_states,
+                   "Refuse games estimated above this many nodes (default " + std::to_string(ca.max_states) +
+                       ", about 45 bytes each)")
       ->check(CLI::PositiveNumber);
   comp->add_flag("--density-check", ca.density, "Rebuild the costmap with 2x milestones and report how costs change");
-  comp->add_flag("-q,--quiet", ca.quiet, "No progress or stage figures");
+  comp->add_flag("-q,--quiet", ca.quiet, "Print only diagnostics and the outcome: no progress, stage figures or written files");
 
   std::string show_path;
   auto* show = app.add_subcommand("show", "Print the header of a strategy table, checked by the runtime's loader");
@@ -309,7 +288,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
-    return rc == 0 ? kOk : kUsage;
+    return rc == 0 ? code(Exit::Ok) : code(Exit::Usage);
   }
   try {
     if (*check) return cmd_check(check_path);
@@ -323,7 +302,7 @@ int main(int argc, char** argv) {
     if (*simulate) return tool::cmd_simulate(sim);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rsc: internal error: %s\n", e.what());
-    return kInternal;
+    return code(Exit::Internal);
   }
-  return kUsage;
+  return code(Exit::Usage);
 }

@@ -19,20 +19,11 @@
 #include "lang/scene.hpp"
 #include "rsc/strategy_table.hpp"
 #include "tool/commands.hpp"
+#include "tool/common.hpp"
 
 namespace rsc::tool {
 
 namespace {
-
-enum Exit : int { kOk = 0, kInput = 1, kUsage = 2, kNotWinning = 3, kResource = 4, kOutput = 5, kBadTable = 6, kViolations = 7 };
-
-void print_diags(Diagnostics& diags, const SourceMap& sources) {
-  diags.sort();
-  std::string text = diags.render(sources);
-  if (!text.empty()) std::fputs(text.c_str(), stderr);
-  std::size_t errors = diags.error_count();
-  if (errors > 0) std::fprintf(stderr, "%zu error%s\n", errors, errors == 1 ? "" : "s");
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -81,36 +72,33 @@ int cmd_simulate(const SimulateArgs& args) {
   if (ends_with(args.input, ".rstrat")) {
     if (args.scene.empty()) {
       std::fprintf(stderr, "rsc simulate: a .rstrat input needs --scene SCENE (its geometry)\n");
-      return kUsage;
+      return code(Exit::Usage);
     }
-    rt::LoadResult lr = rt::load_table_file(args.input);
-    if (!lr.ok()) {
-      std::fprintf(stderr, "%s: error: strategy table refused (%s): %s\n", args.input.c_str(), rt::to_string(lr.error),
-                   lr.message.c_str());
-      return kBadTable;
-    }
-    table = std::make_shared<const rt::StrategyTable>(std::move(lr.table));
+    Exit e = Exit::Ok;
+    table = load_table(args.input, e);
+    if (!table) return code(e);
     scene_holder = load_scene(args.scene, fm, diags, sources);
     if (!scene_holder) {
       print_diags(diags, sources);
-      return kInput;
+      return code(exit_for(failure_status(diags)));
     }
-    // Else sample draws the compiler skipped (parameter `else_excluded`, "x,y,z;x,y,z"):
-    // skip them too, so that the world is the one the table was compiled for.
+    // Else sample draws the compiler skipped (table parameter `else_excluded`): skip them
+    // too, so that the world is the one the table was compiled for.
     WorldOptions wopts;
     for (const auto& [k, v] : table->parameters) {
-      if (k != "else_excluded") continue;
-      std::istringstream items(v);
-      std::string item;
-      while (std::getline(items, item, ';')) {
-        std::array<double, 3> x{};
-        if (std::sscanf(item.c_str(), "%lf,%lf,%lf", &x[0], &x[1], &x[2]) == 3) wopts.else_excluded.push_back(x);
+      if (k != kElseExcludedParameter) continue;
+      auto xs = decode_else_excluded(v);
+      if (!xs) {
+        std::fprintf(stderr, "%s: error: the table parameter `%s` is malformed: `%s`\n", args.input.c_str(),
+                     std::string(kElseExcludedParameter).c_str(), v.c_str());
+        return code(Exit::BadTable);
       }
+      wopts.else_excluded = std::move(*xs);
     }
     world_holder = World::build(*scene_holder, diags, wopts);
     if (!world_holder) {
       print_diags(diags, sources);
-      return kInput;
+      return code(exit_for(failure_status(diags)));
     }
     scene = &*scene_holder;
     world = world_holder.get();
@@ -122,16 +110,12 @@ int cmd_simulate(const SimulateArgs& args) {
     co.threads = args.threads;
     co.svg = false;
     compiled = compile_in_memory(args.input, co, diags, sources);
-    switch (compiled->status) {
-      case CompileResult::Status::Ok: break;
-      case CompileResult::Status::NotWinning:
-        print_diags(diags, sources);
-        std::fprintf(stderr, "rsc simulate: %s has no winning strategy (E_p = %g > E); nothing to simulate\n",
-                     args.input.c_str(), compiled->solution ? compiled->solution->value : 0.0);
-        return kNotWinning;
-      case CompileResult::Status::InputError:
-      case CompileResult::Status::OutputError: print_diags(diags, sources); return kInput;
-      case CompileResult::Status::ResourceLimit: print_diags(diags, sources); return kResource;
+    if (compiled->status != CompileResult::Status::Ok) {
+      print_diags(diags, sources);
+      if (compiled->status == CompileResult::Status::NotWinning)
+        std::fprintf(stderr, "rsc simulate: %s has no winning strategy (E_p = %s > E); nothing to simulate\n",
+                     args.input.c_str(), compiled->solution ? format_value(compiled->solution->value).c_str() : "inf");
+      return code(exit_for(compiled->status));
     }
     scene = &*compiled->scene;
     world = compiled->world.get();
@@ -139,7 +123,7 @@ int cmd_simulate(const SimulateArgs& args) {
     auto t = make_strategy_table(*scene, *compiled->costmap, compiled->dfa, *solution, {}, diags);
     if (!t) {
       print_diags(diags, sources);
-      return kInput;
+      return code(Exit::Input);
     }
     table = std::make_shared<const rt::StrategyTable>(std::move(*t));
   }
@@ -153,25 +137,25 @@ int cmd_simulate(const SimulateArgs& args) {
     std::string text;
     if (!read_file(file, text)) {
       std::fprintf(stderr, "%s: error: cannot read the human script\n", file.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
     sources.add(file, text);
     auto script = parse_human_script(text, file, *scene, diags);
     if (!script) {
       print_diags(diags, sources);
-      return kInput;
+      return code(Exit::Input);
     }
     so.human.kind = HumanModel::Kind::Scripted;
     so.human.script = std::move(*script);
   } else {
     std::fprintf(stderr, "rsc simulate: unknown human model `%s` (random, adversarial or scripted:FILE)\n",
                  args.human.c_str());
-    return kUsage;
+    return code(Exit::Usage);
   }
 
   std::optional<SimReport> rep = simulate(*scene, *world, table, solution, so, diags);
   print_diags(diags, sources);
-  if (!rep) return kInput;
+  if (!rep) return code(Exit::Input);
 
   if (args.quiet) {
     std::string s = rep->text;
@@ -190,11 +174,11 @@ int cmd_simulate(const SimulateArgs& args) {
   Diagnostics wd;
   if (!out.commit(wd)) {
     print_diags(wd, sources);
-    return kOutput;
+    return code(Exit::Output);
   }
   if (!args.quiet)
     for (const std::string& p : out.paths()) std::cout << "  wrote " << p << "\n";
-  return rep->violations > 0 ? kViolations : kOk;
+  return rep->violations > 0 ? code(Exit::Violations) : code(Exit::Ok);
 }
 
 }  // namespace rsc::tool

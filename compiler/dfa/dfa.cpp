@@ -328,11 +328,11 @@ Dfa build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOption
       }
       if (state_of(n) != kUnset) continue;
       if (delta.size() >= opts.max_states) {
-        diags.error({}, "the DFA has more than " + std::to_string(opts.max_states) + " states; giving up");
+        diags.limit_error({}, "the DFA has more than " + std::to_string(opts.max_states) + " states; giving up");
         return Dfa{};
       }
       if (P.bdd.size() > opts.max_bdd_nodes) {
-        diags.error({}, "the DFA construction exceeds " + std::to_string(opts.max_bdd_nodes) +
+        diags.limit_error({}, "the DFA construction exceeds " + std::to_string(opts.max_bdd_nodes) +
                             " BDD nodes (after " + std::to_string(delta.size()) + " states); giving up");
         return Dfa{};
       }

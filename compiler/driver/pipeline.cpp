@@ -17,6 +17,7 @@
 #include "compiler/motion/motion.hpp"
 #include "compiler/world/world.hpp"
 #include "lang/scene.hpp"
+#include "lang/text.hpp"
 #include "rsc/strategy_table.hpp"
 
 namespace rsc {
@@ -26,30 +27,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string fmt(double v, int prec = 3) {
-  if (std::isinf(v)) return "inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
-  return buf;
-}
-
-const char* algorithm_name(PlannerSpec::Algorithm a) {
-  switch (a) {
-    case PlannerSpec::Algorithm::StartGoal: return "start-goal";
-    case PlannerSpec::Algorithm::Recursive: return "recursive";
-  }
-  return "recursive";
-}
-
-const char* metric_name(CostSpec::Metric m) {
-  switch (m) {
-    case CostSpec::Metric::L2: return "l2";
-    case CostSpec::Metric::L1: return "l1";
-    case CostSpec::Metric::Max: return "max";
-  }
-  return "l2";
-}
 
 /// A free-hand endpoint at an Else sample that no path leaves unconditionally.
 struct TrapSample {
@@ -86,17 +63,6 @@ std::string xy_text(const Eigen::Isometry3d& pose) {
   return buf;
 }
 
-/// "x,y,z;x,y,z" with round-trip precision: the redrawn Else samples, echoed into the table
-/// so that `rsc simulate T.rstrat --scene S` rebuilds the same world.
-std::string excluded_text(const std::vector<std::array<double, 3>>& xs) {
-  std::string s;
-  for (const auto& x : xs) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s%.17g,%.17g,%.17g", s.empty() ? "" : ";", x[0], x[1], x[2]);
-    s += buf;
-  }
-  return s;
-}
 
 // Every parameter that influenced the result (STYLE.md 7), echoed into the report and the
 // strategy table's header.
@@ -107,15 +73,23 @@ std::vector<std::pair<std::string, std::string>> parameters_of(const Scene& s, i
   p.emplace_back("seed", std::to_string(s.planner.seed));
   p.emplace_back("milestones", std::to_string(s.planner.milestones));
   p.emplace_back("neighbors", std::to_string(s.planner.neighbors));
-  p.emplace_back("resolution", fmt(s.planner.resolution, 6));
+  p.emplace_back("resolution", format_fixed(s.planner.resolution, 6));
   p.emplace_back("else_samples", std::to_string(s.else_region ? s.else_region->samples : 0));
-  p.emplace_back("cost.grasp", fmt(s.costs.grasp, 6));
-  p.emplace_back("cost.place", fmt(s.costs.place, 6));
-  p.emplace_back("cost.per_radian", fmt(s.costs.per_radian, 6));
+  p.emplace_back("cost.grasp", format_fixed(s.costs.grasp, 6));
+  p.emplace_back("cost.place", format_fixed(s.costs.place, 6));
+  p.emplace_back("cost.per_radian", format_fixed(s.costs.per_radian, 6));
   p.emplace_back("cost.metric", metric_name(s.costs.metric));
-  p.emplace_back("budget", fmt(s.task.budget, 6));
+  p.emplace_back("budget", format_fixed(s.task.budget, 6));
   p.emplace_back("human_moves", std::to_string(s.task.human_moves));
-  if (!else_excluded.empty()) p.emplace_back("else_excluded", excluded_text(else_excluded));
+  // Joint weights change every motion cost; echoed when they are not the default (all 1).
+  bool weighted = false;
+  for (double w : s.costs.joint_weights) weighted = weighted || w != 1.0;
+  if (weighted) {
+    std::string ws;
+    for (double w : s.costs.joint_weights) ws += (ws.empty() ? "" : ",") + format_fixed(w, 6);
+    p.emplace_back("cost.joint_weights", ws);
+  }
+  if (!else_excluded.empty()) p.emplace_back(std::string(kElseExcludedParameter), encode_else_excluded(else_excluded));
   (void)threads;  // results are identical for any thread count, so it is not echoed
   return p;
 }
@@ -133,6 +107,40 @@ bool add_svg(OutputSet& out, const std::string& name, const std::string& dot, Di
 
 }  // namespace
 
+CompileResult::Status failure_status(const Diagnostics& diags) {
+  return has_resource_limit_error(diags) ? CompileResult::Status::ResourceLimit : CompileResult::Status::InputError;
+}
+
+std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs) {
+  std::string s;
+  for (const auto& x : xs) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%.17g,%.17g,%.17g", s.empty() ? "" : ";", x[0], x[1], x[2]);
+    s += buf;
+  }
+  return s;
+}
+
+std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text) {
+  std::vector<std::array<double, 3>> out;
+  if (!text.empty() && text.back() == ';') return std::nullopt;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(';', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(at, end - at);
+    std::array<double, 3> x{};
+    int used = 0;
+    if (std::sscanf(item.c_str(), "%lf,%lf,%lf%n", &x[0], &x[1], &x[2], &used) != 3 ||
+        static_cast<std::size_t>(used) != item.size() || !std::isfinite(x[0]) || !std::isfinite(x[1]) ||
+        !std::isfinite(x[2]))
+      return std::nullopt;
+    out.push_back(x);
+    at = end + 1;
+  }
+  return out;
+}
+
 namespace {
 
 /// One run of the stages, with the Else sample draws `else_excluded` skipped.
@@ -144,25 +152,50 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   auto stage = [&](const std::string& name, Clock::time_point t0, std::string sizes) {
     c->stages.push_back({name, since(t0), std::move(sizes)});
   };
-  auto fail = [&](CompileResult::Status st) {
-    // A scene, world or costmap failure because a resource limit was exceeded is exit 4.
-    if (st == CompileResult::Status::InputError && has_resource_limit_error(diags)) st = CompileResult::Status::ResourceLimit;
-    c->status = st;
+  // Every stage fails the same way: errors in `diags`, whose codes say why.
+  auto fail = [&]() {
+    c->status = failure_status(diags);
     return std::move(c);
   };
 
   // --- scene
   auto t0 = Clock::now();
   c->scene = load_scene(path, c->fm, diags, sources);
-  if (!c->scene) return fail(CompileResult::Status::InputError);
+  if (!c->scene) return fail();
   Scene& scene = *c->scene;
   if (opts.algorithm) {
     if (*opts.algorithm == "recursive") scene.planner.algorithm = PlannerSpec::Algorithm::Recursive;
     else if (*opts.algorithm == "start-goal") scene.planner.algorithm = PlannerSpec::Algorithm::StartGoal;
     else {
       diags.error({"--algorithm", 0, 0}, "unknown algorithm `" + *opts.algorithm + "`", "use recursive or start-goal");
-      return fail(CompileResult::Status::InputError);
+      return fail();
     }
+  }
+  // Overrides are checked against the same limits as the scene keys, at the flag.
+  if (opts.milestones && *opts.milestones < 1) {
+    diags.error({"--milestones", 0, 0}, "`--milestones` must be at least 1, not " + std::to_string(*opts.milestones));
+    return fail();
+  }
+  if (opts.milestones && *opts.milestones > limits::kMaxMilestones) {
+    diags.limit_error({"--milestones", 0, 0},
+                      "`--milestones` is " + std::to_string(*opts.milestones) + "; the limit is " +
+                          std::to_string(limits::kMaxMilestones),
+                      "2000 (the default) to 20000 milestones suffice for a 6-joint arm");
+    return fail();
+  }
+  if (opts.human_moves && *opts.human_moves < 0) {
+    diags.error({"--human-moves", 0, 0}, "the number of human moves k must not be negative, not " +
+                                             std::to_string(*opts.human_moves));
+    return fail();
+  }
+  if (opts.human_moves && *opts.human_moves > limits::kMaxHumanMoves) {
+    diags.limit_error({"--human-moves", 0, 0}, "`--human-moves` is " + std::to_string(*opts.human_moves) +
+                                                   "; the limit is " + std::to_string(limits::kMaxHumanMoves));
+    return fail();
+  }
+  if (opts.budget && !(*opts.budget > 0 && std::isfinite(*opts.budget))) {
+    diags.error({"--budget", 0, 0}, "the budget E must be a finite number greater than 0");
+    return fail();
   }
   if (opts.seed) scene.planner.seed = *opts.seed;
   if (opts.milestones) scene.planner.milestones = *opts.milestones;
@@ -175,7 +208,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   // --- DFA (cheap; first, so a bad task fails before motion planning)
   t0 = Clock::now();
   c->dfa = build_dfa(scene.task.formula, c->fm, diags);
-  if (c->dfa.num_states == 0) return fail(CompileResult::Status::ResourceLimit);
+  if (c->dfa.num_states == 0) return fail();
   stage("dfa", t0, std::to_string(c->dfa.num_states) + " states, " + std::to_string(c->dfa.accepting_count()) +
                        " accepting, " + std::to_string(c->dfa.atoms.size()) + " atoms");
 
@@ -185,7 +218,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   WorldOptions wopts;
   wopts.else_excluded = else_excluded;
   c->world = World::build(scene, diags, wopts);
-  if (!c->world) return fail(CompileResult::Status::InputError);
+  if (!c->world) return fail();
   if (opts.progress) opts.progress("world", 1, 1);
   const World& world = *c->world;
   stage("world", t0, std::to_string(world.dof()) + " joints, " + std::to_string(world.num_positions()) +
@@ -199,7 +232,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   copts.progress = opts.progress;
   copts.stats = &c->costmap_stats;
   c->costmap = build_costmap(scene, world, diags, copts);
-  if (!c->costmap) return fail(CompileResult::Status::InputError);
+  if (!c->costmap) return fail();
   std::size_t milestones = 0, edges = 0, checks = 0, rules = 0;
   for (const RoadmapInfo& r : c->costmap->roadmaps) {
     milestones += r.milestones;
@@ -219,12 +252,12 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   // --- abstraction and game
   t0 = Clock::now();
   c->abstraction = std::make_unique<Abstraction>(scene, *c->costmap, c->dfa, diags);
-  if (!c->abstraction->ok()) return fail(CompileResult::Status::InputError);
+  if (!c->abstraction->ok()) return fail();
   GameOptions gopts = GameOptions::from_scene(scene);
   gopts.max_game_nodes = opts.max_game_nodes;
   if (opts.progress) opts.progress("game", 0, 1);
   c->solution = solve_game(*c->abstraction, gopts, diags);
-  if (!c->solution) return fail(CompileResult::Status::ResourceLimit);
+  if (!c->solution) return fail();
   if (opts.progress) opts.progress("game", 1, 1);
   const GameStats& gs = c->solution->stats;
   stage("game", t0, std::to_string(gs.states) + " abstract states, " + std::to_string(gs.product) +
@@ -299,7 +332,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     auto dc = costmap_density_check(scene, *c->world, costmap, diags, dopts);
     if (dc) {
       density_text = "density check (2x milestones): " + std::to_string(dc->compared) + " costs compared, mean change " +
-                     fmt(100 * dc->mean_rel_change, 2) + "%, max " + fmt(100 * dc->max_rel_change, 2) + "%, " +
+                     format_fixed(100 * dc->mean_rel_change, 2) + "%, max " + format_fixed(100 * dc->max_rel_change, 2) + "%, " +
                      std::to_string(dc->only_dense) + " found only with 2x, " + std::to_string(dc->only_base) +
                      " lost with 2x\n";
     }
@@ -342,9 +375,9 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
 
   // --- outputs
   auto t0 = Clock::now();
-  std::string outcome = std::string(sol.winning ? "WINNING" : "NOT WINNING") + ": E_p = " + fmt(sol.value) +
+  std::string outcome = std::string(sol.winning ? "WINNING" : "NOT WINNING") + ": E_p = " + format_fixed(sol.value) +
                         (sol.winning ? " <= E = " : (std::isinf(sol.value) ? " (the task cannot be guaranteed), E = " : " > E = ")) +
-                        fmt(scene.task.budget) + " with k = " + std::to_string(scene.task.human_moves) + " human moves";
+                        format_fixed(scene.task.budget) + " with k = " + std::to_string(scene.task.human_moves) + " human moves";
   if (!sol.winning) res.why = explain_strategy(sol, 0);
   if (!sol.winning && !opts.allow_losing) {
     res.status = CompileResult::Status::NotWinning;
@@ -366,6 +399,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     } else {
       for (Diagnostic d : adiags.items()) {
         d.severity = Severity::Warning;
+        d.hint = "`rsc compile --force-abstraction-json` writes it however large (CompileOptions::force_abstraction_json); "
+                 "`--no-abstraction-json` skips it";
         diags.add(std::move(d));
       }
     }

@@ -15,6 +15,7 @@
 #include "compiler/dfa/dfa.hpp"
 #include "compiler/game/abstraction.hpp"
 #include "compiler/game/game.hpp"
+#include "compiler/game/game_emit.hpp"
 #include "compiler/motion/costmap.hpp"
 #include "compiler/motion/motion.hpp"
 #include "compiler/world/world.hpp"
@@ -24,7 +25,9 @@
 
 namespace rsc {
 
-enum class StopAfter : std::uint8_t { Scene, World, Costmap, Game, All };
+/// Where `compile_in_memory` / `compile_scene` stop: after the costmap stage (outputs:
+/// the costmap files and the report), or after the whole pipeline.
+enum class StopAfter : std::uint8_t { Costmap, All };
 
 struct CompileOptions {
   std::string out_dir;              ///< where outputs go (created)
@@ -38,8 +41,8 @@ struct CompileOptions {
   bool allow_losing = false;        ///< write outputs even when no winning strategy exists
   bool abstraction_json = true;     ///< write NAME.abstraction.json (size-guarded)
   bool force_abstraction_json = false;
-  std::uint64_t max_abstraction_json_states = 100'000;
-  std::uint64_t max_game_nodes = 400'000'000;
+  std::uint64_t max_abstraction_json_states = kMaxAbstractionJsonStates;
+  std::uint64_t max_game_nodes = GameOptions{}.max_game_nodes;  ///< the game's resource limit
   bool svg = true;                  ///< render SVGs next to the DOT files
   std::size_t max_dot_nodes = 2000; ///< nodes of the strategy graph in NAME.strategy.dot
   std::size_t max_svg_nodes = 150;  ///< nodes of the strategy graph drawn in NAME.strategy.svg
@@ -82,6 +85,18 @@ struct Compiled {
   std::vector<std::array<double, 3>> else_excluded;
   CompileResult::Status status = CompileResult::Status::InputError;
 };
+
+/// The status of a failed stage, from the codes of the errors in `diags`: ResourceLimit when
+/// one of them is a resource limit (DiagCode::ResourceLimit), InputError otherwise.
+[[nodiscard]] CompileResult::Status failure_status(const Diagnostics& diags);
+
+/// The Else sample draws a table was compiled without (parameter `else_excluded` of the
+/// table header, compile_in_memory): "x,y,z;x,y,z" with round-trip precision. `decode`
+/// returns nullopt on malformed text.
+[[nodiscard]] std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs);
+[[nodiscard]] std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text);
+/// Name of the table parameter that holds them.
+inline constexpr std::string_view kElseExcludedParameter = "else_excluded";
 
 /// Runs the stages up to opts.stop_after without writing anything.
 std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,

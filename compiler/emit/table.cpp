@@ -4,6 +4,8 @@
 #include <limits>
 #include <map>
 
+#include "lang/text.hpp"
+
 namespace rsc {
 
 namespace {
@@ -49,7 +51,7 @@ std::optional<rt::StrategyTable> make_strategy_table(
   t.scene = scene.name;
   t.budget = sol.budget;
   t.human_moves = static_cast<std::uint32_t>(sol.human_moves);
-  t.algorithm = scene.planner.algorithm == PlannerSpec::Algorithm::Recursive ? "recursive" : "start-goal";
+  t.algorithm = algorithm_name(scene.planner.algorithm);
   t.seed = scene.planner.seed;
   t.parameters = parameters;
   t.value = sol.value;

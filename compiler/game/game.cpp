@@ -145,17 +145,6 @@ class MonotoneQueue {
 
 std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter) { return dfa.step(q, letter); }
 
-std::string format_value(double v) {
-  if (v == kInfinity) return "inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  std::string s = buf;
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  if (s == "-0") s = "0";
-  return s;
-}
-
 GameOptions GameOptions::from_scene(const Scene& scene) {
   GameOptions o;
   o.human_moves = scene.task.human_moves;
@@ -416,7 +405,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
     }
     fwd_begin.push_back(fwd.size());
     if (sol_.key_state_.size() * per_pair > opts_.max_game_nodes) {
-      diags.error({}, "game: the explored game exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
+      diags.limit_error({}, "game: the explored game exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
                           " nodes (more than " + std::to_string(sol_.key_state_.size()) + " (state, DFA state) pairs x " +
                           std::to_string(per_pair) + ")",
                   "reduce the number of objects or locations, the human budget k, or raise the node limit");
@@ -766,7 +755,7 @@ std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions
     st.estimate = est > 1.8e19L ? UINT64_MAX : static_cast<std::uint64_t>(est);
   }
   if (st.estimate > opts.max_game_nodes) {
-    diags.error({}, "game: estimated size " + std::to_string(st.estimate) + " nodes (" + std::to_string(st.valid_states) +
+    diags.limit_error({}, "game: estimated size " + std::to_string(st.estimate) + " nodes (" + std::to_string(st.valid_states) +
                         " abstract states x " + std::to_string(dfa.num_states) + " DFA states x " +
                         std::to_string(opts.human_moves + 1) + " human budgets x 2 turns) exceeds the limit of " +
                         std::to_string(opts.max_game_nodes),

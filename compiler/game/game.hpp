@@ -18,6 +18,7 @@
 
 #include "compiler/game/abstraction.hpp"
 #include "lang/diag.hpp"
+#include "lang/text.hpp"  // format_value
 
 namespace rsc {
 
@@ -55,9 +56,9 @@ struct StrategyRow {
 
 /// One step of a spoiling play.
 struct PlayStep {
-  /// HumanPass is not emitted at present: a Robot step after a Robot step means the human passed.
-  enum class Kind : std::uint8_t { HumanMove, HumanPass, Robot, Blocked, Accepted };
-  Kind kind = Kind::HumanPass;
+  /// A pass of the human is not a step: a Robot step after a Robot step means the human passed.
+  enum class Kind : std::uint8_t { HumanMove, Robot, Blocked, Accepted };
+  Kind kind = Kind::Robot;
   StateId state = 0;    ///< state before the step
   std::uint32_t q = 0;
   int h = 0;            ///< human moves left before the step
@@ -135,9 +136,6 @@ class GameSolution {
 /// exceeds opts.max_game_nodes, or the abstraction is not ok().
 std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions& opts,
                                        Diagnostics& diags);
-
-/// A value or cost for people: at most 3 decimals, trailing zeros dropped, "inf".
-[[nodiscard]] std::string format_value(double v);
 
 /// The DFA successor of q on `letter` (Dfa::step).
 [[nodiscard]] std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter);

@@ -21,19 +21,6 @@ Json num_or_null(double v) {
 }
 
 
-std::string dot_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out.push_back('\\');
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out.push_back(c);
-  }
-  return out;
-}
-
 }  // namespace
 
 std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags, std::uint64_t max_states,

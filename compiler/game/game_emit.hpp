@@ -13,11 +13,14 @@
 
 namespace rsc {
 
+/// Default cap of abstraction_to_json: reachable states written at most unless forced.
+inline constexpr std::uint64_t kMaxAbstractionJsonStates = 100'000;
+
 /// rsc-abstraction/1 of the states reachable from v0 (robot and human actions), sorted by
 /// state id (the mixed-radix code). Refuses (nullopt + error) above `max_states` states
 /// unless `force`.
 std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags,
-                                               std::uint64_t max_states = 100'000,
+                                               std::uint64_t max_states = kMaxAbstractionJsonStates,
                                                bool force = false);
 
 /// rsc-strategy/1 exactly as docs/semantics.md: format, value (null when infinite), budget,

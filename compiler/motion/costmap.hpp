@@ -14,11 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "compiler/world/config.hpp"
 #include "lang/scene.hpp"
 
 namespace rsc {
-
-using Config = std::vector<double>;
 
 /// A conditional cost (docs/semantics.md "Costmap conditions"): valid in a state where no object
 /// other than the one acted on stands at any location in `cond`, and, if `cond` holds an

@@ -7,39 +7,11 @@
 #include <string>
 
 #include "compiler/motion/motion.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
 namespace {
-
-std::string num(double v, const char* fmt = "%.6g") {
-  if (std::isnan(v)) return "null";
-  if (std::isinf(v)) return v > 0 ? "1e999" : "-1e999";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 std::string position_name(const Costmap& cm, const Scene* scene, std::uint32_t p) {
   if (p < cm.num_locations)
@@ -59,16 +31,8 @@ std::string endpoint_name(const Costmap& cm, const Scene* scene, std::uint32_t e
 
 std::string config_json(const Config& q) {
   std::string s = "[";
-  for (std::size_t j = 0; j < q.size(); ++j) { s += (j ? "," : ""); s += num(q[j], "%.10g"); }
+  for (std::size_t j = 0; j < q.size(); ++j) { s += (j ? "," : ""); s += json_number(q[j], 10); }
   return s + "]";
-}
-
-const char* algorithm_name(PlannerSpec::Algorithm a) {
-  switch (a) {
-    case PlannerSpec::Algorithm::StartGoal: return "start-goal";
-    case PlannerSpec::Algorithm::Recursive: return "recursive";
-  }
-  return "recursive";
 }
 
 std::string cond_text(const Costmap& cm, const Scene* scene, const std::vector<std::uint32_t>& cond) {
@@ -82,10 +46,10 @@ std::string cond_text(const Costmap& cm, const Scene* scene, const std::vector<s
 std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
   const std::uint32_t E = cm.endpoints();
   std::string o = "{\"format\":\"rsc-costmap/1\"";
-  o += ",\"algorithm\":" + quote(algorithm_name(cm.algorithm));
+  o += ",\"algorithm\":" + json_quote(algorithm_name(cm.algorithm));
   o += ",\"planner\":{\"milestones\":" + std::to_string(scene.planner.milestones) +
        ",\"neighbors\":" + std::to_string(scene.planner.neighbors) + ",\"seed\":" + std::to_string(scene.planner.seed) +
-       ",\"resolution\":" + num(scene.planner.resolution) + "}";
+       ",\"resolution\":" + json_number(scene.planner.resolution, 6) + "}";
   {
     const char* metric = "L2";
     switch (scene.costs.metric) {
@@ -93,21 +57,21 @@ std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
       case CostSpec::Metric::L1: metric = "L1"; break;
       case CostSpec::Metric::Max: metric = "Max"; break;
     }
-    o += ",\"costs\":{\"per_radian\":" + num(scene.costs.per_radian) + ",\"metric\":" + quote(metric) +
+    o += ",\"costs\":{\"per_radian\":" + json_number(scene.costs.per_radian, 6) + ",\"metric\":" + json_quote(metric) +
          ",\"joint_weights\":" + config_json(scene.costs.joint_weights) + "}";
   }
   o += ",\"dof\":" + std::to_string(cm.dof) + ",\"home\":" + config_json(cm.home);
   o += ",\"positions\":[";
-  for (std::uint32_t p = 0; p < cm.num_positions; ++p) { o += (p ? "," : ""); o += quote(position_name(cm, &scene, p)); }
+  for (std::uint32_t p = 0; p < cm.num_positions; ++p) { o += (p ? "," : ""); o += json_quote(position_name(cm, &scene, p)); }
   o += "],\"grasps\":[";
-  for (std::uint32_t g = 0; g < cm.num_grasps; ++g) { o += (g ? "," : ""); o += quote(grasp_name(&scene, g)); }
+  for (std::uint32_t g = 0; g < cm.num_grasps; ++g) { o += (g ? "," : ""); o += json_quote(grasp_name(&scene, g)); }
   o += "],\"object_shape\":[";
   for (std::size_t i = 0; i < cm.object_shape.size(); ++i) { o += (i ? "," : ""); o += std::to_string(cm.object_shape[i]); }
   o += "],\"roadmaps\":[";
   for (std::size_t r = 0; r < cm.roadmaps.size(); ++r) {
     const auto& ri = cm.roadmaps[r];
-    o += std::string(r ? "," : "") + "{\"name\":" + quote(ri.name) + ",\"shape\":" + std::to_string(ri.shape) +
-         ",\"grasp\":" + (ri.grasp < 0 ? std::string("null") : quote(grasp_name(&scene, static_cast<std::uint32_t>(ri.grasp)))) +
+    o += std::string(r ? "," : "") + "{\"name\":" + json_quote(ri.name) + ",\"shape\":" + std::to_string(ri.shape) +
+         ",\"grasp\":" + (ri.grasp < 0 ? std::string("null") : json_quote(grasp_name(&scene, static_cast<std::uint32_t>(ri.grasp)))) +
          ",\"milestones\":" + std::to_string(ri.milestones) + ",\"edges\":" + std::to_string(ri.edges) + "}";
   }
   o += "],\"pregrasp\":[";
@@ -115,8 +79,8 @@ std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
   for (std::uint32_t p = 0; p < cm.num_positions; ++p)
     for (std::uint32_t g = 0; g < cm.num_grasps; ++g) {
       const std::size_t k = static_cast<std::size_t>(p) * cm.num_grasps + g;
-      o += std::string(first ? "" : ",") + "{\"position\":" + quote(position_name(cm, &scene, p)) +
-           ",\"grasp\":" + quote(grasp_name(&scene, g)) + ",\"config\":" +
+      o += std::string(first ? "" : ",") + "{\"position\":" + json_quote(position_name(cm, &scene, p)) +
+           ",\"grasp\":" + json_quote(grasp_name(&scene, g)) + ",\"config\":" +
            (k < cm.pregrasp.size() && cm.pregrasp[k] ? config_json(*cm.pregrasp[k]) : std::string("null")) + "}";
       first = false;
     }
@@ -129,8 +93,8 @@ std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
         const std::size_t k = (i * cm.num_positions + p) * cm.num_grasps + g;
         if (k >= cm.grasp_ok.size() || (!cm.grasp_ok[k] && !cm.place_ok[k])) continue;
         o += std::string(first ? "" : ",") + "{\"object\":" +
-             quote(i < scene.objects.size() ? scene.objects[i].name : std::to_string(i)) +
-             ",\"position\":" + quote(position_name(cm, &scene, p)) + ",\"grasp\":" + quote(grasp_name(&scene, g)) +
+             json_quote(i < scene.objects.size() ? scene.objects[i].name : std::to_string(i)) +
+             ",\"position\":" + json_quote(position_name(cm, &scene, p)) + ",\"grasp\":" + json_quote(grasp_name(&scene, g)) +
              ",\"grasp_ok\":" + (cm.grasp_ok[k] ? "true" : "false") + ",\"place_ok\":" + (cm.place_ok[k] ? "true" : "false") +
              "}";
         first = false;
@@ -143,14 +107,14 @@ std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
         if ((r * E + a) * E + b >= cm.rules.size()) continue;
         const auto& rules = cm.at(r, a, b);
         if (rules.empty()) continue;
-        o += std::string(first ? "" : ",") + "\n{\"roadmap\":" + quote(cm.roadmaps[r].name) +
-             ",\"from\":" + quote(endpoint_name(cm, &scene, a)) + ",\"to\":" + quote(endpoint_name(cm, &scene, b)) +
+        o += std::string(first ? "" : ",") + "\n{\"roadmap\":" + json_quote(cm.roadmaps[r].name) +
+             ",\"from\":" + json_quote(endpoint_name(cm, &scene, a)) + ",\"to\":" + json_quote(endpoint_name(cm, &scene, b)) +
              ",\"rules\":[";
         for (std::size_t k = 0; k < rules.size(); ++k) {
           o += std::string(k ? "," : "") + "{\"cond\":[";
           for (std::size_t c = 0; c < rules[k].cond.size(); ++c)
-            { o += (c ? "," : ""); o += quote(position_name(cm, &scene, rules[k].cond[c])); }
-          o += "],\"cost\":" + num(rules[k].cost) + ",\"path\":" + std::to_string(rules[k].path) + "}";
+            { o += (c ? "," : ""); o += json_quote(position_name(cm, &scene, rules[k].cond[c])); }
+          o += "],\"cost\":" + json_number(rules[k].cost, 6) + ",\"path\":" + std::to_string(rules[k].path) + "}";
         }
         o += "]}";
         first = false;
@@ -170,12 +134,12 @@ std::string costmap_to_dot(const Costmap& cm, const Scene& scene) {
   // unconditional free-hand cost over their grasps, and the cheapest conditional rule
   // below it with its condition. Both directions are the same (witnesses are reversed).
   const std::uint32_t P = cm.num_positions, G = cm.num_grasps;
-  std::string o = "graph costmap {\n  graph [label=" + quote(scene.name + " costmap (free hand, " +
+  std::string o = "graph costmap {\n  graph [label=" + dot_quote(scene.name + " costmap (free hand, " +
                                                              algorithm_name(cm.algorithm) + ")") +
                   ", fontsize=12];\n  node [shape=ellipse, fontsize=11];\n  edge [fontsize=9];\n";
   o += "  home [shape=box];\n";
   for (std::uint32_t p = 0; p < P; ++p)
-    o += "  p" + std::to_string(p) + " [label=" + quote(position_name(cm, &scene, p)) +
+    o += "  p" + std::to_string(p) + " [label=" + dot_quote(position_name(cm, &scene, p)) +
          (cm.is_else(p) ? ", style=dashed" : "") + "];\n";
   if (cm.roadmaps.empty() || cm.rules.empty()) return o + "}\n";
   auto node = [](int p) {
@@ -206,11 +170,11 @@ std::string costmap_to_dot(const Costmap& cm, const Scene& scene) {
             }
           }
       if (!std::isfinite(uncond) && !std::isfinite(cond_cost)) continue;
-      std::string label = std::isfinite(uncond) ? num(uncond, "%.3g") : std::string("-");
+      std::string label = std::isfinite(uncond) ? json_number(uncond, 3) : std::string("-");
       const bool show_cond = std::isfinite(cond_cost) && cond_cost < uncond;
       if (show_cond) {
         label += "\n";
-        label += num(cond_cost, "%.3g");
+        label += json_number(cond_cost, 3);
         label += " if free: ";
         label += cond_text(cm, &scene, cond);
       }
@@ -219,7 +183,7 @@ std::string costmap_to_dot(const Costmap& cm, const Scene& scene) {
       o += " -- ";
       o += node(pb);
       o += " [label=";
-      o += quote(label);
+      o += dot_quote(label);
       o += std::isfinite(uncond) ? "" : ", style=dashed";
       o += "];\n";
     }

@@ -47,8 +47,8 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
   const SrcLoc& where = scene.planner.loc.line > 0 ? scene.planner.loc : scene.robot.loc;
   // The loader enforces the limit; a --milestones override reaches here unchecked.
   if (scene.planner.milestones > limits::kMaxMilestones) {
-    diags.error(where,
-                std::string(kResourceLimitPrefix) + "planner.milestones is " + std::to_string(scene.planner.milestones) +
+    diags.limit_error(where,
+                "planner.milestones is " + std::to_string(scene.planner.milestones) +
                     "; the limit is " + std::to_string(limits::kMaxMilestones),
                 "2000 (the default) to 20000 milestones suffice for a 6-joint arm");
     return std::nullopt;
@@ -71,7 +71,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
         cm.roadmaps.push_back({roadmap_name(world, s, g), s, g, 0, 0, 0, 0});
       }
   cm.allocate(scene.objects.size());
-  world.compute_grasps(cm, diags);
+  compute_grasps(world, cm, diags);
   if (cm.home.size() != cm.dof) cm.home = world.home();
   std::vector<char> own_clear;  // per endpoint: its configuration is clear of its own position's obstacle
   {
@@ -150,8 +150,8 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
         why = ", " + std::to_string(kept) + " of them collision-free: the free space is too small (at that rate " +
               std::to_string(rm.target) + " milestones would take more than the limit of " +
               std::to_string(rm.max_attempts) + " attempts)";
-      diags.error(where,
-                  std::string(kResourceLimitPrefix) + "roadmap `" + info.name + "`: only " +
+      diags.limit_error(where,
+                  "roadmap `" + info.name + "`: only " +
                       std::to_string(rm.num_vertices()) + " of " + std::to_string(rm.target) + " milestones after " +
                       std::to_string(rm.attempts) + " sampling attempts" + why,
                   std::string(shape < 0 ? "almost every configuration of the robot"
@@ -268,6 +268,43 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
 }
 
 }  // namespace
+
+void compute_grasps(const World& world, Costmap& cm, Diagnostics& diags) {
+  const std::uint32_t P = world.num_positions(), G = world.num_grasps();
+  cm.num_locations = world.num_locations();
+  cm.num_positions = P;
+  cm.num_grasps = G;
+  cm.dof = static_cast<std::uint32_t>(world.dof());
+  cm.home = world.home();
+  cm.else_poses.clear();
+  for (std::uint32_t p = world.num_locations(); p < P; ++p) {
+    Pose pose;
+    const Eigen::Isometry3d& t = world.position_pose(p);
+    pose.xyz = {t.translation().x(), t.translation().y(), t.translation().z()};
+    const Eigen::Quaterniond q(t.linear());
+    pose.quat = {q.x(), q.y(), q.z(), q.w()};
+    cm.else_poses.push_back(pose);
+  }
+  cm.shapes = world.shapes();
+  const auto n = static_cast<int>(world.scene().objects.size());
+  cm.object_shape.clear();
+  for (int i = 0; i < n; ++i) cm.object_shape.push_back(world.object_shape(i));
+  cm.pregrasp.clear();
+  cm.grasp_ok.clear();
+  cm.place_ok.clear();
+  if (world.options().compute_grasps) {
+    for (std::uint32_t p = 0; p < P; ++p)
+      for (std::uint32_t g = 0; g < G; ++g) cm.pregrasp.push_back(world.pregrasp(p, static_cast<int>(g)));
+    // [(i*P + p)*G + g], as Costmap::grasp_feasible reads them.
+    for (int i = 0; i < n; ++i)
+      for (std::uint32_t p = 0; p < P; ++p)
+        for (std::uint32_t g = 0; g < G; ++g) {
+          cm.grasp_ok.push_back(world.grasp_ok(i, p, static_cast<int>(g)) ? 1 : 0);
+          cm.place_ok.push_back(world.place_ok(i, p, static_cast<int>(g)) ? 1 : 0);
+        }
+  }
+  diags.append(world.grasp_diagnostics());
+}
 
 std::optional<Costmap> build_costmap(const Scene& scene, const World& world, Diagnostics& diags,
                                      const CostmapOptions& opts) {

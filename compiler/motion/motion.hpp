@@ -37,6 +37,14 @@ struct CostmapStats {
   double seconds = 0;  ///< wall time of build_costmap
 };
 
+/// Copies the world's parts into a Costmap: num_locations, num_positions, num_grasps, dof,
+/// home, else_poses, shapes, object_shape, pregrasp, grasp_ok, place_ok (these tables are
+/// (re)sized here; call Costmap::allocate BEFORE this, since allocate clears them). Other
+/// fields are untouched. Adds to `diags` the warnings World::build found: unreachable
+/// locations and infeasible grasps by name, and a short Else sampling. A world built
+/// without grasps (WorldOptions::compute_grasps false) leaves those three tables empty.
+void compute_grasps(const World& world, Costmap& cm, Diagnostics& diags);
+
 /// Knobs of the costmap stage that are not part of the scene.
 struct CostmapOptions {
   /// Worker threads; 0 = use the scene's planner.threads (0 there = hardware concurrency).

@@ -177,7 +177,7 @@ Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangle
       bool over_limit = false;
       g = load_mesh(s.mesh, s.scale, err, triangles, limits, over_limit);
       if (!g && over_limit)
-        diags.error(s.loc, std::string(kResourceLimitPrefix) + "mesh `" + s.mesh + "` is too large: " + err,
+        diags.limit_error(s.loc, "mesh `" + s.mesh + "` is too large: " + err,
                     "decimate the mesh (e.g. quadric edge collapse in MeshLab or Blender) to a few thousand "
                     "triangles, or use a primitive shape (`box`, `cylinder`, `capsule`, `sphere`)");
       else if (!g)

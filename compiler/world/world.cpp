@@ -325,30 +325,6 @@ const Diagnostics& World::grasp_diagnostics() const { return impl_->grasp_diags;
 
 std::unique_ptr<CollisionChecker> World::make_checker() const { return std::make_unique<CollisionChecker>(*this); }
 
-void World::compute_grasps(Costmap& cm, Diagnostics& diags) const {
-  const Impl& w = *impl_;
-  cm.num_locations = w.num_locations;
-  cm.num_positions = num_positions();
-  cm.num_grasps = num_grasps();
-  cm.dof = static_cast<std::uint32_t>(w.dof);
-  cm.home = w.home;
-  cm.else_poses.clear();
-  for (std::uint32_t p = w.num_locations; p < num_positions(); ++p) {
-    Pose pose;
-    const Eigen::Isometry3d& t = w.positions[p];
-    pose.xyz = {t.translation().x(), t.translation().y(), t.translation().z()};
-    const Eigen::Quaterniond q(t.linear());
-    pose.quat = {q.x(), q.y(), q.z(), q.w()};
-    cm.else_poses.push_back(pose);
-  }
-  cm.shapes = w.shapes;
-  cm.object_shape = w.object_shape;
-  cm.pregrasp = w.pregrasp;
-  cm.grasp_ok = w.feasible;
-  cm.place_ok = w.feasible;
-  diags.append(w.grasp_diags);
-}
-
 // ------------------------------------------------------------------------------------------
 // build
 
@@ -453,8 +429,8 @@ bool compute_position(const World& world, World::Impl& w, CollisionChecker& chec
 
 /// The error of an exhausted IK work budget (compute_position returned false).
 void ik_budget_error(const World::Impl& w, const SrcLoc& where, const std::string& what, Diagnostics& diags) {
-  diags.error(where,
-              std::string(kResourceLimitPrefix) + "inverse kinematics used more than " +
+  diags.limit_error(where,
+              "inverse kinematics used more than " +
                   std::to_string(w.opts.max_ik_iterations) + " solver iterations; stopped before " + what,
               "the IK work grows with (locations + Else draws) x grasps x objects; use fewer locations, grasps or "
               "Else samples");
@@ -533,8 +509,8 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(scene.robot.urdf, ec);
     if (!ec && size > opts.max_urdf_bytes) {
-      diags.error(rloc,
-                  std::string(kResourceLimitPrefix) + "URDF `" + scene.robot.urdf + "` is too large (" +
+      diags.limit_error(rloc,
+                  "URDF `" + scene.robot.urdf + "` is too large (" +
                       std::to_string(size) + " bytes; the limit is " + std::to_string(opts.max_urdf_bytes) + ")",
                   "a URDF is a short XML file that references its meshes; check that this is the right file");
       return nullptr;

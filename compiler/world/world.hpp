@@ -5,8 +5,8 @@
 // geometry per (object, position, grasp).
 //
 // Consumes: a resolved Scene (lang/scene.hpp). Produces: World (read-only after build, safe
-// to share between threads), CollisionChecker (one per thread), and the World-owned parts of
-// a Costmap (compiler/motion/costmap.hpp) through World::compute_grasps.
+// to share between threads) and CollisionChecker (one per thread). The motion stage copies
+// the grasp geometry into its Costmap (compute_grasps in compiler/motion/motion.hpp).
 //
 // Conventions (docs: see the comment of each declaration):
 // * Joint configurations are the scene's planning joints in scene order (Config, size dof()).
@@ -27,7 +27,7 @@
 
 #include <Eigen/Geometry>
 
-#include "compiler/motion/costmap.hpp"
+#include "compiler/world/config.hpp"
 #include "lang/diag.hpp"
 #include "lang/scene.hpp"
 
@@ -163,13 +163,8 @@ class World {
   /// infeasible.
   [[nodiscard]] const std::vector<Config>& approach_path(int i, std::uint32_t p, int g) const;
 
-  /// Fills the World-owned parts of a Costmap: num_locations, num_positions, num_grasps, dof,
-  /// home, else_poses, shapes, object_shape, pregrasp, grasp_ok, place_ok (these tables are
-  /// (re)sized here; call Costmap::allocate BEFORE this, since allocate clears them). Other
-  /// fields are untouched. Adds to `diags` the warnings found by build: unreachable
-  /// locations and infeasible grasps by name, and a short Else sampling.
-  void compute_grasps(Costmap& cm, Diagnostics& diags) const;
-  /// The warnings compute_grasps reports (unreachable locations, infeasible grasps, Else).
+  /// The warnings of the grasp computation (unreachable locations, infeasible grasps, a
+  /// short Else sampling), reported by the motion stage's compute_grasps.
   [[nodiscard]] const Diagnostics& grasp_diagnostics() const;
 
   /// A new collision checker (one per thread; each owns its FCL objects).

@@ -1,5 +1,5 @@
 # End-to-end tests: the `rsc` binary run as a user runs it.
-add_executable(test_e2e test_e2e.cpp)
+add_executable(test_e2e e2e_test.cpp)
 target_link_libraries(test_e2e PRIVATE rsc_runtime nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_e2e PRIVATE
   RSC_BIN="$<TARGET_FILE:rsc>"

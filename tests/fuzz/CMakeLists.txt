@@ -6,6 +6,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
+include_directories(${PROJECT_SOURCE_DIR})
 set(RSC_FUZZ_SANITIZERS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 # Instrument the code under test for coverage (libFuzzer's main comes from the targets).
 target_compile_options(rsc_lang PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)

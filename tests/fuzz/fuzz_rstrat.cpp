@@ -9,35 +9,15 @@
 #include <string_view>
 
 #include "rsc/executive.hpp"
-
-namespace {
-
-std::uint32_t crc32(std::string_view s) {
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (unsigned char b : s) {
-    c ^= b;
-    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
-  }
-  return ~c;
-}
-
-void put(std::string& s, std::uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
-}
-
-}  // namespace
+#include "tests/runtime/rstrat_bytes.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view in(reinterpret_cast<const char*>(data), size);
   std::string bytes;
-  if (in.substr(0, 8) == std::string_view("\x89RSTRAT\n", 8)) {
+  if (in.substr(0, rsc::test::kRstratMagic.size()) == rsc::test::kRstratMagic) {
     bytes.assign(in);
   } else {
-    bytes.assign("\x89RSTRAT\n", 8);
-    put(bytes, rsc::rt::kFormatVersion, 4);
-    put(bytes, crc32(in), 4);
-    put(bytes, in.size(), 8);
-    bytes.append(in);
+    bytes = rsc::test::with_header(in);
   }
   rsc::rt::LoadResult r = rsc::rt::load_table(bytes);
   if (!r.ok()) return 0;

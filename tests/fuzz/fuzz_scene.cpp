@@ -15,29 +15,7 @@
 #include "lang/scene.hpp"
 #include "lang/summary.hpp"
 #include "lang/yaml_depth.hpp"
-
-namespace {
-
-/// Maximum collection nesting of the first YAML document, as yaml-cpp parses it.
-class DepthCounter : public YAML::EventHandler {
- public:
-  int depth = 0, max_depth = 0;
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    max_depth = std::max(max_depth, ++depth);
-  }
-  void OnSequenceEnd() override { --depth; }
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    max_depth = std::max(max_depth, ++depth);
-  }
-  void OnMapEnd() override { --depth; }
-};
-
-}  // namespace
+#include "tests/lang/yaml_depth_oracle.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -48,15 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const rsc::YamlDepth est = rsc::scan_yaml_depth(text, opts.max_depth);
   // The loader refuses NUL bytes before yaml-cpp (which would read the text as UTF-16/32).
   if (est.depth <= opts.max_depth && text.find('\0') == std::string::npos) {
-    DepthCounter counter;
-    try {
-      std::istringstream in(text);
-      YAML::Parser parser(in);
-      parser.HandleNextDocument(counter);
-    } catch (const YAML::Exception&) {
-      // The depth reached before the error still counts.
-    }
-    if (counter.max_depth > est.depth) __builtin_trap();
+    if (rsc::test::yaml_cpp_depth(text) > est.depth) __builtin_trap();
   }
 
   rsc::FormulaManager fm;

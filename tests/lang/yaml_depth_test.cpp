@@ -10,38 +10,12 @@
 #include <sstream>
 
 #include "lang/yaml_depth.hpp"
+#include "tests/lang/yaml_depth_oracle.hpp"
 
 namespace rsc {
 namespace {
 
-class DepthCounter : public YAML::EventHandler {
- public:
-  int depth = 0, max_depth = 0;
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    max_depth = std::max(max_depth, ++depth);
-  }
-  void OnSequenceEnd() override { --depth; }
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    max_depth = std::max(max_depth, ++depth);
-  }
-  void OnMapEnd() override { --depth; }
-};
-
-int yaml_cpp_depth(const std::string& text) {
-  DepthCounter c;
-  try {
-    std::istringstream in(text);
-    YAML::Parser p(in);
-    p.HandleNextDocument(c);
-  } catch (const YAML::Exception&) {
-  }
-  return c.max_depth;
-}
+using test::yaml_cpp_depth;
 
 void expect_bound(const std::string& text) {
   const int real = yaml_cpp_depth(text);

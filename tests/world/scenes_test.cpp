@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "compiler/motion/motion.hpp"
 #include "tests/world/test_util.hpp"
 
 namespace rsc {
@@ -116,7 +117,7 @@ TEST_P(ExampleScene, CostmapFields) {
   ASSERT_TRUE(w);
   Costmap cm;
   Diagnostics gd;
-  w->compute_grasps(cm, gd);
+  compute_grasps(*w, cm, gd);
   EXPECT_EQ(cm.num_locations, l->scene->locations.size());
   EXPECT_EQ(cm.num_positions, w->num_positions());
   EXPECT_EQ(cm.num_grasps, l->scene->grasps.size());
@@ -173,7 +174,7 @@ TEST(Line, UnreachableGraspReportedByName) {
   ASSERT_TRUE(w);
   Costmap cm;
   Diagnostics gd;
-  w->compute_grasps(cm, gd);
+  compute_grasps(*w, cm, gd);
   bool found = false;
   for (const Diagnostic& x : gd.items())
     found = found || (x.severity == Severity::Warning && x.message.find("location `l3` is unreachable with grasp `side`") != std::string::npos);

@@ -19,6 +19,7 @@ add_executable(fuzz_rstrat ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_rstrat.cpp)
 target_compile_options(fuzz_rstrat PRIVATE ${_san})
 target_link_options(fuzz_rstrat PRIVATE ${_san})
 target_link_libraries(fuzz_rstrat PRIVATE rsc_runtime_fuzzcov)
+target_include_directories(fuzz_rstrat PRIVATE ${PROJECT_SOURCE_DIR})  # tests/runtime/rstrat_bytes.hpp
 rsc_warnings(fuzz_rstrat)
 
 # Seed corpus: the sample table, whole and as a bare payload (the harness adds the header).

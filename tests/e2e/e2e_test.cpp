@@ -266,6 +266,41 @@ TEST(Show, AcceptsGoodRefusesDamaged) {
   }
 }
 
+// A table that cannot be read is an input error (exit 1) for every command that takes one,
+// not a refused table (exit 6): nothing was checked.
+TEST(Tables, MissingFileIsAnInputError) {
+  const std::string missing = (temp_dir("missing") / "nothing.rstrat").string();
+  for (const std::string& cmd : {"show " + missing, "explain " + missing,
+                                 "simulate " + missing + " --scene " + kTiny + " --runs 1"}) {
+    CmdResult r = run_rsc(cmd);
+    EXPECT_EQ(r.code, 1) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("cannot read the strategy table"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("refused"), std::string::npos) << r.out;
+  }
+}
+
+// -q prints the outcome and diagnostics only; without it every written file is listed.
+TEST(Compile, QuietListsNoFiles) {
+  const fs::path d = temp_dir("quiet");
+  CmdResult q = run_rsc("compile " + kTiny + " -q --no-svg -o " + d.string());
+  EXPECT_EQ(q.code, 0) << q.out;
+  EXPECT_NE(q.out.find("WINNING"), std::string::npos) << q.out;
+  EXPECT_EQ(q.out.find("wrote"), std::string::npos) << q.out;
+  CmdResult v = run_rsc("compile " + kTiny + " --no-svg -o " + d.string());
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("wrote " + (d / "tiny.rstrat").string()), std::string::npos) << v.out;
+  fs::remove_all(d);
+}
+
+// An override beyond a scene key's limit is refused at the flag, with the limit's range.
+TEST(Compile, FlagOverTheLimitNamesTheFlag) {
+  CmdResult r = run_rsc("compile " + kTiny + " -q --milestones 100001 -o " + temp_dir("flag").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--milestones"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("100000"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("planner:"), std::string::npos) << r.out;
+}
+
 TEST(Explain, FromTable) {
   CmdResult r = run_rsc("explain " + (tiny_out() / "tiny.rstrat").string() + " --depth 12");
   EXPECT_EQ(r.code, 0) << r.out;

@@ -6,6 +6,7 @@
 
 #include "rsc/executive.hpp"
 #include "rsc/strategy_table.hpp"
+#include "rstrat_bytes.hpp"
 #include "sample_game.hpp"
 
 namespace rsc::rt {
@@ -16,21 +17,7 @@ const StrategyTable& sample() {
   return t;
 }
 
-// CRC-32 as zlib computes it (written independently of the runtime's).
-std::uint32_t crc32_ref(std::string_view s) {
-  static const std::vector<std::uint32_t> table = [] {
-    std::vector<std::uint32_t> t(256);
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (unsigned char b : s) c = table[(c ^ b) & 0xFF] ^ (c >> 8);
-  return ~c;
-}
+using test::crc32_ref;
 
 TEST(TableIo, Crc32IsZlibs) {
   EXPECT_EQ(crc32_ref("123456789"), 0xCBF43926u);  // the standard check value

@@ -1,0 +1,43 @@
+// Plumbing shared by the `rsc` subcommands: the exit codes (docs/exit-codes.md), printing
+// diagnostics, the mapping from a compile status to an exit code, and loading a strategy
+// table with the refusal message. Only tool/ prints.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "compiler/driver/pipeline.hpp"
+#include "lang/diag.hpp"
+#include "rsc/strategy_table.hpp"
+
+namespace rsc::tool {
+
+/// The process exit codes of `rsc` (docs/exit-codes.md).
+enum class Exit : int {
+  Ok = 0,
+  Input = 1,       ///< invalid input (scene, formula, trace, a file that cannot be read)
+  Usage = 2,       ///< unknown option, missing argument
+  NotWinning = 3,  ///< no winning strategy
+  Resource = 4,    ///< a resource limit was hit
+  Output = 5,      ///< an output could not be written
+  BadTable = 6,    ///< the runtime's loader refused a .rstrat
+  Violations = 7,  ///< `rsc simulate` found violations
+  Internal = 70,   ///< a bug in rsc
+};
+
+/// The process exit code of `e`.
+[[nodiscard]] constexpr int code(Exit e) { return static_cast<int>(e); }
+
+/// Sorts and prints `diags` to stderr with source lines and carets, then "N error(s)".
+void print_diags(Diagnostics& diags, const SourceMap& sources);
+
+/// The exit code of a compile status: Ok 0, InputError 1, NotWinning 3, ResourceLimit 4,
+/// OutputError 5.
+[[nodiscard]] Exit exit_for(CompileResult::Status status);
+
+/// Loads a strategy table with the runtime's loader. On failure prints why and returns
+/// nullptr with `exit` set: Input when the file cannot be read (missing, unreadable),
+/// BadTable when the loader refused its contents.
+std::shared_ptr<const rt::StrategyTable> load_table(const std::string& path, Exit& exit);
+
+}  // namespace rsc::tool
