@@ -7,13 +7,18 @@
 
 #include <array>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "compiler/dfa/dfa.hpp"
 #include "compiler/driver/pipeline.hpp"
+#include "compiler/emit/output.hpp"
 #include "lang/ltlf.hpp"
+#include "lang/scene.hpp"
+#include "rsc/strategy_table.hpp"
 
 namespace rsc {
 namespace {
@@ -134,6 +139,51 @@ TEST(Outputs, OversizedAbstractionJsonNamesTheFlag) {
   }
   EXPECT_TRUE(table);
   std::filesystem::remove_all(opts.out_dir);
+}
+
+// Joint weights change every motion cost, so a table records them; the default (all 1) is
+// left out, so scenes without weights keep their bytes.
+TEST(Outputs, JointWeightsAreEchoedIntoTheTable) {
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("rsc_driver_jw_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(tmp);
+  std::string text;
+  ASSERT_TRUE(read_file(kTiny, text));
+  // The copy lives elsewhere: its robot and mesh paths become absolute.
+  const std::string rel = "../../../examples/";
+  const std::string examples =
+      std::filesystem::weakly_canonical(std::string(RSC_E2E_SCENES) + "/" + rel).string() + "/";
+  for (std::size_t at = text.find(rel); at != std::string::npos; at = text.find(rel, at + examples.size()))
+    text.replace(at, rel.size(), examples);
+  const std::string weighted = text + "costs:\n  joint_weights: [1, 2, 1, 1, 1, 0.5]\n";
+  auto parameters = [&](const std::string& scene_text, const std::string& name) {
+    const std::filesystem::path scene = tmp / (name + ".rscene");
+    std::ofstream(scene) << scene_text;
+    CompileOptions opts;
+    opts.out_dir = (tmp / name).string();
+    opts.svg = false;
+    opts.abstraction_json = false;
+    opts.threads = 2;
+    Diagnostics diags;
+    SourceMap sources;
+    CompileResult r = compile_scene(scene.string(), opts, diags, sources);
+    EXPECT_EQ(r.status, CompileResult::Status::Ok) << diags.render(sources);
+    rt::LoadResult lr = rt::load_table_file((tmp / name / "tiny.rstrat").string());
+    EXPECT_TRUE(lr.ok()) << lr.message;
+    return lr.table.parameters;
+  };
+  auto find = [](const std::vector<std::pair<std::string, std::string>>& ps, const std::string& key) {
+    for (const auto& [k, v] : ps)
+      if (k == key) return std::optional<std::string>(v);
+    return std::optional<std::string>();
+  };
+  const auto plain = parameters(text, "plain");
+  EXPECT_FALSE(find(plain, "cost.joint_weights").has_value());
+  EXPECT_EQ(find(plain, "cost.metric"), std::optional<std::string>("l2"));
+  const auto with = parameters(weighted, "weighted");
+  EXPECT_EQ(find(with, "cost.joint_weights"),
+            std::optional<std::string>("1.000000,2.000000,1.000000,1.000000,1.000000,0.500000"));
+  std::filesystem::remove_all(tmp);
 }
 
 TEST(Defaults, OneDefaultPerLimit) {
