@@ -408,7 +408,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
       diags.limit_error({}, "game: the explored game exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
                           " nodes (more than " + std::to_string(sol_.key_state_.size()) + " (state, DFA state) pairs x " +
                           std::to_string(per_pair) + ")",
-                  "reduce the number of objects or locations, the human budget k, or raise the node limit");
+                  "reduce the number of objects or locations, the human budget k, or raise the node limit (GameOptions::max_game_nodes, `rsc compile --max-states`)");
       return false;
     }
   }
@@ -759,7 +759,7 @@ std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions
                         " abstract states x " + std::to_string(dfa.num_states) + " DFA states x " +
                         std::to_string(opts.human_moves + 1) + " human budgets x 2 turns) exceeds the limit of " +
                         std::to_string(opts.max_game_nodes),
-                "reduce the number of objects or locations, the human budget k, or simplify the task; or raise the node limit");
+                "reduce the number of objects or locations, the human budget k, or simplify the task; or raise the node limit (GameOptions::max_game_nodes, `rsc compile --max-states`)");
     return std::nullopt;
   }
   using Clock = std::chrono::steady_clock;

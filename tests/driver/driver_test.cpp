@@ -113,6 +113,9 @@ TEST(Overrides, GameSizeLimitIsAResourceLimit) {
   EXPECT_TRUE(r->costmap.has_value());
   EXPECT_FALSE(r->solution.has_value());
   EXPECT_TRUE(diags.has_error(DiagCode::ResourceLimit)) << diags.render(sources);
+  bool named = false;
+  for (const Diagnostic& d : diags.items()) named = named || d.hint.find("--max-states") != std::string::npos;
+  EXPECT_TRUE(named) << "the hint names the flag that raises the limit\n" << diags.render(sources);
 }
 
 // An abstraction.json over its cap is left out with a warning that names the forcing flag;
