@@ -15,6 +15,7 @@
 #include "rsc/executive.hpp"
 #include "rsc/strategy_table.hpp"
 #include "tool/commands.hpp"
+#include "tool/common.hpp"
 
 namespace rsc::tool {
 
@@ -23,7 +24,7 @@ namespace {
 // The strategy tree of a table, as the runtime sees it: at every robot turn the row of
 // (state, q, h), and for h > 0 the answer to every human move the table has a row for.
 // Values are recomputed from the rows: R(x, h) is the row's value, the human value
-// H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (DESIGN.md "The game").
+// H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (docs/semantics.md "The game").
 class TableExplainer {
  public:
   TableExplainer(std::shared_ptr<const rt::StrategyTable> t, const ExplainOptions& o)
@@ -94,7 +95,7 @@ class TableExplainer {
     rt::AbstractState to;
     std::uint32_t q;
   };
-  // DESIGN.md "Human actions": move(i, t) for an object not in the hand to a free location or
+  // docs/semantics.md "Human actions": move(i, t) for an object not in the hand to a free location or
   // to Else, also within Else (a move the game has, though a controller sees no change unless
   // it misaligns the hand).
   // Moves onto a location whose supports are empty have no row and are left out by callers.
@@ -236,17 +237,13 @@ class TableExplainer {
 };
 
 int explain_table(const std::string& path, const ExplainOptions& opts) {
-  rt::LoadResult lr = rt::load_table_file(path);
-  if (!lr.ok()) {
-    std::fprintf(stderr, "%s: error: strategy table refused (%s): %s\n", path.c_str(), rt::to_string(lr.error),
-                 lr.message.c_str());
-    return 6;
-  }
-  auto table = std::make_shared<const rt::StrategyTable>(std::move(lr.table));
+  Exit e = Exit::Ok;
+  auto table = load_table(path, e);
+  if (!table) return code(e);
   std::cout << rt::describe_table(*table) << "\n";
   TableExplainer ex(table, opts);
   std::cout << ex.run(opts.depth);
-  return table->winning ? 0 : 3;
+  return code(table->winning ? Exit::Ok : Exit::NotWinning);
 }
 
 }  // namespace
@@ -262,11 +259,10 @@ int cmd_explain(const ExplainArgs& args) {
   SourceMap sources;
   CompileOptions opts;
   std::unique_ptr<Compiled> c = compile_in_memory(args.input, opts, diags, sources);
-  diags.sort();
-  std::fputs(diags.render(sources).c_str(), stderr);
-  if (!c->solution) return c->status == CompileResult::Status::ResourceLimit ? 4 : 1;
+  print_diags(diags, sources);
+  if (!c->solution) return code(exit_for(c->status));
   std::cout << explain_strategy(*c->solution, eo);
-  return c->solution->winning ? 0 : 3;
+  return code(c->solution->winning ? Exit::Ok : Exit::NotWinning);
 }
 
 }  // namespace rsc::tool

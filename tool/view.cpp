@@ -511,7 +511,6 @@ class ViewBuilder {
       const char* kind = "robot";
       switch (st.kind) {
         case PlayStep::Kind::HumanMove: kind = "human"; break;
-        case PlayStep::Kind::HumanPass: kind = "pass"; break;
         case PlayStep::Kind::Robot: kind = "robot"; break;
         case PlayStep::Kind::Blocked: kind = "blocked"; break;
         case PlayStep::Kind::Accepted: kind = "accepted"; break;

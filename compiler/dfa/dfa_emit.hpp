@@ -1,4 +1,4 @@
-// Printing and reading around a Dfa: the `rsc-dfa/1` JSON of DESIGN.md, DOT for people,
+// Printing and reading around a Dfa: the `rsc-dfa/1` JSON of docs/semantics.md, DOT for people,
 // guards in the LTLf propositional syntax, and traces written as `a,b;b;;c`.
 #pragma once
 
@@ -24,11 +24,11 @@ std::vector<Cube> minimise_guard(const std::vector<Cube>& cubes);
 
 /// A guard for people: its minimal form with the literals common to every cube factored out
 /// ("at(a,l) & (!b | c)"), or the negation of the complement's minimal form ("!(…)") when
-/// that is clearly shorter. Equivalent to `cubes` (tests/ltlf/test_dfa.cpp checks it on
+/// that is clearly shorter. Equivalent to `cubes` (tests/ltlf/dfa_test.cpp checks it on
 /// every letter).
 std::string readable_guard(const std::vector<Cube>& cubes, const std::vector<std::string>& atoms);
 
-/// The automaton in DESIGN.md's `rsc-dfa/1` format, keys in the order format, atoms,
+/// The automaton in docs/semantics.md's `rsc-dfa/1` format, keys in the order format, atoms,
 /// initial, accepting, states, edges; one edge per line; ends with a newline.
 std::string dfa_to_json(const Dfa& dfa);
 

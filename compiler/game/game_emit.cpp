@@ -1,4 +1,4 @@
-// JSON, DOT and text outputs of the abstraction and the solved game (DESIGN.md formats).
+// JSON, DOT and text outputs of the abstraction and the solved game (docs/semantics.md formats).
 #include "compiler/game/game_emit.hpp"
 
 #include <algorithm>
@@ -22,19 +22,6 @@ Json num_or_null(double v) {
   return v;
 }
 
-
-std::string dot_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out.push_back('\\');
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out.push_back(c);
-  }
-  return out;
-}
 
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Outputs of the game stage: the abstraction and the strategy as JSON (DESIGN.md
+// Outputs of the game stage: the abstraction and the strategy as JSON (docs/semantics.md
 // "Interchange formats": rsc-abstraction/1, rsc-strategy/1), the strategy graph as DOT,
 // and a readable explanation of the strategy (for `rsc explain`). Deterministic output.
 #pragma once
@@ -13,14 +13,17 @@
 
 namespace rsc {
 
+/// Default cap of abstraction_to_json: reachable states written at most unless forced.
+inline constexpr std::uint64_t kMaxAbstractionJsonStates = 100'000;
+
 /// rsc-abstraction/1 of the states reachable from v0 (robot and human actions), sorted by
 /// state id (the mixed-radix code). Refuses (nullopt + error) above `max_states` states
 /// unless `force`.
 std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags,
-                                               std::uint64_t max_states = 100'000,
+                                               std::uint64_t max_states = kMaxAbstractionJsonStates,
                                                bool force = false);
 
-/// rsc-strategy/1 exactly as DESIGN.md: format, value (null when infinite), budget,
+/// rsc-strategy/1 exactly as docs/semantics.md: format, value (null when infinite), budget,
 /// winning, human_moves, rows {state, q, h, action, cost, value} (value null when infinite).
 std::string strategy_to_json(const GameSolution& sol);
 

@@ -94,7 +94,7 @@ Geometry load_mesh(const std::string& path, const std::array<double, 3>& scale, 
     if (triangles) *triangles = it->second.triangles;
     return it->second.geom;
   }
-  // The size first: assimp reads the whole file into memory (issue 7: huge meshes are
+  // The size first: assimp reads the whole file into memory (huge meshes are
   // refused with the reason, before any work).
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
@@ -177,7 +177,7 @@ Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangle
       bool over_limit = false;
       g = load_mesh(s.mesh, s.scale, err, triangles, limits, over_limit);
       if (!g && over_limit)
-        diags.error(s.loc, std::string(kResourceLimitPrefix) + "mesh `" + s.mesh + "` is too large: " + err,
+        diags.limit_error(s.loc, "mesh `" + s.mesh + "` is too large: " + err,
                     "decimate the mesh (e.g. quadric edge collapse in MeshLab or Blender) to a few thousand "
                     "triangles, or use a primitive shape (`box`, `cylinder`, `capsule`, `sphere`)");
       else if (!g)

@@ -1,12 +1,12 @@
-// The world model (DESIGN.md pipeline "Scene ─▶ World"; paper Sec. IV-C): the robot from its
+// The world model (docs/semantics.md pipeline "Scene ─▶ World"; paper Sec. IV-C): the robot from its
 // URDF (urdfdom) with FCL collision geometry (meshes through assimp), forward and inverse
 // kinematics (Eigen), the static obstacles, the movable objects' shapes, the positions L+
 // (locations of interest, then sampled Else positions), and the GRASP/PLACE primitive
 // geometry per (object, position, grasp).
 //
 // Consumes: a resolved Scene (lang/scene.hpp). Produces: World (read-only after build, safe
-// to share between threads), CollisionChecker (one per thread), and the World-owned parts of
-// a Costmap (compiler/motion/costmap.hpp) through World::compute_grasps.
+// to share between threads) and CollisionChecker (one per thread). The motion stage copies
+// the grasp geometry into its Costmap (compute_grasps in compiler/motion/motion.hpp).
 //
 // Conventions (docs: see the comment of each declaration):
 // * Joint configurations are the scene's planning joints in scene order (Config, size dof()).
@@ -15,15 +15,6 @@
 //   object frame * Object::shape_pose. A grasp frame is the TCP pose relative to the shape
 //   centre, so a held object's shape centre is  TCP * grasp.frame^-1.
 // * Position p of L+: position_pose(p) is the pose of an object's frame standing there.
-//
-// Changes after first publication are listed here:
-//   01:50 UTC  added WorldOptions::pregrasp_lift (pre-grasps are raised 1 cm off the surface)
-//              and CollisionChecker::set_attached_offset (additions only).
-//   02:30 UTC  World::build also warns when the home configuration is in collision.
-//   04:50 UTC  resource limits (issue 7, additions only): WorldOptions::max_urdf_bytes,
-//              max_mesh_*, max_ik_iterations, ik_iterations, sweep_iterations; build() refuses
-//              huge URDFs/meshes and stops when the IK work budget is spent, with errors whose
-//              message starts with kResourceLimitPrefix (lang/scene.hpp).
 #pragma once
 
 #include <array>
@@ -36,7 +27,7 @@
 
 #include <Eigen/Geometry>
 
-#include "compiler/motion/costmap.hpp"
+#include "compiler/world/config.hpp"
 #include "lang/diag.hpp"
 #include "lang/scene.hpp"
 
@@ -120,7 +111,7 @@ class World {
   /// slower than the ~10 ms the restarts take). Collision is NOT checked. Tolerance
   /// 1e-7 m / 1e-7 rad. Deterministic: same arguments, same result.
   [[nodiscard]] std::optional<Config> ik(const Eigen::Isometry3d& tcp, const Config& seed) const;
-  /// The canonical solution (DESIGN.md "each (position, grasp) has one canonical joint
+  /// The canonical solution (docs/semantics.md "each (position, grasp) has one canonical joint
   /// configuration"): among all IK solutions found from home and options().canonical_restarts
   /// deterministic seeds (each joint also tried shifted by ±2π within limits), the one
   /// collision-free (self + static obstacles; with the object of shape `attached_shape` held
@@ -172,13 +163,8 @@ class World {
   /// infeasible.
   [[nodiscard]] const std::vector<Config>& approach_path(int i, std::uint32_t p, int g) const;
 
-  /// Fills the World-owned parts of a Costmap: num_locations, num_positions, num_grasps, dof,
-  /// home, else_poses, shapes, object_shape, pregrasp, grasp_ok, place_ok (these tables are
-  /// (re)sized here; call Costmap::allocate BEFORE this, since allocate clears them). Other
-  /// fields are untouched. Adds to `diags` the warnings found by build: unreachable
-  /// locations and infeasible grasps by name, and a short Else sampling.
-  void compute_grasps(Costmap& cm, Diagnostics& diags) const;
-  /// The warnings compute_grasps reports (unreachable locations, infeasible grasps, Else).
+  /// The warnings of the grasp computation (unreachable locations, infeasible grasps, a
+  /// short Else sampling), reported by the motion stage's compute_grasps.
   [[nodiscard]] const Diagnostics& grasp_diagnostics() const;
 
   /// A new collision checker (one per thread; each owns its FCL objects).
@@ -193,7 +179,7 @@ class World {
 };
 
 /// Collision queries for one thread (paper Alg. 2 line 2: roadmaps against static obstacles;
-/// the position obstacles of DESIGN.md "Costmap conditions" on demand). Not thread-safe;
+/// the position obstacles of docs/semantics.md "Costmap conditions" on demand). Not thread-safe;
 /// create one per thread with World::make_checker().
 class CollisionChecker {
  public:

@@ -154,7 +154,7 @@ TEST(Compile, TableAgreesWithStrategyJson) {
   for (std::size_t i = 0; i < lr.table.rows.size(); ++i) {
     EXPECT_NEAR(js["rows"][i]["value"].get<double>(), lr.table.rows[i].value, 1e-9);
     EXPECT_NEAR(js["rows"][i]["cost"].get<double>(), lr.table.rows[i].cost, 1e-9);
-    // strategy.json names grab/drop bare (DESIGN.md); the runtime's readable name adds
+    // strategy.json names grab/drop bare (docs/semantics.md); the runtime's readable name adds
     // the object/location. Same action either way.
     std::string json_name = js["rows"][i]["action"].get<std::string>();
     std::string rt_name = rsc::rt::action_name(lr.table, lr.table.rows[i].action);
@@ -303,7 +303,7 @@ TEST_P(RegressionScene, WinsAndSimulatesWithoutViolation) {
 INSTANTIATE_TEST_SUITE_P(Geometry, RegressionScene, ::testing::Values("hop", "swap"),
                          [](const auto& info) { return std::string(info.param); });
 
-// Issue 7: an exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
+// An exceeded resource limit is exit 4 (docs/exit-codes.md), at load time and
 // while growing a roadmap, with the limit named, and nothing is written.
 TEST(Limits, ExitFourWithTheReason) {
   const std::string root = RSC_SOURCE_DIR;
@@ -335,6 +335,41 @@ TEST(Show, AcceptsGoodRefusesDamaged) {
     EXPECT_EQ(r.code, 6) << f << "\n" << r.out;
     EXPECT_NE(r.out.find("refused"), std::string::npos) << r.out;
   }
+}
+
+// A table that cannot be read is an input error (exit 1) for every command that takes one,
+// not a refused table (exit 6): nothing was checked.
+TEST(Tables, MissingFileIsAnInputError) {
+  const std::string missing = (temp_dir("missing") / "nothing.rstrat").string();
+  for (const std::string& cmd : {"show " + missing, "explain " + missing,
+                                 "simulate " + missing + " --scene " + kTiny + " --runs 1"}) {
+    CmdResult r = run_rsc(cmd);
+    EXPECT_EQ(r.code, 1) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("cannot read the strategy table"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("refused"), std::string::npos) << r.out;
+  }
+}
+
+// -q prints the outcome and diagnostics only; without it every written file is listed.
+TEST(Compile, QuietListsNoFiles) {
+  const fs::path d = temp_dir("quiet");
+  CmdResult q = run_rsc("compile " + kTiny + " -q --no-svg -o " + d.string());
+  EXPECT_EQ(q.code, 0) << q.out;
+  EXPECT_NE(q.out.find("WINNING"), std::string::npos) << q.out;
+  EXPECT_EQ(q.out.find("wrote"), std::string::npos) << q.out;
+  CmdResult v = run_rsc("compile " + kTiny + " --no-svg -o " + d.string());
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("wrote " + (d / "tiny.rstrat").string()), std::string::npos) << v.out;
+  fs::remove_all(d);
+}
+
+// An override beyond a scene key's limit is refused at the flag, with the limit's range.
+TEST(Compile, FlagOverTheLimitNamesTheFlag) {
+  CmdResult r = run_rsc("compile " + kTiny + " -q --milestones 100001 -o " + temp_dir("flag").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--milestones"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("100000"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("planner:"), std::string::npos) << r.out;
 }
 
 TEST(Explain, FromTable) {
@@ -383,7 +418,7 @@ TEST(Explain, TableTreeAgreesWithTheGame) {
   }
 }
 
-// Issue 7: each example compiled twice, with 1 and 2 threads: every output byte for byte
+// Each example compiled twice, with 1 and 2 threads: every output byte for byte
 // the same (only the report's timings may differ), none embeds the output directory.
 class ExampleDeterminism : public ::testing::TestWithParam<const char*> {};
 
