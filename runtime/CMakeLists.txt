@@ -29,6 +29,17 @@ target_include_directories(rsc_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(rsc_runtime PUBLIC cxx_std_20)
+# A static C++ library linked by a C-only project (project(x LANGUAGES C)) needs the C++
+# standard library the C linker does not add: name it for non-C++ links (GCC: stdc++, m).
+set(_rsc_cxx_runtime "")
+foreach(lib IN LISTS CMAKE_CXX_IMPLICIT_LINK_LIBRARIES)
+  if(NOT lib MATCHES "^(c|gcc|gcc_s|gcc_eh|pthread)$" AND NOT lib IN_LIST _rsc_cxx_runtime)
+    list(APPEND _rsc_cxx_runtime ${lib})
+  endif()
+endforeach()
+foreach(lib IN LISTS _rsc_cxx_runtime)
+  target_link_libraries(rsc_runtime INTERFACE "$<$<NOT:$<LINK_LANGUAGE:CXX>>:${lib}>")
+endforeach()
 set_target_properties(rsc_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(COMMAND rsc_warnings)
   rsc_warnings(rsc_runtime)

@@ -881,7 +881,7 @@ bool Runner::execute(const rt::Decision& d) {
       } else {
         // The decision's motion if it fits, else another witness of the row from here to there.
         std::vector<const std::vector<std::vector<double>>*> cands;
-        if (!d.motion.empty()) cands.push_back(&d.motion);
+        if (d.path >= 0) cands.push_back(&t_.paths[static_cast<std::size_t>(d.path)].waypoints);
         if (d.row >= 0)
           for (std::uint32_t pi : t_.rows[static_cast<std::size_t>(d.row)].paths) cands.push_back(&t_.paths[pi].waypoints);
         const std::vector<std::vector<double>>* fit = nullptr;
@@ -998,15 +998,15 @@ SimRun Runner::run(int index, bool keep_trace) {
       run_.completed = true;
       break;
     }
-    if (d.status == rt::DecisionStatus::NoAction) {
-      event(SimEvent::Kind::Note, std::string("executive: no action (") + d.reason + ")");
+    if (d.status == rt::DecisionStatus::NoAction || d.status == rt::DecisionStatus::NoProgress) {
+      event(SimEvent::Kind::Note, std::string("executive: ") + rt::to_string(d.status) + " (" + d.reason + ")");
       break;
     }
     if (step > opts_.max_steps) {
       event(SimEvent::Kind::Note, "step limit " + std::to_string(opts_.max_steps) + " reached");
       break;
     }
-    if (d.status == rt::DecisionStatus::NotGuaranteed) {
+    if (!d.guaranteed) {
       if (!run_.guarantee_lost) event(SimEvent::Kind::Note, "executive: not guaranteed (" + d.reason + ")");
       run_.guarantee_lost = true;
     }

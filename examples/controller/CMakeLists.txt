@@ -13,4 +13,3 @@ target_link_libraries(controller PRIVATE rsc::rsc_runtime)
 # The same loop in C, through rsc_runtime.h.
 add_executable(controller_c controller_c.c)
 target_link_libraries(controller_c PRIVATE rsc::rsc_runtime)
-set_target_properties(controller_c PROPERTIES LINKER_LANGUAGE CXX)

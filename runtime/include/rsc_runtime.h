@@ -34,13 +34,22 @@ enum {
   RSC_ERR_BAD_DFA = 12,
   RSC_ERR_BAD_STATE = 13,
   RSC_ERR_BAD_ROW = 14,
-  RSC_ERR_INVALID_ARGUMENT = 100, /* NULL handle, wrong array size, ... */
-  RSC_ERR_BAD_OBSERVATION = 101,  /* an observation the executive refused */
+  RSC_ERR_INVALID_ARGUMENT = 100, /* NULL handle, array size other than the table's, bad option */
+  RSC_ERR_BAD_OBSERVATION = 101,  /* values the executive refused (not finite, non-unit quaternion, ...) */
   RSC_ERR_INTERNAL = 102          /* out of memory or another internal failure */
 };
 
 /* Decision status (same values as rsc::rt::DecisionStatus). */
-enum { RSC_STATUS_OK = 0, RSC_STATUS_DONE = 1, RSC_STATUS_NOT_GUARANTEED = 2, RSC_STATUS_NO_ACTION = 3 };
+enum {
+  RSC_STATUS_OK = 0,
+  RSC_STATUS_DONE = 1,
+  RSC_STATUS_NOT_GUARANTEED = 2,
+  RSC_STATUS_NO_ACTION = 3,
+  RSC_STATUS_NEEDS_PLANNING = 4, /* the table has no witness for this: plan (see plan_kind) */
+  RSC_STATUS_NO_PROGRESS = 5     /* the same decision over and over with no effect: stop */
+};
+/* What to plan for RSC_STATUS_NEEDS_PLANNING (same values as rsc::rt::PlanKind). */
+enum { RSC_PLAN_NONE = 0, RSC_PLAN_TARGET = 1, RSC_PLAN_CONNECT = 2 };
 /* Action kinds (same values as rsc::rt::ActionKind). */
 enum { RSC_ACTION_TRANSIT = 0, RSC_ACTION_GRAB = 1, RSC_ACTION_TRANSFER = 2, RSC_ACTION_DROP = 3 };
 /* End-effector kinds (same values as rsc::rt::EeKind). */
@@ -55,9 +64,11 @@ typedef struct rsc_ee {
 } rsc_ee;
 
 /* The executive's answer. `name` and `reason` stay valid until the next rsc_exec_next or
- * rsc_exec_free on the same executive. The witness path is read with rsc_table_path_*. */
+ * rsc_exec_free on the same executive. The witness path is read with rsc_exec_path_*
+ * (valid while the executive lives, even after rsc_table_free). */
 typedef struct rsc_decision {
   int32_t status;        /* RSC_STATUS_* */
+  int32_t guaranteed;    /* 1 if the bound `value` holds */
   int32_t action_kind;   /* RSC_ACTION_* (meaningful when a row was chosen: row >= 0) */
   uint32_t object, grasp, location;
   int32_t row;           /* row index, or -1 */
@@ -68,7 +79,29 @@ typedef struct rsc_decision {
   uint32_t q;            /* current DFA state */
   const char* name;      /* readable action, e.g. "transit(w1,top)" ("" if none) */
   const char* reason;    /* why not OK ("" when OK) */
+  size_t num_waypoints;  /* waypoints of `path` (0 if none) */
+  int32_t plan_kind;     /* RSC_PLAN_*: what to plan when status is RSC_STATUS_NEEDS_PLANNING */
+  double plan_pose[7];   /* RSC_PLAN_TARGET: the object's observed pose x y z qx qy qz qw */
+  double start_gap;      /* RSC_PLAN_CONNECT: max-norm distance (rad) from the joints to the path's start */
+  const double* plan_target; /* the wanted end configuration (dof doubles), NULL if it depends on the pose */
 } rsc_decision;
+
+/* What the last observation did. */
+typedef struct rsc_observation {
+  int32_t robot_action_confirmed; /* 1 if the pending action's successor was reached */
+  int32_t unexplained;            /* 1 if neither the robot nor a human move explains it */
+  uint32_t human_moves;           /* human moves counted in this observation */
+} rsc_observation;
+
+/* Settings of γ and the safeguards (rsc::rt::ExecutiveOptions; docs/runtime.md "Settings"). */
+typedef struct rsc_exec_options {
+  double position_hysteresis;      /* m */
+  double angle_hysteresis;         /* rad */
+  double joint_hysteresis;         /* rad, max-norm */
+  double quaternion_norm_tolerance;
+  double grasp_angle_tolerance;    /* rad; INFINITY: never plan for a rotated object */
+  uint32_t max_repeats;
+} rsc_exec_options;
 
 /* --- errors */
 int rsc_error_code(const rsc_error* err);
@@ -97,8 +130,22 @@ const char* rsc_table_object_name(const rsc_table* t, size_t i);   /* NULL if ou
 const char* rsc_table_location_name(const rsc_table* t, size_t i);
 const char* rsc_table_grasp_name(const rsc_table* t, size_t i);
 /* Witness path: number of waypoints and a pointer to waypoint w (dof doubles); 0 / NULL if out of range. */
+size_t rsc_table_num_paths(const rsc_table* t);
 size_t rsc_table_path_num_waypoints(const rsc_table* t, int32_t path);
 const double* rsc_table_path_waypoint(const rsc_table* t, int32_t path, size_t w);
+/* A row's witness paths: their number and the k-th path index (-1 if out of range). */
+size_t rsc_table_row_num_paths(const rsc_table* t, size_t row);
+int32_t rsc_table_row_path(const rsc_table* t, size_t row, size_t k);
+/* Geometry for γ. Poses are 7 doubles x y z qx qy qz qw; functions return 0 on success and
+ * RSC_ERR_INVALID_ARGUMENT if an index is out of range or a pointer NULL. */
+double rsc_table_joint_tolerance(const rsc_table* t);
+const double* rsc_table_home(const rsc_table* t); /* dof doubles, NULL if dof = 0 */
+int rsc_table_location_pose(const rsc_table* t, size_t l, double pose[7], double* tolerance, double* angle_tolerance);
+size_t rsc_table_num_else_samples(const rsc_table* t);
+int rsc_table_else_sample_pose(const rsc_table* t, size_t s, double pose[7], double* tolerance);
+/* The pre-grasp (= pre-place) configuration of (position, grasp) for object i: position
+ * 0..L-1 a location, L+s Else sample s. dof doubles, NULL if there is none. */
+const double* rsc_table_pregrasp(const rsc_table* t, uint32_t position, uint32_t grasp, uint32_t object);
 
 /* --- executive */
 rsc_exec* rsc_exec_create(const rsc_table* t, rsc_error** err);
@@ -111,12 +158,30 @@ int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const 
  * the held object (-1 none) and its grasp (-1: the grasp of the robot's grab). */
 int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, const double* joints, size_t dof,
                                 int32_t held_object, int32_t held_grasp, rsc_error** err);
-/* The next action. Returns RSC_OK (out filled) or RSC_ERR_INVALID_ARGUMENT. */
+/* The next action. Returns RSC_OK (out filled), RSC_ERR_INVALID_ARGUMENT (NULL argument)
+ * or RSC_ERR_INTERNAL (out of memory; out is not filled). */
 int rsc_exec_next(rsc_exec* e, rsc_decision* out);
 /* The robot finished the last action: returns 1 if it was pending, 0 otherwise. */
 int rsc_exec_action_done(rsc_exec* e);
 uint32_t rsc_exec_human_moves(const rsc_exec* e);
 uint32_t rsc_exec_dfa_state(const rsc_exec* e);
+/* 1 once humans exceeded k or the DFA had no edge for an observed letter. */
+int rsc_exec_guarantee_lost(const rsc_exec* e);
+/* What the last successful observation did. RSC_OK or RSC_ERR_INVALID_ARGUMENT. */
+int rsc_exec_last_observation(const rsc_exec* e, rsc_observation* out);
+/* The current abstract state: n = number of objects location codes into locs, and the ee.
+ * RSC_OK or RSC_ERR_INVALID_ARGUMENT (NULL, or n other than the number of objects). */
+int rsc_exec_state(const rsc_exec* e, int32_t* locs, size_t n, rsc_ee* ee);
+/* Readable current state, e.g. "(table_1, else | ee=home)"; valid until the next call on e. */
+const char* rsc_exec_state_name(rsc_exec* e);
+/* The table the executive runs (borrowed; valid while e lives, even after rsc_table_free). */
+const rsc_table* rsc_exec_table(const rsc_exec* e);
+/* A witness path of the executive's table (as rsc_table_path_*, through the executive). */
+size_t rsc_exec_path_num_waypoints(const rsc_exec* e, int32_t path);
+const double* rsc_exec_path_waypoint(const rsc_exec* e, int32_t path, size_t w);
+/* Settings: get, and set (RSC_OK, or RSC_ERR_INVALID_ARGUMENT for NULL / negative / NaN). */
+int rsc_exec_get_options(const rsc_exec* e, rsc_exec_options* out);
+int rsc_exec_set_options(rsc_exec* e, const rsc_exec_options* in);
 
 #ifdef __cplusplus
 }

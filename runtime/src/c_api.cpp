@@ -4,6 +4,7 @@
 #include <exception>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <string>
 
 #include "rsc/executive.hpp"
@@ -16,9 +17,10 @@ struct rsc_table {
   std::shared_ptr<const rsc::rt::StrategyTable> t;
 };
 struct rsc_exec {
-  std::shared_ptr<const rsc::rt::StrategyTable> t;
+  rsc_table table;  // keeps the table alive; rsc_exec_table returns it
   rsc::rt::Executive ex;
-  std::string name, reason;
+  rsc::rt::ContinuousObs obs;  // reused: a steady-state observation allocates nothing
+  std::string state_name;
 };
 
 namespace {
@@ -68,7 +70,7 @@ const char* rsc_error_string(int code) {
 }
 
 const char* rsc_status_string(int status) {
-  if (status >= 0 && status <= 3) return rsc::rt::to_string(static_cast<rsc::rt::DecisionStatus>(status));
+  if (status >= 0 && status <= static_cast<int>(rsc::rt::DecisionStatus::NoProgress)) return rsc::rt::to_string(static_cast<rsc::rt::DecisionStatus>(status));
   return "unknown status";
 }
 
@@ -115,6 +117,46 @@ const char* rsc_table_object_name(const rsc_table* t, size_t i) { return t ? nam
 const char* rsc_table_location_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->locations, i) : nullptr; }
 const char* rsc_table_grasp_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->grasps, i) : nullptr; }
 
+size_t rsc_table_num_paths(const rsc_table* t) { return t ? t->t->paths.size() : 0; }
+size_t rsc_table_row_num_paths(const rsc_table* t, size_t row) {
+  return t && row < t->t->rows.size() ? t->t->rows[row].paths.size() : 0;
+}
+int32_t rsc_table_row_path(const rsc_table* t, size_t row, size_t k) {
+  if (!t || row >= t->t->rows.size() || k >= t->t->rows[row].paths.size()) return -1;
+  return static_cast<int32_t>(t->t->rows[row].paths[k]);
+}
+double rsc_table_joint_tolerance(const rsc_table* t) { return t ? t->t->joint_tolerance : 0.0; }
+const double* rsc_table_home(const rsc_table* t) { return t && t->t->dof > 0 ? t->t->home.data() : nullptr; }
+static void put_pose(const rsc::rt::PlaceGeom& g, double pose[7]) {
+  for (int k = 0; k < 3; ++k) pose[k] = g.xyz[static_cast<size_t>(k)];
+  for (int k = 0; k < 4; ++k) pose[3 + k] = g.quat[static_cast<size_t>(k)];
+}
+int rsc_table_location_pose(const rsc_table* t, size_t l, double pose[7], double* tolerance, double* angle_tolerance) {
+  if (!t || !pose || l >= t->t->location_geom.size()) return RSC_ERR_INVALID_ARGUMENT;
+  const auto& g = t->t->location_geom[l];
+  put_pose(g, pose);
+  if (tolerance) *tolerance = g.tolerance;
+  if (angle_tolerance) *angle_tolerance = g.angle_tolerance;
+  return RSC_OK;
+}
+size_t rsc_table_num_else_samples(const rsc_table* t) { return t ? t->t->else_samples.size() : 0; }
+int rsc_table_else_sample_pose(const rsc_table* t, size_t s, double pose[7], double* tolerance) {
+  if (!t || !pose || s >= t->t->else_samples.size()) return RSC_ERR_INVALID_ARGUMENT;
+  put_pose(t->t->else_samples[s], pose);
+  if (tolerance) *tolerance = t->t->else_samples[s].tolerance;
+  return RSC_OK;
+}
+const double* rsc_table_pregrasp(const rsc_table* t, uint32_t position, uint32_t grasp, uint32_t object) {
+  if (!t) return nullptr;
+  const double* any = nullptr;
+  for (const auto& c : t->t->grasp_configs) {
+    if (c.position != position || c.grasp != grasp || c.q.empty()) continue;
+    if (c.object == object) return c.q.data();
+    if (c.object == rsc::rt::kAnyObject) any = c.q.data();
+  }
+  return any;
+}
+
 size_t rsc_table_path_num_waypoints(const rsc_table* t, int32_t path) {
   if (!t || path < 0 || static_cast<size_t>(path) >= t->t->paths.size()) return 0;
   return t->t->paths[static_cast<size_t>(path)].waypoints.size();
@@ -132,7 +174,10 @@ rsc_exec* rsc_exec_create(const rsc_table* t, rsc_error** err) {
     return nullptr;
   }
   try {
-    return new rsc_exec{t->t, rsc::rt::Executive(t->t), {}, {}};
+    return new rsc_exec{rsc_table{t->t}, rsc::rt::Executive(t->t), {}, {}};
+  } catch (const std::invalid_argument& e) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, e.what());
+    return nullptr;
   } catch (...) {
     set_error(err, RSC_ERR_INTERNAL, "out of memory");
     return nullptr;
@@ -154,10 +199,15 @@ int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const 
     set_error(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
     return RSC_ERR_BAD_OBSERVATION;
   }
+  if (n != e->ex.table().objects.size()) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(e->ex.table().objects.size()) +
+                                                 " object locations, got " + std::to_string(n));
+    return RSC_ERR_INVALID_ARGUMENT;
+  }
   try {
     std::vector<int> v(locs, locs + n);
     rsc::rt::EeObs o{static_cast<rsc::rt::EeKind>(ee->kind), ee->object, ee->grasp, ee->location};
-    rsc::rt::ObserveResult r = e->ex.observe_symbolic(v, o);
+    const rsc::rt::ObserveResult& r = e->ex.observe_symbolic(v, o);
     if (!r.ok) {
       set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
       return RSC_ERR_BAD_OBSERVATION;
@@ -176,8 +226,15 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
     set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
     return RSC_ERR_INVALID_ARGUMENT;
   }
+  const rsc::rt::StrategyTable& tab = e->ex.table();
+  if (n != tab.objects.size() || dof != tab.dof) {
+    set_error(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(tab.objects.size()) + " poses and " +
+                                                 std::to_string(tab.dof) + " joints, got " + std::to_string(n) +
+                                                 " and " + std::to_string(dof));
+    return RSC_ERR_INVALID_ARGUMENT;
+  }
   try {
-    rsc::rt::ContinuousObs obs;
+    rsc::rt::ContinuousObs& obs = e->obs;
     obs.objects.resize(n);
     for (size_t i = 0; i < n; ++i) {
       for (int k = 0; k < 3; ++k) obs.objects[i].xyz[k] = poses[7 * i + k];
@@ -186,7 +243,7 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
     obs.joints.assign(joints, joints + dof);
     obs.held_object = held_object;
     obs.held_grasp = held_grasp;
-    rsc::rt::ObserveResult r = e->ex.observe_continuous(obs);
+    const rsc::rt::ObserveResult& r = e->ex.observe_continuous(obs);
     if (!r.ok) {
       set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
       return RSC_ERR_BAD_OBSERVATION;
@@ -201,10 +258,9 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
 int rsc_exec_next(rsc_exec* e, rsc_decision* out) {
   if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
   try {
-    rsc::rt::Decision d = e->ex.next();
-    e->name = d.name;
-    e->reason = d.reason;
+    const rsc::rt::Decision& d = e->ex.next();
     out->status = static_cast<int32_t>(d.status);
+    out->guaranteed = d.guaranteed ? 1 : 0;
     out->action_kind = static_cast<int32_t>(d.action.kind);
     out->object = d.action.object;
     out->grasp = d.action.grasp;
@@ -215,8 +271,14 @@ int rsc_exec_next(rsc_exec* e, rsc_decision* out) {
     out->value = d.value;
     out->human_moves = d.human_moves;
     out->q = d.q;
-    out->name = e->name.c_str();
-    out->reason = e->reason.c_str();
+    out->name = d.name.c_str();
+    out->reason = d.reason.c_str();
+    out->num_waypoints = d.motion.size();
+    out->plan_kind = static_cast<int32_t>(d.plan.kind);
+    for (int k = 0; k < 3; ++k) out->plan_pose[k] = d.plan.pose.xyz[static_cast<size_t>(k)];
+    for (int k = 0; k < 4; ++k) out->plan_pose[3 + k] = d.plan.pose.quat[static_cast<size_t>(k)];
+    out->start_gap = d.plan.start_gap;
+    out->plan_target = d.plan.target.empty() ? nullptr : d.plan.target.data();
     return RSC_OK;
   } catch (...) {
     return RSC_ERR_INTERNAL;
@@ -234,5 +296,68 @@ int rsc_exec_action_done(rsc_exec* e) {
 
 uint32_t rsc_exec_human_moves(const rsc_exec* e) { return e ? e->ex.human_moves() : 0; }
 uint32_t rsc_exec_dfa_state(const rsc_exec* e) { return e ? e->ex.dfa_state() : 0; }
+int rsc_exec_guarantee_lost(const rsc_exec* e) { return e && e->ex.guarantee_lost() ? 1 : 0; }
+
+int rsc_exec_last_observation(const rsc_exec* e, rsc_observation* out) {
+  if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
+  const rsc::rt::ObserveResult& r = e->ex.last_observation();
+  out->robot_action_confirmed = r.ok && r.robot_action_confirmed ? 1 : 0;
+  out->unexplained = r.ok && r.unexplained ? 1 : 0;
+  out->human_moves = r.ok ? r.human_moves : 0;
+  return RSC_OK;
+}
+
+int rsc_exec_state(const rsc_exec* e, int32_t* locs, size_t n, rsc_ee* ee) {
+  if (!e || !ee || (!locs && n > 0) || n != e->ex.state().loc.size()) return RSC_ERR_INVALID_ARGUMENT;
+  const rsc::rt::AbstractState& v = e->ex.state();
+  for (size_t i = 0; i < n; ++i) locs[i] = static_cast<int32_t>(v.loc[i]);
+  ee->kind = static_cast<int32_t>(v.ee.kind);
+  ee->object = v.ee.object;
+  ee->grasp = v.ee.grasp;
+  ee->location = v.ee.location;
+  return RSC_OK;
+}
+
+const char* rsc_exec_state_name(rsc_exec* e) {
+  if (!e) return "";
+  try {
+    e->state_name = rsc::rt::state_name(e->ex.table(), e->ex.state());
+    return e->state_name.c_str();
+  } catch (...) {
+    return "";
+  }
+}
+
+const rsc_table* rsc_exec_table(const rsc_exec* e) { return e ? &e->table : nullptr; }
+size_t rsc_exec_path_num_waypoints(const rsc_exec* e, int32_t path) {
+  return e ? rsc_table_path_num_waypoints(&e->table, path) : 0;
+}
+const double* rsc_exec_path_waypoint(const rsc_exec* e, int32_t path, size_t w) {
+  return e ? rsc_table_path_waypoint(&e->table, path, w) : nullptr;
+}
+
+int rsc_exec_get_options(const rsc_exec* e, rsc_exec_options* out) {
+  if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
+  const rsc::rt::ExecutiveOptions& o = e->ex.options();
+  out->position_hysteresis = o.position_hysteresis;
+  out->angle_hysteresis = o.angle_hysteresis;
+  out->joint_hysteresis = o.joint_hysteresis;
+  out->quaternion_norm_tolerance = o.quaternion_norm_tolerance;
+  out->grasp_angle_tolerance = o.grasp_angle_tolerance;
+  out->max_repeats = o.max_repeats;
+  return RSC_OK;
+}
+
+int rsc_exec_set_options(rsc_exec* e, const rsc_exec_options* in) {
+  if (!e || !in) return RSC_ERR_INVALID_ARGUMENT;
+  rsc::rt::ExecutiveOptions o;
+  o.position_hysteresis = in->position_hysteresis;
+  o.angle_hysteresis = in->angle_hysteresis;
+  o.joint_hysteresis = in->joint_hysteresis;
+  o.quaternion_norm_tolerance = in->quaternion_norm_tolerance;
+  o.grasp_angle_tolerance = in->grasp_angle_tolerance;
+  o.max_repeats = in->max_repeats;
+  return e->ex.set_options(o) ? RSC_OK : RSC_ERR_INVALID_ARGUMENT;
+}
 
 }  // extern "C"

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <tuple>
 
 namespace rsc::rt {
@@ -22,12 +24,6 @@ double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
   return d;
-}
-
-double l2(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(d);
 }
 
 double dist3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
@@ -58,13 +54,66 @@ const char* to_string(DecisionStatus s) {
     case DecisionStatus::Done: return "done";
     case DecisionStatus::NotGuaranteed: return "not guaranteed";
     case DecisionStatus::NoAction: return "no action";
+    case DecisionStatus::NeedsPlanning: return "needs planning";
+    case DecisionStatus::NoProgress: return "no progress";
   }
   return "?";
 }
 
-Executive::Executive(StrategyTable table) : Executive(std::make_shared<const StrategyTable>(std::move(table))) {}
+namespace {
+std::shared_ptr<const StrategyTable> checked(std::shared_ptr<const StrategyTable> t) {
+  if (!t) throw std::invalid_argument("rsc::rt::Executive: the table is null");
+  auto [err, msg] = validate_table(*t);
+  if (err != LoadError::Ok)
+    throw std::invalid_argument(std::string("rsc::rt::Executive: the table is invalid (") + to_string(err) + "): " + msg);
+  return t;
+}
+bool options_valid(const ExecutiveOptions& o) {
+  auto ok = [](double d) { return d >= 0; };  // false for NaN
+  return ok(o.position_hysteresis) && ok(o.angle_hysteresis) && ok(o.joint_hysteresis) &&
+         ok(o.quaternion_norm_tolerance) && ok(o.grasp_angle_tolerance);
+}
+std::string fmt(double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", d);
+  return buf;
+}
+// Full rotation angle between two unit quaternions, in [0, pi].
+double rotation_angle(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
+  const double nb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]);
+  if (na == 0 || nb == 0) return std::numbers::pi;
+  const double dot = std::fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]) / (na * nb);
+  return 2.0 * std::acos(std::min(1.0, dot));
+}
+}  // namespace
 
-Executive::Executive(std::shared_ptr<const StrategyTable> table) : t_(std::move(table)) {
+Executive::Executive(StrategyTable table, ExecutiveOptions options)
+    : Executive(std::make_shared<const StrategyTable>(std::move(table)), options) {}
+
+Executive::Executive(std::shared_ptr<const StrategyTable> table, ExecutiveOptions options)
+    : t_(checked(std::move(table))), opt_(options) {
+  if (!options_valid(opt_)) throw std::invalid_argument("rsc::rt::Executive: negative or NaN option");
+  init();
+}
+
+std::optional<Executive> Executive::create(std::shared_ptr<const StrategyTable> table, std::string* error,
+                                           ExecutiveOptions options) {
+  try {
+    return Executive(std::move(table), options);
+  } catch (const std::invalid_argument& e) {
+    if (error) *error = e.what();
+    return std::nullopt;
+  }
+}
+
+bool Executive::set_options(const ExecutiveOptions& options) {
+  if (!options_valid(options)) return false;
+  opt_ = options;
+  return true;
+}
+
+void Executive::init() {
   L_ = static_cast<std::uint32_t>(t_->locations.size());
   G_ = static_cast<std::uint32_t>(t_->grasps.size());
   n_ = static_cast<std::uint32_t>(t_->objects.size());
@@ -75,6 +124,23 @@ Executive::Executive(std::shared_ptr<const StrategyTable> table) : t_(std::move(
   for (const auto& e : t_->dfa.edges)
     if (e.src < t_->dfa.num_states) ++edge_begin_[e.src + 1];
   for (std::size_t q = 0; q < t_->dfa.num_states; ++q) edge_begin_[q + 1] += edge_begin_[q];
+  row_names_.reserve(t_->rows.size());
+  std::size_t longest = 0;
+  for (const Row& r : t_->rows) {
+    row_names_.push_back(action_name(*t_, r.action));
+    longest = std::max(longest, row_names_.back().size());
+  }
+  // Scratch space sized once: the steady state allocates nothing.
+  decision_.name.reserve(longest);
+  decision_.reason.reserve(256);
+  obs_result_.error.reserve(128);
+  scratch_.loc.reserve(n_);
+  obs_result_.state.loc.reserve(n_);
+  last_state_.loc.reserve(n_);
+  owner_.resize(L_);
+  owner_d_.resize(L_);
+  joints_.reserve(t_->dof);
+  poses_.reserve(n_);
   reset();
 }
 
@@ -83,6 +149,10 @@ void Executive::reset() {
   lost_ = false;
   pending_.reset();
   joints_.clear();
+  poses_.clear();
+  last_row_ = -1;
+  repeats_ = 0;
+  observed_since_next_ = progress_since_next_ = false;
   if (t_->initial_state < t_->states.size()) cur_ = t_->states[t_->initial_state];
   bool matched = true;
   q_ = step(t_->dfa.initial, letter(cur_), &matched);
@@ -152,41 +222,53 @@ void Executive::feed(const AbstractState& v) {
   if (!matched) lost_ = true;
 }
 
-ObserveResult Executive::observe_symbolic(const std::vector<int>& object_locs, EeObs ee) {
-  ObserveResult r;
+
+const ObserveResult& Executive::observe_symbolic(const std::vector<int>& object_locs, EeObs ee) {
+  ObserveResult& r = obs_result_;
+  r.ok = false;
+  r.robot_action_confirmed = r.unexplained = false;
+  r.human_moves = 0;
   if (object_locs.size() != n_) {
     r.error = "expected " + std::to_string(n_) + " object locations, got " + std::to_string(object_locs.size());
     return r;
   }
-  AbstractState v;
-  v.ee = ee;
+  scratch_.ee = ee;
+  scratch_.loc.clear();
   for (int l : object_locs) {
     if (l < 0 || static_cast<std::uint64_t>(l) >= std::uint64_t{L_} + 1 + G_) {
       r.error = "object location code " + std::to_string(l) + " out of range 0.." + std::to_string(L_ + G_);
       return r;
     }
-    v.loc.push_back(static_cast<std::uint32_t>(l));
+    scratch_.loc.push_back(static_cast<std::uint32_t>(l));
   }
-  return observe_state(v);
+  return observe_state(scratch_);
 }
 
-ObserveResult Executive::observe_state(const AbstractState& v) {
-  ObserveResult r;
+const ObserveResult& Executive::observe_state(const AbstractState& v) {
+  ObserveResult& r = obs_result_;
   std::string why;
   if (!detail_state_valid(*t_, v, &why)) {
+    r.ok = false;
+    r.robot_action_confirmed = r.unexplained = false;
+    r.human_moves = 0;
     r.error = "invalid abstract state: " + why;
     return r;
   }
+  joints_.clear();
+  poses_.clear();
   return observe(v);
 }
 
-ObserveResult Executive::observe_continuous(const ContinuousObs& obs) {
-  ObserveResult r;
-  std::optional<AbstractState> v = classify(obs, &r.error);
-  if (!v) return r;
-  if (!detail_state_valid(*t_, *v, &r.error)) return r;
+const ObserveResult& Executive::observe_continuous(const ContinuousObs& obs) {
+  ObserveResult& r = obs_result_;
+  r.ok = false;
+  r.robot_action_confirmed = r.unexplained = false;
+  r.human_moves = 0;
+  // γ gives valid states by construction (one object per location, one in the hand).
+  if (!classify_into(obs, scratch_, &r.error)) return r;
   joints_ = obs.joints;
-  return observe(*v);
+  poses_ = obs.objects;
+  return observe(scratch_);
 }
 
 // The state after `b` by the human moves that explain the object changes towards `v`, the
@@ -223,10 +305,14 @@ Explanation explain(const AbstractState& b, const AbstractState& v, std::uint32_
 }
 }  // namespace
 
-ObserveResult Executive::observe(const AbstractState& v) {
-  ObserveResult r;
+const ObserveResult& Executive::observe(const AbstractState& v) {
+  ObserveResult& r = obs_result_;
   r.ok = true;
+  r.error.clear();
+  r.robot_action_confirmed = r.unexplained = false;
+  r.human_moves = 0;
   r.state = v;
+  observed_since_next_ = true;
   if (v == cur_) return r;  // nothing happened (the robot has not finished, the human passed)
 
   std::optional<AbstractState> expected;
@@ -291,13 +377,20 @@ ObserveResult Executive::observe(const AbstractState& v) {
     else cur_ = v;
   }
   if (pending_ && !apply(cur_, *pending_)) pending_.reset();
+  if (r.robot_action_confirmed || (r.human_moves > 0 && !guarantee_lost())) progress_since_next_ = true;
   return r;
 }
 
 std::optional<AbstractState> Executive::classify(const ContinuousObs& obs, std::string* error) const {
-  auto fail = [&](std::string m) -> std::optional<AbstractState> {
+  AbstractState v;
+  if (!classify_into(obs, v, error)) return std::nullopt;
+  return v;
+}
+
+bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::string* error) const {
+  auto fail = [&](std::string m) {
     if (error) *error = std::move(m);
-    return std::nullopt;
+    return false;
   };
   const StrategyTable& t = *t_;
   if (obs.objects.size() != n_)
@@ -305,38 +398,55 @@ std::optional<AbstractState> Executive::classify(const ContinuousObs& obs, std::
   if (obs.joints.size() != t.dof)
     return fail("expected " + std::to_string(t.dof) + " joint values, got " + std::to_string(obs.joints.size()));
   if (!all_finite(obs.joints)) return fail("joint values are not finite");
-  for (const ObjPose& p : obs.objects)
-    for (double d : p.xyz) if (!std::isfinite(d)) return fail("object position not finite");
   if (obs.held_object < -1 || obs.held_object >= static_cast<int>(n_)) return fail("held object out of range");
   if (obs.held_grasp < -1 || obs.held_grasp >= static_cast<int>(G_)) return fail("held grasp out of range");
+  for (std::uint32_t i = 0; i < n_; ++i) {
+    if (static_cast<int>(i) == obs.held_object) continue;  // its pose is not used
+    const ObjPose& p = obs.objects[i];
+    for (double d : p.xyz)
+      if (!std::isfinite(d)) return fail("object " + t.objects[i] + ": position not finite");
+    double nq = 0;
+    for (double d : p.quat) {
+      if (!std::isfinite(d)) return fail("object " + t.objects[i] + ": quaternion not finite");
+      nq += d * d;
+    }
+    nq = std::sqrt(nq);
+    if (!(std::fabs(nq - 1.0) <= opt_.quaternion_norm_tolerance))
+      return fail("object " + t.objects[i] + ": quaternion norm " + fmt(nq) +
+                  " is not 1 (a zero quaternion is what a perception system that is not ready gives)");
+  }
+  const bool have_cur = cur_.loc.size() == n_;
 
-  AbstractState v;
   v.loc.assign(n_, L_);
-  // Objects at locations: each location takes the nearest object within its tolerances.
-  std::vector<int> owner(L_, -1);
-  std::vector<double> owner_d(L_, kInf);
+  // Objects at locations: each location takes the nearest object within its tolerances
+  // (widened by the hysteresis for the object the current state has there).
+  std::fill(owner_.begin(), owner_.end(), -1);
+  std::fill(owner_d_.begin(), owner_d_.end(), kInf);
   for (std::uint32_t i = 0; i < n_; ++i) {
     if (static_cast<int>(i) == obs.held_object) continue;
-    for (double d : obs.objects[i].quat) if (!std::isfinite(d)) return fail("object quaternion not finite");
     int best = -1;
     double best_d = kInf;
     for (std::uint32_t l = 0; l < L_; ++l) {
       const PlaceGeom& g = t.location_geom[l];
+      const bool here = have_cur && cur_.loc[i] == l;
       const double d = dist3(obs.objects[i].xyz, g.xyz);
-      if (d > g.tolerance) continue;
-      if (std::isfinite(g.angle_tolerance) && twist_angle(g.quat, obs.objects[i].quat) > g.angle_tolerance) continue;
+      if (d > g.tolerance + (here ? opt_.position_hysteresis : 0.0)) continue;
+      if (std::isfinite(g.angle_tolerance) &&
+          twist_angle(g.quat, obs.objects[i].quat) > g.angle_tolerance + (here ? opt_.angle_hysteresis : 0.0))
+        continue;
       if (d < best_d) best = static_cast<int>(l), best_d = d;
     }
-    if (best >= 0 && best_d < owner_d[best]) owner[best] = static_cast<int>(i), owner_d[best] = best_d;
+    if (best >= 0 && best_d < owner_d_[best]) owner_[best] = static_cast<int>(i), owner_d_[best] = best_d;
   }
   for (std::uint32_t l = 0; l < L_; ++l)
-    if (owner[l] >= 0) v.loc[owner[l]] = l;
+    if (owner_[l] >= 0) v.loc[owner_[l]] = l;
 
+  const double jt = t.joint_tolerance, jh = t.joint_tolerance + opt_.joint_hysteresis;
   if (obs.held_object >= 0) {
     const auto i = static_cast<std::uint32_t>(obs.held_object);
     std::uint32_t g = 0;
     if (obs.held_grasp >= 0) g = static_cast<std::uint32_t>(obs.held_grasp);
-    else if (cur_.loc.size() == n_ && cur_.loc[i] > L_) g = cur_.loc[i] - L_ - 1;
+    else if (have_cur && cur_.loc[i] > L_) g = cur_.loc[i] - L_ - 1;
     else if (pending_ && pending_->kind == ActionKind::Grab && pending_->object == i) g = pending_->grasp;
     else return fail("the grasp of the held object is unknown: give held_grasp");
     v.loc[i] = L_ + 1 + g;
@@ -346,46 +456,182 @@ std::optional<AbstractState> Executive::classify(const ContinuousObs& obs, std::
     for (const GraspConfig& c : t.grasp_configs) {
       if (c.position >= L_ || c.grasp != g || (c.object != kAnyObject && c.object != i)) continue;
       const double d = max_norm(obs.joints, c.q);
-      if (d <= t.joint_tolerance && d < best) best = d, v.ee = Ee::at_location(c.position);
+      const bool current = cur_.ee == Ee::at_location(c.position);
+      if (d <= (current ? jh : jt) && d < best) best = d, v.ee = Ee::at_location(c.position);
     }
-    return v;
+    return true;
   }
   // Hand empty: HOME, AT(i,g) at the nearest pre-grasp whose position holds an object, else ELSE.
   v.ee = Ee::elsewhere();
   double best = kInf;
-  if (const double d = max_norm(obs.joints, t.home); d <= t.joint_tolerance) best = d, v.ee = Ee::home();
+  if (const double d = max_norm(obs.joints, t.home); d <= (cur_.ee.kind == EeKind::Home ? jh : jt))
+    best = d, v.ee = Ee::home();
   for (const GraspConfig& c : t.grasp_configs) {
     const double d = max_norm(obs.joints, c.q);
-    if (d > t.joint_tolerance || d >= best) continue;
+    if (d > jh || d >= best) continue;
     int obj = -1;
     if (c.position < L_) {
-      obj = owner[c.position];
+      obj = owner_[c.position];
     } else {  // an Else sample: the nearest object in ELSE within the sample's tolerance
       const PlaceGeom& s = t.else_samples[c.position - L_];
       double bd = kInf;
       for (std::uint32_t i = 0; i < n_; ++i) {
         if (v.loc[i] != L_) continue;
+        const bool here = have_cur && cur_.loc[i] == L_ && cur_.ee.kind == EeKind::At && cur_.ee.object == i;
         const double di = dist3(obs.objects[i].xyz, s.xyz);
-        if (di <= s.tolerance && di < bd) bd = di, obj = static_cast<int>(i);
+        if (di <= s.tolerance + (here ? opt_.position_hysteresis : 0.0) && di < bd) bd = di, obj = static_cast<int>(i);
       }
     }
     if (obj < 0 || (c.object != kAnyObject && c.object != static_cast<std::uint32_t>(obj))) continue;
+    const Ee e = Ee::at(static_cast<std::uint32_t>(obj), c.grasp);
+    if (d > (cur_.ee == e ? jh : jt)) continue;
     best = d;
-    v.ee = Ee::at(static_cast<std::uint32_t>(obj), c.grasp);
+    v.ee = e;
   }
-  return v;
+  return true;
 }
 
-Decision Executive::next() {
+namespace {
+const GraspConfig* find_config(const StrategyTable& t, std::uint32_t p, std::uint32_t g, std::uint32_t i) {
+  const GraspConfig* any = nullptr;
+  for (const GraspConfig& c : t.grasp_configs) {
+    if (c.position != p || c.grasp != g) continue;
+    if (c.object == i) return &c;
+    if (c.object == kAnyObject) any = &c;
+  }
+  return any;
+}
+}  // namespace
+
+// The witness of row r for this situation (docs/runtime.md "Motions"): it must end at the
+// configuration the action's target asks for (transit: the pre-grasp of the object's
+// observed position; transfer: the pre-place of the location) and start at the joints.
+void Executive::choose_motion(const Row& r, Decision& d) {
   const StrategyTable& t = *t_;
-  Decision d;
+  d.path = -1;
+  d.motion = {};
+  d.plan = PlanRequest{};
+  if (joints_.empty() || t.dof == 0) {  // symbolic observations: the first witness
+    if (!r.paths.empty()) {
+      d.path = static_cast<int>(r.paths.front());
+      d.motion = t.paths[r.paths.front()].waypoints;
+    }
+    return;
+  }
+  const Action& a = r.action;
+  const GraspConfig* target = nullptr;
+  PlanRequest& plan = d.plan;
+  plan.object = a.object;
+  plan.grasp = a.grasp;
+  if (a.object < poses_.size()) plan.pose = poses_[a.object];
+  auto need_target = [&](const char* why) {
+    plan.kind = PlanKind::Target;
+    d.reason = t.objects[a.object];
+    d.reason += why;
+  };
+  switch (a.kind) {
+    case ActionKind::Transit: {
+      const std::uint32_t code = cur_.loc[a.object];
+      const ObjPose& pose = poses_[a.object];
+      std::uint32_t p = code;
+      const PlaceGeom* place = nullptr;
+      if (code < L_) {
+        place = &t.location_geom[code];
+      } else {  // ELSE: the Else sample it stands on
+        double bd = kInf;
+        for (std::uint32_t s = 0; s < t.else_samples.size(); ++s) {
+          const double di = dist3(pose.xyz, t.else_samples[s].xyz);
+          if (di <= t.else_samples[s].tolerance && di < bd) bd = di, p = L_ + s, place = &t.else_samples[s];
+        }
+        if (!place) return need_target(" is at an Else pose that is no sample: plan a transit to its pre-grasp there");
+      }
+      if (rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)
+        return need_target(" is rotated away from its place's orientation: plan a transit to its pre-grasp at its pose");
+      target = find_config(t, p, a.grasp, a.object);
+      if (!target) return need_target(" has no canonical pre-grasp with this grasp where it stands: plan one");
+      break;
+    }
+    case ActionKind::Transfer: target = find_config(t, a.location, a.grasp, a.object); break;
+    case ActionKind::Grab:
+    case ActionKind::Drop: break;
+  }
+  if (r.paths.empty()) {
+    if (target && max_norm(joints_, target->q) > t.joint_tolerance) {
+      plan.kind = PlanKind::Connect;
+      plan.target = target->q;
+      plan.start_gap = max_norm(joints_, target->q);
+      d.reason = "the row has no witness motion: plan one to the target configuration";
+    }
+    return;
+  }
+  int best = -1;
+  double best_gap = kInf;
+  for (std::uint32_t pi : r.paths) {
+    const auto& wp = t.paths[pi].waypoints;
+    if (wp.empty()) continue;
+    if (target && max_norm(wp.back(), target->q) > t.joint_tolerance) continue;
+    const double gap = max_norm(wp.front(), joints_);
+    if (gap < best_gap) best_gap = gap, best = static_cast<int>(pi);
+  }
+  if (target) plan.target = target->q;
+  if (best < 0) {
+    plan.kind = PlanKind::Target;
+    d.reason = "no witness motion of the row ends at the target configuration (";
+    d.reason += target && target->position >= L_ ? "Else sample " + std::to_string(target->position - L_)
+                                                 : "a location";
+    d.reason += "): plan a motion to plan.target";
+    return;
+  }
+  d.path = best;
+  d.motion = t.paths[static_cast<std::size_t>(best)].waypoints;
+  if (best_gap > t.joint_tolerance + opt_.joint_hysteresis) {
+    plan.kind = PlanKind::Connect;
+    plan.start_gap = best_gap;
+    d.reason = "the arm is " + fmt(best_gap) + " rad (max-norm) from the start of the witness motion (joint_tolerance " +
+               fmt(t.joint_tolerance) + "): plan a connecting motion to its start";
+  }
+}
+
+// When the hand counts as ELSE but is near a configuration of the table, say so: it is the
+// usual reason for an unexpected row (e.g. the arm started just outside joint_tolerance).
+void Executive::explain_else_hand(Decision& d) const {
+  const StrategyTable& t = *t_;
+  if (cur_.ee.kind != EeKind::Else || joints_.empty() || t.dof == 0) return;
+  double best = max_norm(joints_, t.home);
+  const char* what = "home";
+  for (const GraspConfig& c : t.grasp_configs)
+    if (const double dd = max_norm(joints_, c.q); dd < best) best = dd, what = "a pre-grasp configuration";
+  if (best > 10 * std::max(t.joint_tolerance, 0.01)) return;
+  if (!d.reason.empty()) d.reason += "; ";
+  d.reason += "the hand counts as ELSE: the joints are ";
+  d.reason += fmt(best);
+  d.reason += " rad (max-norm) from ";
+  d.reason += what;
+  d.reason += ", outside joint_tolerance ";
+  d.reason += fmt(t.joint_tolerance);
+}
+
+const Decision& Executive::next() {
+  const StrategyTable& t = *t_;
+  Decision& d = decision_;
+  d.status = DecisionStatus::NoAction;
+  d.match = RowMatch::None;
+  d.guaranteed = false;
+  d.action = Action{};
+  d.name.clear();
+  d.row = d.path = -1;
+  d.motion = {};
+  d.plan = PlanRequest{};
+  d.cost = d.value = 0;
+  d.reason.clear();
   d.human_moves = moves_;
   d.q = q_;
   pending_.reset();
   if (q_ < t.dfa.num_states && t.dfa.accepting[q_]) {
     d.status = DecisionStatus::Done;
-    d.value = 0;
+    d.guaranteed = !guarantee_lost();
     d.reason = "the task is complete (accepting DFA state)";
+    last_row_ = -1;
     return d;
   }
   const long h_left = static_cast<long>(t.human_moves) - static_cast<long>(moves_);
@@ -433,40 +679,57 @@ Decision Executive::next() {
     d.status = DecisionStatus::NoAction;
     d.reason = s < 0 ? "the state is not in the table and no row with this DFA state applies"
                      : "no row for this state and DFA state (the task may no longer be completable)";
+    explain_else_hand(d);
+    last_row_ = -1;
     return d;
   }
   const Row& r = t.rows[static_cast<std::size_t>(row)];
   d.row = row;
   d.action = r.action;
-  d.name = action_name(t, r.action);
+  d.name = row_names_[static_cast<std::size_t>(row)];
   d.cost = r.cost;
   d.value = r.value;
   const bool exact = d.match == RowMatch::Exact || d.match == RowMatch::HigherH;
-  if (exact && h_left >= 0 && !lost_) {
-    d.status = DecisionStatus::Ok;
+  d.guaranteed = exact && h_left >= 0 && !lost_;
+
+  // No progress: the same action in the same (state, q) after observations that changed
+  // nothing the table explains (docs/runtime.md "No progress").
+  if (observed_since_next_) {
+    const bool same = last_row_ >= 0 && r.action == last_action_ && cur_ == last_state_ && q_ == last_q_ &&
+                      !progress_since_next_;
+    repeats_ = same ? repeats_ + 1 : 0;
+  }
+  last_row_ = row;
+  last_action_ = r.action;
+  last_state_ = cur_;
+  last_q_ = q_;
+  observed_since_next_ = progress_since_next_ = false;
+  if (repeats_ > opt_.max_repeats) {
+    d.status = DecisionStatus::NoProgress;
+    d.reason = d.name + " was decided " + std::to_string(repeats_ + 1) + " times in " + state_name(t, cur_) +
+               " and the observations after it showed no progress: its motion does not reach what the table "
+               "expects (check the executed motion and perception)";
+    return d;
+  }
+
+  choose_motion(r, d);  // may set plan and a reason
+  if (d.plan.kind != PlanKind::None) {
+    d.status = DecisionStatus::NeedsPlanning;
   } else {
-    d.status = DecisionStatus::NotGuaranteed;
+    d.status = d.guaranteed ? DecisionStatus::Ok : DecisionStatus::NotGuaranteed;
+  }
+  if (!d.guaranteed) {
+    if (!d.reason.empty()) d.reason += "; ";
     if (h_left < 0)
-      d.reason = "humans moved " + std::to_string(moves_) + " times, more than k = " + std::to_string(t.human_moves);
+      d.reason += "humans moved " + std::to_string(moves_) + " times, more than k = " + std::to_string(t.human_moves);
     else if (lost_)
-      d.reason = "the DFA had no edge for an observed letter";
+      d.reason += "the DFA had no edge for an observed letter";
     else if (d.match == RowMatch::LowerH)
-      d.reason = "no row for this many human moves left; using the row with the nearest h";
+      d.reason += "no row for this many human moves left; using the row with the nearest h";
     else
-      d.reason = "the state is not in the table; using the nearest state's row";
+      d.reason += "the state is not in the table; using the nearest state's row";
   }
-  if (!r.paths.empty()) {
-    d.path = static_cast<int>(r.paths.front());
-    if (!joints_.empty()) {
-      double best = kInf;
-      for (std::uint32_t p : r.paths) {
-        const auto& wp = t.paths[p].waypoints;
-        const double dist = wp.empty() ? kInf : l2(wp.front(), joints_);
-        if (dist < best) best = dist, d.path = static_cast<int>(p);
-      }
-    }
-    d.motion = t.paths[static_cast<std::size_t>(d.path)].waypoints;
-  }
+  if (d.status != DecisionStatus::Ok) explain_else_hand(d);
   pending_ = r.action;
   return d;
 }
@@ -477,6 +740,7 @@ bool Executive::action_done() {
   pending_.reset();
   if (!w) return false;
   feed(*w);
+  progress_since_next_ = true;
   return true;
 }
 

@@ -1,6 +1,6 @@
 # Runtime tests: loader/writer, executive (against an independently solved sample game),
 # C API, and the installed-package controller example.
-add_executable(rsc_runtime_tests test_table_io.cpp test_executive.cpp test_c_api.cpp)
+add_executable(rsc_runtime_tests test_table_io.cpp test_executive.cpp test_c_api.cpp test_controller.cpp)
 target_link_libraries(rsc_runtime_tests PRIVATE rsc_runtime GTest::gtest_main)
 target_include_directories(rsc_runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 rsc_warnings(rsc_runtime_tests)

@@ -40,6 +40,16 @@ string(FIND "${LAST_OUT}" "first decision ok" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "C controller output lacks 'first decision ok'")
 endif()
+# A pure C project (LANGUAGES C only) links the installed package with the C linker.
+run(${CMAKE_COMMAND} -S ${SRC_DIR}/tests/runtime/c_consumer -B ${WORK_DIR}/build_c -G ${GENERATOR}
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_C_COMPILER=${CC} -DRSC_EXAMPLES_DIR=${SRC_DIR}/examples
+    "-DCMAKE_C_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CXX_FLAGS}")
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build_c)
+run(${WORK_DIR}/build_c/controller_c ${WORK_DIR}/sample.rstrat)
+string(FIND "${LAST_OUT}" "first decision ok" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "C-only consumer output lacks 'first decision ok': ${LAST_OUT}")
+endif()
 # A damaged table is refused with a reason and a non-zero exit.
 file(WRITE ${WORK_DIR}/bad.rstrat "not a table")
 execute_process(COMMAND ${WORK_DIR}/build/controller ${WORK_DIR}/bad.rstrat RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -100,7 +100,10 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
   double poses[14] = {0.5, 0, 0, 0, 0, 0, 1, 0.2, -0.4, 0, 0, 0, 0, 1};
   double q[2] = {0, 0};
   EXPECT_EQ(rsc_exec_observe_continuous(ex, poses, 2, q, 2, -1, -1, nullptr), RSC_OK);
-  EXPECT_EQ(rsc_exec_observe_continuous(ex, poses, 2, q, 1, -1, -1, nullptr), RSC_ERR_BAD_OBSERVATION);
+  // wrong sizes are invalid arguments (100), as documented; refused values are 101
+  EXPECT_EQ(rsc_exec_observe_continuous(ex, poses, 2, q, 1, -1, -1, nullptr), RSC_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(rsc_exec_observe_continuous(ex, poses, 1, q, 2, -1, -1, nullptr), RSC_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(rsc_exec_observe_symbolic(ex, bad, 1, &home, nullptr), RSC_ERR_INVALID_ARGUMENT);
   rsc_decision d;
   EXPECT_EQ(rsc_exec_next(ex, &d), RSC_OK);
   EXPECT_EQ(d.status, RSC_STATUS_OK);

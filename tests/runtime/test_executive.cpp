@@ -68,7 +68,7 @@ TEST(Executive, EveryReachableRowIsAnsweredAsWritten) {
     EXPECT_EQ(d.name, action_name(t, want->action));
     if (!want->paths.empty()) {
       EXPECT_EQ(d.path, static_cast<int>(want->paths.front()));  // symbolic: the first
-      EXPECT_EQ(d.motion, t.paths[want->paths.front()].waypoints);
+      EXPECT_EQ(d.motion.data(), ex.table().paths[want->paths.front()].waypoints.data());
     }
     ++checked;
   }
@@ -252,7 +252,10 @@ ContinuousObs obs_at(std::array<double, 3> a, std::array<double, 3> b, std::vect
 
 TEST(Gamma, ObjectsByLocationTolerance) {
   const StrategyTable& t = game().t;
-  Executive ex(t);
+  ExecutiveOptions bare;  // the tolerances themselves, without hysteresis
+  bare.position_hysteresis = 0;
+  bare.angle_hysteresis = 0;
+  Executive ex(t, bare);
   std::string err;
   // l0 = (0.5, 0, 0) tol 0.02; l1 = (0.5, 0.3, 0) tol 0.02
   auto v = ex.classify(obs_at({0.51, 0.0, 0.0}, {0.5, 0.319, 0.0}, {0, 0}), &err);
@@ -330,7 +333,11 @@ TEST(Gamma, ContinuousEpisodeFollowsTheStrategy) {
         for (const auto& c : t.grasp_configs)
           if (c.position == v.ee.location && c.grasp == v.loc[static_cast<std::size_t>(held)] - 4) return c.q;
         break;
-      case EeKind::Else: return {5.0, 5.0};  // far from every configuration
+      case EeKind::Else:
+        if (held >= 0)  // picked from Else: at the sample's pre-grasp
+          for (const auto& c : t.grasp_configs)
+            if (c.position == 3 && c.grasp == v.loc[static_cast<std::size_t>(held)] - 4) return c.q;
+        return {5.0, 5.0};  // far from every configuration
     }
     return {5, 5};
   };
@@ -345,13 +352,11 @@ TEST(Gamma, ContinuousEpisodeFollowsTheStrategy) {
     Decision d = ex.next();
     if (d.status == DecisionStatus::Done) return;
     ASSERT_EQ(d.status, DecisionStatus::Ok) << d.reason;
-    if (!d.motion.empty()) {  // the chosen witness path starts nearest the current joints
-      double best = 1e9;
-      const Row& row = t.rows[static_cast<std::size_t>(d.row)];
-      for (auto p : row.paths) best = std::min(best, sample::Game::dist(t.paths[p].waypoints.front(), o.joints));
-      EXPECT_DOUBLE_EQ(sample::Game::dist(d.motion.front(), o.joints), best);
-    }
     truth = *ex.apply(truth, d.action);
+    if (!d.motion.empty()) {  // the witness starts at the joints and ends where the action leads
+      EXPECT_LE(sample::Game::dist(d.motion.front(), o.joints), t.joint_tolerance);
+      EXPECT_LE(sample::Game::dist(d.motion.back(), joints_of(truth)), t.joint_tolerance);
+    }
   }
   FAIL() << "the task was not completed";
 }

@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rsc/strategy_table.hpp"
@@ -33,6 +35,30 @@ struct ContinuousObs {
   int held_grasp = -1;           ///< its grasp, or -1: the grasp of the robot's last grab of it
 };
 
+/// Settings of γ and of the executive's safeguards (docs/runtime.md "Settings").
+struct ExecutiveOptions {
+  /// Hysteresis of γ on object positions (m): an object the executive has at location l
+  /// stays there while within `tolerance + position_hysteresis` of it; an object elsewhere
+  /// enters l only within `tolerance`. The same for Else samples (AT(i,g) on a sample).
+  double position_hysteresis = 0.005;
+  /// The same for the rotation about the vertical (rad), when the location checks it.
+  double angle_hysteresis = 0.05;
+  /// The same for the joints (rad, max-norm): the hand stays at its configuration (HOME,
+  /// AT, LOCATION) while within `joint_tolerance + joint_hysteresis` of it.
+  double joint_hysteresis = 0.0;
+  /// Observed quaternions must have norm 1 within this (a zero or unnormalised quaternion
+  /// is refused: the typical output of a perception system that is not ready).
+  double quaternion_norm_tolerance = 1e-3;
+  /// A transit's witness assumes the object at its place's pose: an object farther than
+  /// this rotation (rad, full angle) from the place's orientation needs a planned motion
+  /// (status NeedsPlanning). +inf: never.
+  double grasp_angle_tolerance = 0.2;
+  /// The same decision at the same (state, DFA state), repeated after observations that
+  /// did not confirm it (and counted no human move, or the guarantee is lost), more than
+  /// this many times gives NoProgress.
+  std::uint32_t max_repeats = 3;
+};
+
 /// Result of one observation.
 struct ObserveResult {
   bool ok = false;
@@ -48,9 +74,15 @@ enum class DecisionStatus : std::uint8_t {
   Done = 1,           ///< the DFA state is accepting: the task is complete
   NotGuaranteed = 2,  ///< humans exceeded k, or no exact row: best available row, no guarantee
   NoAction = 3,       ///< no row applies (e.g. the task can no longer be completed)
+  /// The row's action is right, but the table has no witness motion for it from the arm's
+  /// joints to the target the observation asks for: `Decision::plan` says what to plan.
+  NeedsPlanning = 4,
+  /// The same decision was returned over and over with no change in the state: the motion
+  /// does not have the effect the table expects (stop and check execution / perception).
+  NoProgress = 5,
 };
 
-/// Readable status ("ok", "done", "not guaranteed", "no action").
+/// Readable status ("ok", "done", "not guaranteed", "no action", "needs planning", "no progress").
 const char* to_string(DecisionStatus s);
 
 /// Why the row was chosen.
@@ -62,15 +94,45 @@ enum class RowMatch : std::uint8_t {
   Nearest = 4,   ///< state not in the table: the nearest state with the same q whose action is enabled
 };
 
+/// What must be planned at run time when the status is NeedsPlanning (paper Sec. V-B).
+enum class PlanKind : std::uint8_t {
+  None = 0,
+  /// No witness of the row ends at the target: the object is at an Else pose that is no
+  /// sample, or rotated. Plan from the joints to a pre-grasp of `object` at `pose` with
+  /// `grasp` (`target` is empty: it depends on the object's actual pose).
+  Target = 1,
+  /// A witness ends at the target but none starts at the arm's joints (the arm is off the
+  /// table's configurations, e.g. not quite at home): plan a connecting motion from the
+  /// joints to the start of `motion` (or directly to `target`), then follow `motion`.
+  Connect = 2,
+};
+
+/// The planning request of a NeedsPlanning decision.
+struct PlanRequest {
+  PlanKind kind = PlanKind::None;
+  std::uint32_t object = 0;     ///< the action's object
+  std::uint32_t grasp = 0;      ///< the action's grasp
+  ObjPose pose;                 ///< the object's observed pose (Target)
+  /// The configuration wanted at the end (the canonical pre-grasp / pre-place), empty if
+  /// it depends on the pose (Target). A view into the table.
+  std::span<const double> target;
+  double start_gap = 0;         ///< max-norm distance (rad) from the joints to `motion`'s start (Connect)
+};
+
 /// The executive's answer.
 struct Decision {
   DecisionStatus status = DecisionStatus::NoAction;
   RowMatch match = RowMatch::None;
+  /// The bound `value` holds (Exact / HigherH row, humans within k, DFA tracked). Also
+  /// meaningful when the status is NeedsPlanning.
+  bool guaranteed = false;
   Action action;
   std::string name;              ///< readable action, e.g. "transit(w1,top)"
   int row = -1;                  ///< index into StrategyTable::rows, or -1
-  int path = -1;                 ///< witness path index, or -1 if the row has none
-  std::vector<std::vector<double>> motion;  ///< that path's joint waypoints
+  int path = -1;                 ///< witness path index, or -1 if the row has none / none fits
+  /// That path's joint waypoints: a view into the table, valid while the table lives.
+  std::span<const std::vector<double>> motion;
+  PlanRequest plan;              ///< what to plan (status NeedsPlanning)
   double cost = 0;               ///< the action's cost F(v, a)
   double value = 0;              ///< remaining guaranteed bound (the row's value)
   std::uint32_t human_moves = 0; ///< human moves counted since reset
@@ -83,34 +145,51 @@ struct Decision {
 /// the expected successor confirms the action).
 class Executive {
  public:
-  /// The table must have passed `validate_table` (every loaded table has).
-  explicit Executive(std::shared_ptr<const StrategyTable> table);
-  explicit Executive(StrategyTable table);
+  /// Checks the table with `validate_table` and throws std::invalid_argument (with the
+  /// validator's reason) if it is null or invalid: there is no executive on a bad table.
+  explicit Executive(std::shared_ptr<const StrategyTable> table, ExecutiveOptions options = {});
+  explicit Executive(StrategyTable table, ExecutiveOptions options = {});
+  /// The same without exceptions: nullopt and the reason in `*error` if the table is bad.
+  static std::optional<Executive> create(std::shared_ptr<const StrategyTable> table, std::string* error,
+                                         ExecutiveOptions options = {});
+
+  [[nodiscard]] const ExecutiveOptions& options() const { return opt_; }
+  /// Changes the settings (negative or NaN values are refused: returns false).
+  bool set_options(const ExecutiveOptions& options);
 
   /// Back to the start: v0, DFA state δ(q0, ρ(v0)), no human moves, no pending action.
   void reset();
 
   /// Symbolic observation: `object_locs` per object in the `LocCode` encoding and the ee.
-  ObserveResult observe_symbolic(const std::vector<int>& object_locs, EeObs ee);
+  /// The result is a reference to the executive's own, valid until the next observation.
+  const ObserveResult& observe_symbolic(const std::vector<int>& object_locs, EeObs ee);
   /// The same for an already built abstract state.
-  ObserveResult observe_state(const AbstractState& v);
-  /// Continuous observation, mapped by γ (see `classify`).
-  ObserveResult observe_continuous(const ContinuousObs& obs);
+  const ObserveResult& observe_state(const AbstractState& v);
+  /// Continuous observation, mapped by γ (see `classify`). In the steady state (nothing
+  /// changed) it allocates nothing.
+  const ObserveResult& observe_continuous(const ContinuousObs& obs);
 
   /// γ: the abstract state of a continuous observation, without changing the executive.
   /// An object within a location's tolerance (and angle tolerance) is there (the nearest if
   /// several), otherwise ELSE; the held object is HAND(g). The ee is the configuration (home
   /// or a pre-grasp) nearest the joints in max-norm within `joint_tolerance`, else ELSE.
+  /// Hysteresis (ExecutiveOptions) widens the tolerances for what the current state has.
   [[nodiscard]] std::optional<AbstractState> classify(const ContinuousObs& obs, std::string* error) const;
+  /// The same into `out` (no allocation once `out` has its size); false and `*error` if refused.
+  bool classify_into(const ContinuousObs& obs, AbstractState& out, std::string* error) const;
 
-  /// The next robot action from the current (state, q, human moves left).
-  Decision next();
+  /// The next robot action from the current (state, q, human moves left). The result is a
+  /// reference to the executive's own, valid until the next call; in the steady state it
+  /// allocates nothing.
+  const Decision& next();
 
   /// The robot finished the action of the last `next()`: move to its successor.
   /// Returns false if no action is pending.
   bool action_done();
 
   [[nodiscard]] const AbstractState& state() const { return cur_; }
+  /// The result of the last observation (as returned by observe_*).
+  [[nodiscard]] const ObserveResult& last_observation() const { return obs_result_; }
   [[nodiscard]] std::uint32_t dfa_state() const { return q_; }
   [[nodiscard]] std::uint32_t human_moves() const { return moves_; }
   /// True once the guarantee is void for the rest of the episode: humans exceeded k, or the
@@ -126,12 +205,33 @@ class Executive {
   [[nodiscard]] std::optional<AbstractState> apply(const AbstractState& v, const Action& a) const;
   /// Index of v in the table's states, or -1.
   [[nodiscard]] int state_index(const AbstractState& v) const;
+  /// The last continuous joints (empty after symbolic observations / reset).
+  [[nodiscard]] const std::vector<double>& joints() const { return joints_; }
 
  private:
+  void init();
   void feed(const AbstractState& v);
-  ObserveResult observe(const AbstractState& v);
+  const ObserveResult& observe(const AbstractState& v);
+  void choose_motion(const Row& r, Decision& d);
+  void explain_else_hand(Decision& d) const;
 
   std::shared_ptr<const StrategyTable> t_;
+  ExecutiveOptions opt_;
+  ObserveResult obs_result_;
+  Decision decision_;
+  AbstractState scratch_;
+  mutable std::vector<int> owner_;           ///< γ scratch: object at each location
+  mutable std::vector<double> owner_d_;      ///< γ scratch: its distance
+  std::vector<std::string> row_names_;       ///< readable action of each row
+  std::vector<ObjPose> poses_;               ///< last continuous object poses (empty if none)
+  // no-progress detection: the last decision and what happened since
+  int last_row_ = -1;
+  Action last_action_;
+  AbstractState last_state_;
+  std::uint32_t last_q_ = 0;
+  bool observed_since_next_ = false;
+  bool progress_since_next_ = false;
+  std::uint32_t repeats_ = 0;
   std::uint32_t L_ = 0, G_ = 0, n_ = 0;
   std::vector<std::pair<AbstractState, std::uint32_t>> index_;  ///< sorted by state
   AbstractState cur_;

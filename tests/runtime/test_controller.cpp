@@ -1,0 +1,292 @@
+// What a controller embedding the runtime relies on, each found missing when the runtime was
+// embedded with continuous, noisy observations: the witness motion chosen by both ends
+// (Else samples), planning requests instead of a silent wrong motion, no-progress
+// detection, γ hysteresis under ±5 mm noise, refusal of non-unit quaternions, no executive
+// on an invalid table, an honest answer for an arm just off home, and the C API contract.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "rsc/executive.hpp"
+#include "rsc_runtime.h"
+#include "sample_game.hpp"
+
+namespace rsc::rt {
+namespace {
+
+double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+// The sample table with a second Else sample (position 4, pre-grasp (-1,-1) with top) and
+// the start row rewritten to transit(b, top) with one witness per Else sample, in sample
+// order: home -> pre-grasp of sample 0, home -> pre-grasp of sample 1.
+struct TwoSamples {
+  StrategyTable t = sample::make_table();
+  int row = -1;
+  std::vector<double> pre0, pre1;
+  TwoSamples() {
+    t.else_samples.push_back({{-0.3, 0.0, 0.0}, {0, 0, 0, 1}, 0.03, sample::kInf});
+    pre1 = {-1.0, -1.0};
+    t.grasp_configs.push_back({4, 0, kAnyObject, pre1});
+    for (const auto& c : t.grasp_configs)
+      if (c.position == 3 && c.grasp == 0) pre0 = c.q;
+    Executive probe(t);
+    const int s = probe.state_index(t.states[t.initial_state]);
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+      if (t.rows[i].state == static_cast<std::uint32_t>(s) && t.rows[i].q == probe.dfa_state() && t.rows[i].h == t.human_moves)
+        row = static_cast<int>(i);
+    Row& r = t.rows[static_cast<std::size_t>(row)];
+    r.action = Action::transit(1, 0);
+    r.paths = {add_path({t.home, {-0.5, 0.1}, pre0}), add_path({t.home, {-0.5, -0.4}, pre1})};
+  }
+  std::uint32_t add_path(std::vector<std::vector<double>> wp) {
+    t.paths.push_back({std::move(wp)});
+    return static_cast<std::uint32_t>(t.paths.size() - 1);
+  }
+  // a at l0, b at `b`, the joints `q`, hand empty
+  static ContinuousObs obs(std::array<double, 3> b, std::vector<double> q) {
+    ContinuousObs o;
+    o.objects = {{{0.5, 0.0, 0.0}, {0, 0, 0, 1}}, {b, {0, 0, 0, 1}}};
+    o.joints = std::move(q);
+    return o;
+  }
+};
+
+TEST(Motion, TransitEndsAtThePreGraspOfTheObservedElseSample) {
+  TwoSamples f;
+  for (int s = 0; s < 2; ++s) {
+    Executive ex(f.t);
+    ASSERT_TRUE(ex.observe_continuous(TwoSamples::obs(f.t.else_samples[static_cast<std::size_t>(s)].xyz, f.t.home)).ok);
+    const Decision& d = ex.next();
+    ASSERT_EQ(d.status, DecisionStatus::Ok) << d.reason;
+    ASSERT_EQ(d.row, f.row);
+    ASSERT_FALSE(d.motion.empty());
+    EXPECT_LE(max_norm(d.motion.front(), f.t.home), f.t.joint_tolerance);
+    EXPECT_EQ(d.motion.back(), s == 0 ? f.pre0 : f.pre1) << "Else sample " << s;
+  }
+}
+
+TEST(Motion, NoWitnessForTheObservedPositionIsNeverOk) {
+  TwoSamples f;
+  {  // b at an Else pose that is no sample: plan for it, with the pose
+    Executive ex(f.t);
+    ASSERT_TRUE(ex.observe_continuous(TwoSamples::obs({0.0, -0.7, 0.0}, f.t.home)).ok);
+    const Decision& d = ex.next();
+    EXPECT_EQ(d.status, DecisionStatus::NeedsPlanning);
+    EXPECT_TRUE(d.guaranteed);
+    EXPECT_EQ(d.plan.kind, PlanKind::Target);
+    EXPECT_EQ(d.plan.object, 1u);
+    EXPECT_EQ(d.plan.grasp, 0u);
+    EXPECT_DOUBLE_EQ(d.plan.pose.xyz[1], -0.7);
+    EXPECT_TRUE(d.motion.empty());
+    EXPECT_NE(d.reason.find("no sample"), std::string::npos) << d.reason;
+  }
+  {  // b on sample 1 but the row has only the witness to sample 0
+    StrategyTable t = f.t;
+    t.rows[static_cast<std::size_t>(f.row)].paths.resize(1);
+    Executive ex(t);
+    ASSERT_TRUE(ex.observe_continuous(TwoSamples::obs(t.else_samples[1].xyz, t.home)).ok);
+    const Decision& d = ex.next();
+    EXPECT_EQ(d.status, DecisionStatus::NeedsPlanning);
+    EXPECT_EQ(d.plan.kind, PlanKind::Target);
+    ASSERT_EQ(d.plan.target.size(), 2u);
+    EXPECT_EQ(std::vector<double>(d.plan.target.begin(), d.plan.target.end()), f.pre1);
+  }
+  {  // b on sample 0, turned by 90 degrees: the canonical pre-grasp does not fit
+    Executive ex(f.t);
+    ContinuousObs o = TwoSamples::obs(f.t.else_samples[0].xyz, f.t.home);
+    o.objects[1].quat = {0, 0, std::sin(M_PI / 4), std::cos(M_PI / 4)};
+    ASSERT_TRUE(ex.observe_continuous(o).ok);
+    EXPECT_EQ(ex.next().status, DecisionStatus::NeedsPlanning);
+    EXPECT_EQ(ex.next().plan.kind, PlanKind::Target);
+  }
+}
+
+TEST(Motion, RepeatedDecisionWithoutProgressIsReported) {
+  // The arm does not reach the target (the observation stays the same): the same transit
+  // must not be answered `ok` forever.
+  TwoSamples f;
+  Executive ex(f.t);
+  const ContinuousObs o = TwoSamples::obs(f.t.else_samples[0].xyz, f.t.home);
+  int ok = 0;
+  DecisionStatus last = DecisionStatus::Ok;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_TRUE(ex.observe_continuous(o).ok);
+    last = ex.next().status;
+    if (last == DecisionStatus::Ok) ++ok;
+    else break;
+  }
+  EXPECT_EQ(last, DecisionStatus::NoProgress);
+  EXPECT_EQ(ok, static_cast<int>(ex.options().max_repeats) + 1);
+  EXPECT_NE(ex.next().reason.find("no progress"), std::string::npos);
+}
+
+TEST(Motion, PathChosenByMaxNormLikeGamma) {
+  // Two witnesses to the same target from starts within joint_tolerance of home: A at
+  // (0.04, 0.04) (max-norm 0.04, L2 0.057), B at (0.05, 0) (max-norm 0.05, L2 0.05).
+  TwoSamples f;
+  Row& r = f.t.rows[static_cast<std::size_t>(f.row)];
+  const std::uint32_t b = f.add_path({{0.05, 0.0}, {-0.5, 0.1}, f.pre0});
+  const std::uint32_t a = f.add_path({{0.04, 0.04}, {-0.5, 0.1}, f.pre0});
+  r.paths = {b, a};
+  Executive ex(f.t);
+  ASSERT_TRUE(ex.observe_continuous(TwoSamples::obs(f.t.else_samples[0].xyz, f.t.home)).ok);
+  EXPECT_EQ(ex.next().path, static_cast<int>(a));
+}
+
+TEST(Motion, OffHomeStartAsksForAConnectingMotion) {
+  // The arm 0.05 rad outside joint_tolerance from home: never an `ok` motion that starts
+  // away from the arm, and the reason says where the arm is.
+  TwoSamples f;
+  Executive ex(f.t);
+  std::vector<double> q = f.t.home;
+  q[0] += f.t.joint_tolerance + 0.05;
+  ASSERT_TRUE(ex.observe_continuous(TwoSamples::obs(f.t.else_samples[0].xyz, q)).ok);
+  EXPECT_EQ(ex.state().ee, Ee::elsewhere());
+  const Decision& d = ex.next();
+  EXPECT_NE(d.status, DecisionStatus::Ok);
+  if (!d.motion.empty()) {
+    const double gap = max_norm(d.motion.front(), q);
+    if (gap > f.t.joint_tolerance) {
+      EXPECT_EQ(d.status, DecisionStatus::NeedsPlanning);
+      EXPECT_EQ(d.plan.kind, PlanKind::Connect);
+      EXPECT_DOUBLE_EQ(d.plan.start_gap, gap);
+    }
+  }
+  EXPECT_NE(d.reason.find("outside joint_tolerance"), std::string::npos) << d.reason;
+  EXPECT_NE(d.reason.find("from home"), std::string::npos) << d.reason;
+}
+
+// A still block 1.8 cm from l0 (tolerance 2 cm), seen 20 times with noise in a 5 mm ball.
+std::uint32_t moves_for_still_noisy_block(const ExecutiveOptions& opt) {
+  const StrategyTable t = sample::make_table();
+  Executive ex(t, opt);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 20; ++k) {
+    std::array<double, 3> n{};
+    do n = {u(rng), u(rng), u(rng)};
+    while (n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 1);
+    ContinuousObs o;
+    o.objects = {{{0.518 + 0.005 * n[0], 0.005 * n[1], 0.005 * n[2]}, {0, 0, 0, 1}},
+                 {t.else_samples[0].xyz, {0, 0, 0, 1}}};
+    o.joints = t.home;
+    EXPECT_TRUE(ex.observe_continuous(o).ok);
+  }
+  return ex.human_moves();
+}
+
+TEST(Gamma, HysteresisKeepsANoisyStillObjectInPlace) {
+  EXPECT_EQ(moves_for_still_noisy_block(ExecutiveOptions{}), 0u);
+  ExecutiveOptions none;
+  none.position_hysteresis = 0;
+  EXPECT_GT(moves_for_still_noisy_block(none), 2u);  // the flapping the hysteresis removes
+}
+
+TEST(Gamma, HysteresisLeavesAndEntersAtItsThresholds) {
+  const StrategyTable t = sample::make_table();
+  Executive ex(t);  // a at l0 (tolerance 0.02, hysteresis 0.005)
+  auto at = [&](double dx) {
+    ContinuousObs o;
+    o.objects = {{{0.5 + dx, 0, 0}, {0, 0, 0, 1}}, {t.else_samples[0].xyz, {0, 0, 0, 1}}};
+    o.joints = t.home;
+    return ex.observe_continuous(o).state.loc[0];
+  };
+  EXPECT_EQ(at(0.024), 0u);  // within tolerance + hysteresis: stays
+  EXPECT_EQ(at(0.026), 3u);  // beyond: leaves (ELSE)
+  EXPECT_EQ(at(0.024), 3u);  // back within tolerance + hysteresis but not tolerance: stays out
+  EXPECT_EQ(at(0.019), 0u);  // within tolerance: enters
+  EXPECT_EQ(ex.human_moves(), 2u);
+}
+
+TEST(Gamma, NonUnitQuaternionsAreRefused) {
+  const StrategyTable t = sample::make_table();
+  Executive ex(t);
+  ContinuousObs o;
+  o.objects = {{{0.5, 0, 0}, {0, 0, 0, 0}}, {{0.2, -0.4, 0}, {0, 0, 0, 1}}};  // a: zero quaternion
+  o.joints = t.home;
+  const ObserveResult& r = ex.observe_continuous(o);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("quaternion"), std::string::npos) << r.error;
+  o.objects[0].quat = {0, 0, 0, 1.1};
+  EXPECT_FALSE(ex.observe_continuous(o).ok);
+  o.objects[0].quat = {0, 0, 0, 1};
+  EXPECT_TRUE(ex.observe_continuous(o).ok);
+  // All-zero poses through the C API: refused.
+  const std::string bytes = write_table(t);
+  rsc_table* ct = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
+  ASSERT_NE(ct, nullptr);
+  rsc_exec* ce = rsc_exec_create(ct, nullptr);
+  double zeros[14] = {};
+  double q[2] = {0, 0};
+  EXPECT_EQ(rsc_exec_observe_continuous(ce, zeros, 2, q, 2, -1, -1, nullptr), RSC_ERR_BAD_OBSERVATION);
+  rsc_exec_free(ce);
+  rsc_table_free(ct);
+}
+
+TEST(Executive, NoExecutiveOnAnInvalidTable) {
+  EXPECT_THROW(Executive(std::shared_ptr<const StrategyTable>()), std::invalid_argument);
+  StrategyTable t = sample::make_table();
+  t.dfa.accepting.clear();
+  EXPECT_THROW(Executive{t}, std::invalid_argument);
+  std::string why;
+  EXPECT_FALSE(Executive::create(std::make_shared<const StrategyTable>(t), &why));
+  EXPECT_NE(why.find("invalid"), std::string::npos) << why;
+  StrategyTable t2 = sample::make_table();
+  t2.dfa.edges.clear();
+  EXPECT_THROW(Executive{t2}, std::invalid_argument);
+  EXPECT_TRUE(Executive::create(std::make_shared<const StrategyTable>(sample::make_table()), &why));
+  ExecutiveOptions bad;
+  bad.position_hysteresis = -1;
+  EXPECT_THROW(Executive(sample::make_table(), bad), std::invalid_argument);
+}
+
+TEST(CApiContract, PathReadableAfterTheTableIsFreed) {
+  TwoSamples f;
+  const std::string bytes = write_table(f.t);
+  rsc_table* t = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
+  ASSERT_NE(t, nullptr);
+  rsc_exec* e = rsc_exec_create(t, nullptr);
+  ASSERT_NE(e, nullptr);
+  rsc_table_free(t);
+  double poses[14] = {0.5, 0, 0, 0, 0, 0, 1, -0.3, 0, 0, 0, 0, 0, 1};  // b on sample 1
+  ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, f.t.home.data(), 2, -1, -1, nullptr), RSC_OK);
+  rsc_decision d;
+  ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
+  EXPECT_EQ(d.status, RSC_STATUS_OK);
+  EXPECT_EQ(d.guaranteed, 1);
+  ASSERT_EQ(d.num_waypoints, 3u);
+  EXPECT_EQ(rsc_exec_path_num_waypoints(e, d.path), 3u);
+  const double* last = rsc_exec_path_waypoint(e, d.path, 2);
+  ASSERT_NE(last, nullptr);
+  EXPECT_EQ(last[0], f.pre1[0]);
+  EXPECT_EQ(last[1], f.pre1[1]);
+  EXPECT_EQ(rsc_table_num_rows(rsc_exec_table(e)), f.t.rows.size());
+  rsc_observation ob;
+  ASSERT_EQ(rsc_exec_last_observation(e, &ob), RSC_OK);
+  EXPECT_EQ(ob.human_moves, 0u);
+  int32_t locs[2];
+  rsc_ee ee;
+  ASSERT_EQ(rsc_exec_state(e, locs, 2, &ee), RSC_OK);
+  EXPECT_EQ(locs[0], 0);
+  EXPECT_EQ(locs[1], 3);
+  EXPECT_EQ(ee.kind, RSC_EE_HOME);
+  EXPECT_EQ(rsc_exec_state(e, locs, 1, &ee), RSC_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(rsc_exec_state_name(e), state_name(f.t, f.t.states[f.t.initial_state]).c_str());
+  EXPECT_EQ(rsc_exec_guarantee_lost(e), 0);
+  rsc_exec_options o;
+  ASSERT_EQ(rsc_exec_get_options(e, &o), RSC_OK);
+  EXPECT_EQ(o.position_hysteresis, ExecutiveOptions{}.position_hysteresis);
+  o.position_hysteresis = -1;
+  EXPECT_EQ(rsc_exec_set_options(e, &o), RSC_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(rsc_status_string(RSC_STATUS_NEEDS_PLANNING), "needs planning");
+  rsc_exec_free(e);
+}
+
+}  // namespace
+}  // namespace rsc::rt
