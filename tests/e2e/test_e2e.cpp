@@ -5,7 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -337,3 +339,72 @@ TEST_P(ExampleDeterminism, SameBytesAcrossRunsAndThreads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleDeterminism, ::testing::Values("arch", "line"));
+
+// The compiled examples: with the hand at home and the objects in Else standing on Else
+// samples (every rotation of samples over them), a transit to an object in Else comes with
+// the witness that ends at the pre-grasp of the sample the object is observed on — for
+// every sample, not only the first (the motion used to be chosen by its start alone).
+class ElseSampleMotions : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ElseSampleMotions, TransitEndsAtTheObservedSamplesPreGrasp) {
+  const std::string name = GetParam();
+  const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/" + name + ".rscene";
+  fs::path d = temp_dir(name + "_else");
+  CmdResult c = run_rsc("compile " + scene + " -q -o " + d.string());
+  ASSERT_EQ(c.code, 0) << c.out;
+  rsc::rt::LoadResult lr = rsc::rt::load_table_file((d / (name + ".rstrat")).string());
+  ASSERT_TRUE(lr.ok()) << lr.message;
+  const rsc::rt::StrategyTable& t = lr.table;
+  const std::uint32_t L = static_cast<std::uint32_t>(t.locations.size());
+  const std::size_t S = t.else_samples.size();
+  ASSERT_GT(S, 1u);
+  rsc::rt::Executive ex(t);
+  std::vector<int> checked(S, 0);
+  int planning = 0;
+  for (const rsc::rt::AbstractState& v : t.states) {
+    if (v.ee.kind != rsc::rt::EeKind::Home) continue;
+    std::vector<std::uint32_t> in_else;
+    for (std::uint32_t i = 0; i < v.loc.size(); ++i)
+      if (v.loc[i] == L) in_else.push_back(i);
+    if (in_else.empty() || in_else.size() > S) continue;
+    for (std::size_t rot = 0; rot < S; ++rot) {
+      rsc::rt::ContinuousObs o;
+      std::vector<std::size_t> sample_of(v.loc.size(), 0);
+      for (std::uint32_t i = 0; i < v.loc.size(); ++i) {
+        const rsc::rt::PlaceGeom* g = v.loc[i] < L ? &t.location_geom[v.loc[i]] : nullptr;
+        if (!g) {
+          const std::size_t k = std::find(in_else.begin(), in_else.end(), i) - in_else.begin();
+          sample_of[i] = (rot + k) % S;
+          g = &t.else_samples[sample_of[i]];
+        }
+        o.objects.push_back({g->xyz, g->quat});
+      }
+      o.joints = t.home;
+      ex.reset();
+      ASSERT_TRUE(ex.observe_continuous(o).ok);
+      const rsc::rt::Decision& dec = ex.next();
+      const rsc::rt::Action& a = dec.action;
+      if (dec.row < 0 || a.kind != rsc::rt::ActionKind::Transit || v.loc[a.object] != L) continue;
+      const std::size_t s = sample_of[a.object];
+      if (dec.status == rsc::rt::DecisionStatus::NeedsPlanning) {  // said so, never a wrong motion
+        ++planning;
+        continue;
+      }
+      ASSERT_FALSE(dec.motion.empty()) << dec.name;
+      const rsc::rt::GraspConfig* want = nullptr;
+      for (const auto& gc : t.grasp_configs)
+        if (gc.position == L + s && gc.grasp == a.grasp && (gc.object == rsc::rt::kAnyObject || gc.object == a.object))
+          want = &gc;
+      ASSERT_NE(want, nullptr);
+      double gap = 0;
+      for (std::size_t j = 0; j < t.dof; ++j) gap = std::max(gap, std::fabs(dec.motion.back()[j] - want->q[j]));
+      EXPECT_LE(gap, t.joint_tolerance) << dec.name << " for Else sample " << s << " in " << rsc::rt::state_name(t, v);
+      ++checked[s];
+    }
+  }
+  for (std::size_t s = 0; s < S; ++s) EXPECT_GT(checked[s], 0) << "no transit checked for Else sample " << s;
+  EXPECT_EQ(planning, 0) << "transits to an object on an Else sample without a witness to it";
+  fs::remove_all(d);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, ElseSampleMotions, ::testing::Values("arch", "line"));
