@@ -27,3 +27,10 @@ set_tests_properties(runtime.installed_controller PROPERTIES TIMEOUT 300)
 if(RSC_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Steady-state allocations (replaces the global operator new: its own binary).
+add_executable(rsc_runtime_alloc_tests test_alloc.cpp)
+target_link_libraries(rsc_runtime_alloc_tests PRIVATE rsc_runtime GTest::gtest_main)
+target_include_directories(rsc_runtime_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+rsc_warnings(rsc_runtime_alloc_tests)
+gtest_discover_tests(rsc_runtime_alloc_tests DISCOVERY_TIMEOUT 60)
