@@ -351,7 +351,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     res.summary = outcome + "\n";
     return res;
   }
-  auto table = make_strategy_table(scene, costmap, c->dfa, sol, parameters_of(scene, threads, c->else_excluded), diags);
+  auto table = make_strategy_table(scene, costmap, c->dfa, sol, parameters_of(scene, threads, c->else_excluded), diags,
+                                   c->world.get());
   if (!table) {
     res.status = CompileResult::Status::InputError;
     return res;

@@ -1,8 +1,12 @@
 #include "compiler/emit/table.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
+
+#include "compiler/world/world_impl.hpp"
 
 namespace rsc {
 
@@ -30,6 +34,15 @@ rt::Action to_rt(const RobotAction& a) {
   return {};
 }
 
+std::uint64_t file_fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return 0;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return in.bad() ? 0 : rt::fingerprint(bytes);
+}
+
+rt::Frame frame(const Pose& p) { return {p.xyz, p.quat}; }
+
 rt::PlaceGeom geom(const Pose& p, double tol, double angle_tol) {
   rt::PlaceGeom g;
   g.xyz = p.xyz;
@@ -43,7 +56,7 @@ rt::PlaceGeom geom(const Pose& p, double tol, double angle_tol) {
 
 std::optional<rt::StrategyTable> make_strategy_table(
     const Scene& scene, const Costmap& costmap, const Dfa& dfa, const GameSolution& sol,
-    const std::vector<std::pair<std::string, std::string>>& parameters, Diagnostics& diags) {
+    const std::vector<std::pair<std::string, std::string>>& parameters, Diagnostics& diags, const World* world) {
   const Abstraction& abs = sol.abstraction();
   rt::StrategyTable t;
   t.scene = scene.name;
@@ -151,6 +164,31 @@ std::optional<rt::StrategyTable> make_strategy_table(
       gc.q = *cfg;
       t.grasp_configs.push_back(std::move(gc));
     }
+
+  // Identity and execution (docs/rstrat.md "IDNT").
+  t.scene_fingerprint = file_fingerprint(scene.path);
+  t.robot_fingerprint = file_fingerprint(scene.robot.urdf);
+  if (world && world->dof() == t.dof) {
+    const auto& joints = world->impl().joints;
+    for (std::uint32_t j = 0; j < t.dof; ++j) {
+      rt::JointInfo ji;
+      ji.name = j < scene.robot.joints.size() ? scene.robot.joints[j] : "joint_" + std::to_string(j);
+      ji.lower = world->lower()[j];
+      ji.upper = world->upper()[j];
+      for (const auto& wj : joints)
+        if (wj.planning == static_cast<int>(j)) ji.continuous = wj.type == JointInfo::Type::Continuous;
+      t.joints.push_back(std::move(ji));
+    }
+  }
+  for (const Grasp& g : scene.grasps) t.grasp_frames.push_back({frame(g.frame), g.approach, g.distance});
+  for (const Object& o : scene.objects) t.object_shape_poses.push_back(frame(o.shape_pose));
+  for (const Location& l : scene.locations) {
+    std::vector<std::uint32_t> sb;
+    for (int s : l.supported_by) sb.push_back(static_cast<std::uint32_t>(s));
+    std::sort(sb.begin(), sb.end());
+    sb.erase(std::unique(sb.begin(), sb.end()), sb.end());
+    t.supported_by.push_back(std::move(sb));
+  }
 
   auto [err, msg] = rt::validate_table(t);
   if (err != rt::LoadError::Ok) {

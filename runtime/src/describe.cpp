@@ -86,6 +86,16 @@ std::string describe_table(const StrategyTable& t) {
   line("witness paths", std::to_string(t.paths.size()) + " (" + std::to_string(wp) + " waypoints)");
   line("dof", std::to_string(t.dof));
   line("grasp configurations", std::to_string(t.grasp_configs.size()));
+  if (!t.joints.empty()) {
+    std::string j;
+    for (const JointInfo& ji : t.joints)
+      j += (j.empty() ? "" : ", ") + ji.name + (ji.continuous ? " (continuous)" : " [" + num(ji.lower) + ", " + num(ji.upper) + "]");
+    line("joints", j);
+  }
+  char fp[64];
+  std::snprintf(fp, sizeof fp, "scene %016llx, robot %016llx", static_cast<unsigned long long>(t.scene_fingerprint),
+                static_cast<unsigned long long>(t.robot_fingerprint));
+  line("fingerprints", fp);
   return s;
 }
 

@@ -20,11 +20,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
-  return d;
-}
 
 double dist3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
@@ -113,7 +108,45 @@ bool Executive::set_options(const ExecutiveOptions& options) {
   return true;
 }
 
+// Max-norm joint distance; a continuous joint's difference is taken modulo 2π.
+double Executive::jdist(const std::vector<double>& a, const std::vector<double>& b) const {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    double x = std::fabs(a[i] - b[i]);
+    if (i < wrap_.size() && wrap_[i]) {
+      x = std::fmod(x, 2 * std::numbers::pi);
+      x = std::min(x, 2 * std::numbers::pi - x);
+    }
+    d = std::max(d, x);
+  }
+  return d;
+}
+
+std::optional<std::vector<std::uint32_t>> Executive::joint_order(const std::vector<std::string>& names,
+                                                                 std::string* error) const {
+  auto fail = [&](std::string m) -> std::optional<std::vector<std::uint32_t>> {
+    if (error) *error = std::move(m);
+    return std::nullopt;
+  };
+  const StrategyTable& t = *t_;
+  if (t.joints.empty()) return fail("the table carries no joint names (compiled without them)");
+  if (names.size() != t.joints.size())
+    return fail("expected " + std::to_string(t.joints.size()) + " joint names, got " + std::to_string(names.size()));
+  std::vector<std::uint32_t> order(t.joints.size());
+  for (std::size_t j = 0; j < t.joints.size(); ++j) {
+    auto it = std::find(names.begin(), names.end(), t.joints[j].name);
+    if (it == names.end()) return fail("joint " + t.joints[j].name + " of the table is not in the joint state");
+    order[j] = static_cast<std::uint32_t>(it - names.begin());
+  }
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = a + 1; b < names.size(); ++b)
+      if (names[a] == names[b]) return fail("joint " + names[a] + " appears twice in the joint state");
+  return order;
+}
+
 void Executive::init() {
+  wrap_.assign(t_->dof, 0);
+  for (std::size_t j = 0; j < t_->joints.size() && j < wrap_.size(); ++j) wrap_[j] = t_->joints[j].continuous ? 1 : 0;
   L_ = static_cast<std::uint32_t>(t_->locations.size());
   G_ = static_cast<std::uint32_t>(t_->grasps.size());
   n_ = static_cast<std::uint32_t>(t_->objects.size());
@@ -398,6 +431,16 @@ bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::s
   if (obs.joints.size() != t.dof)
     return fail("expected " + std::to_string(t.dof) + " joint values, got " + std::to_string(obs.joints.size()));
   if (!all_finite(obs.joints)) return fail("joint values are not finite");
+  if (obs.scene_fingerprint != 0 && t.scene_fingerprint != 0 && obs.scene_fingerprint != t.scene_fingerprint)
+    return fail("the observation is of another scene (fingerprint differs from the table's)");
+  for (std::size_t j = 0; j < t.joints.size() && j < obs.joints.size(); ++j) {
+    const JointInfo& ji = t.joints[j];
+    if (ji.continuous) continue;
+    const double m = t.joint_tolerance;
+    if (obs.joints[j] < ji.lower - m || obs.joints[j] > ji.upper + m)
+      return fail("joint " + ji.name + " = " + fmt(obs.joints[j]) + " is outside its limits [" + fmt(ji.lower) + ", " +
+                  fmt(ji.upper) + "] (another robot, or joints in another order: see joint_order)");
+  }
   if (obs.held_object < -1 || obs.held_object >= static_cast<int>(n_)) return fail("held object out of range");
   if (obs.held_grasp < -1 || obs.held_grasp >= static_cast<int>(G_)) return fail("held grasp out of range");
   for (std::uint32_t i = 0; i < n_; ++i) {
@@ -455,7 +498,7 @@ bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::s
     double best = kInf;
     for (const GraspConfig& c : t.grasp_configs) {
       if (c.position >= L_ || c.grasp != g || (c.object != kAnyObject && c.object != i)) continue;
-      const double d = max_norm(obs.joints, c.q);
+      const double d = jdist(obs.joints, c.q);
       const bool current = cur_.ee == Ee::at_location(c.position);
       if (d <= (current ? jh : jt) && d < best) best = d, v.ee = Ee::at_location(c.position);
     }
@@ -464,10 +507,10 @@ bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::s
   // Hand empty: HOME, AT(i,g) at the nearest pre-grasp whose position holds an object, else ELSE.
   v.ee = Ee::elsewhere();
   double best = kInf;
-  if (const double d = max_norm(obs.joints, t.home); d <= (cur_.ee.kind == EeKind::Home ? jh : jt))
+  if (const double d = jdist(obs.joints, t.home); d <= (cur_.ee.kind == EeKind::Home ? jh : jt))
     best = d, v.ee = Ee::home();
   for (const GraspConfig& c : t.grasp_configs) {
-    const double d = max_norm(obs.joints, c.q);
+    const double d = jdist(obs.joints, c.q);
     if (d > jh || d >= best) continue;
     int obj = -1;
     if (c.position < L_) {
@@ -556,10 +599,10 @@ void Executive::choose_motion(const Row& r, Decision& d) {
     case ActionKind::Drop: break;
   }
   if (r.paths.empty()) {
-    if (target && max_norm(joints_, target->q) > t.joint_tolerance) {
+    if (target && jdist(joints_, target->q) > t.joint_tolerance) {
       plan.kind = PlanKind::Connect;
       plan.target = target->q;
-      plan.start_gap = max_norm(joints_, target->q);
+      plan.start_gap = jdist(joints_, target->q);
       d.reason = "the row has no witness motion: plan one to the target configuration";
     }
     return;
@@ -569,8 +612,8 @@ void Executive::choose_motion(const Row& r, Decision& d) {
   for (std::uint32_t pi : r.paths) {
     const auto& wp = t.paths[pi].waypoints;
     if (wp.empty()) continue;
-    if (target && max_norm(wp.back(), target->q) > t.joint_tolerance) continue;
-    const double gap = max_norm(wp.front(), joints_);
+    if (target && jdist(wp.back(), target->q) > t.joint_tolerance) continue;
+    const double gap = jdist(wp.front(), joints_);
     if (gap < best_gap) best_gap = gap, best = static_cast<int>(pi);
   }
   if (target) plan.target = target->q;
@@ -597,10 +640,10 @@ void Executive::choose_motion(const Row& r, Decision& d) {
 void Executive::explain_else_hand(Decision& d) const {
   const StrategyTable& t = *t_;
   if (cur_.ee.kind != EeKind::Else || joints_.empty() || t.dof == 0) return;
-  double best = max_norm(joints_, t.home);
+  double best = jdist(joints_, t.home);
   const char* what = "home";
   for (const GraspConfig& c : t.grasp_configs)
-    if (const double dd = max_norm(joints_, c.q); dd < best) best = dd, what = "a pre-grasp configuration";
+    if (const double dd = jdist(joints_, c.q); dd < best) best = dd, what = "a pre-grasp configuration";
   if (best > 10 * std::max(t.joint_tolerance, 0.01)) return;
   if (!d.reason.empty()) d.reason += "; ";
   d.reason += "the hand counts as ELSE: the joints are ";

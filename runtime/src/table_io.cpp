@@ -345,6 +345,46 @@ void parse_payload(std::string_view payload, StrategyTable& t, Fail& fail) {
     r.finish();
   }
   if (!top.ok()) return;
+  {  // IDNT
+    Reader r = top.section("IDNT");
+    t.scene_fingerprint = r.u64("scene fingerprint");
+    t.robot_fingerprint = r.u64("robot fingerprint");
+    std::uint32_t nj = r.count("joint count", 21, kMaxDof);
+    t.joints.resize(nj);
+    for (auto& j : t.joints) {
+      if (!r.ok()) break;
+      j.name = r.str("joint name");
+      j.lower = r.f64("joint lower limit");
+      j.upper = r.f64("joint upper limit");
+      const std::uint8_t f = r.u8("joint continuous flag");
+      if (f > 1) r.fail(LoadError::BadValue, "joint continuous flag not 0 or 1");
+      j.continuous = f == 1;
+    }
+    std::uint32_t ng = r.count("grasp frame count", 88, kMaxGrasps);
+    t.grasp_frames.resize(ng);
+    for (auto& g : t.grasp_frames) {
+      for (double& v : g.tcp.xyz) v = r.f64("grasp frame position");
+      for (double& v : g.tcp.quat) v = r.f64("grasp frame quaternion");
+      for (double& v : g.approach) v = r.f64("grasp approach");
+      g.distance = r.f64("grasp distance");
+    }
+    std::uint32_t no = r.count("object shape pose count", 56, kMaxObjects);
+    t.object_shape_poses.resize(no);
+    for (auto& f : t.object_shape_poses) {
+      for (double& v : f.xyz) v = r.f64("shape pose position");
+      for (double& v : f.quat) v = r.f64("shape pose quaternion");
+    }
+    std::uint32_t ns = r.count("supported_by count", 4, kMaxLocations);
+    t.supported_by.resize(ns);
+    for (auto& sb : t.supported_by) {
+      if (!r.ok()) break;
+      std::uint32_t k = r.count("supporting locations", 4, kMaxLocations);
+      sb.resize(k);
+      for (auto& l : sb) l = r.u32("supporting location");
+    }
+    r.finish();
+  }
+  if (!top.ok()) return;
   {  // PATH
     Reader r = top.section("PATH");
     std::uint32_t np = r.count("path count", 4);
@@ -572,6 +612,15 @@ bool detail_state_valid(const StrategyTable& t, const AbstractState& v, std::str
   return state_valid(t, v, why ? why : &ignored);
 }
 
+std::uint64_t fingerprint(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
 const char* to_string(LoadError e) {
   switch (e) {
     case LoadError::Ok: return "ok";
@@ -677,6 +726,35 @@ std::string write_table(const StrategyTable& t) {
     w.u32(c.grasp);
     w.u32(c.object);
     for (std::uint32_t j = 0; j < t.dof; ++j) w.f64(j < c.q.size() ? c.q[j] : 0.0);
+  }
+  w.end();
+
+  w.begin("IDNT");
+  w.u64(t.scene_fingerprint);
+  w.u64(t.robot_fingerprint);
+  w.count(t.joints.size());
+  for (const auto& j : t.joints) {
+    w.str(j.name);
+    w.f64(j.lower);
+    w.f64(j.upper);
+    w.u8(j.continuous ? 1 : 0);
+  }
+  w.count(t.grasp_frames.size());
+  for (const auto& g : t.grasp_frames) {
+    for (double v : g.tcp.xyz) w.f64(v);
+    for (double v : g.tcp.quat) w.f64(v);
+    for (double v : g.approach) w.f64(v);
+    w.f64(g.distance);
+  }
+  w.count(t.object_shape_poses.size());
+  for (const auto& f : t.object_shape_poses) {
+    for (double v : f.xyz) w.f64(v);
+    for (double v : f.quat) w.f64(v);
+  }
+  w.count(t.supported_by.size());
+  for (const auto& sb : t.supported_by) {
+    w.count(sb.size());
+    for (std::uint32_t l : sb) w.u32(l);
   }
   w.end();
 
@@ -796,6 +874,56 @@ std::pair<LoadError, std::string> validate_table(const StrategyTable& t) {
       const GraspConfig& p = t.grasp_configs[i - 1];
       if (std::tuple(p.position, p.grasp, p.object) >= std::tuple(g.position, g.grasp, g.object))
         return {LoadError::BadValue, what + ": not sorted by (position, grasp, object) or duplicated"};
+    }
+  }
+  // identity and execution
+  if (!t.joints.empty()) {
+    if (t.joints.size() != t.dof) return {LoadError::BadCount, "joints: not one per dof"};
+    for (std::size_t j = 0; j < t.joints.size(); ++j) {
+      const JointInfo& ji = t.joints[j];
+      const std::string what = "joint " + std::to_string(j);
+      if (ji.name.empty()) return {LoadError::BadValue, what + ": empty name"};
+      for (std::size_t k = 0; k < j; ++k)
+        if (t.joints[k].name == ji.name) return {LoadError::BadValue, what + ": duplicate name " + ji.name};
+      if (!finite(ji.lower) || !finite(ji.upper) || ji.lower > ji.upper)
+        return {LoadError::BadValue, what + ": limits not finite with lower <= upper"};
+    }
+  }
+  auto unit_quat = [&](const std::array<double, 4>& q) {
+    if (!std::all_of(q.begin(), q.end(), finite)) return false;
+    return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0;
+  };
+  if (!t.grasp_frames.empty()) {
+    if (t.grasp_frames.size() != G) return {LoadError::BadCount, "grasp frames: not one per grasp"};
+    for (std::size_t g = 0; g < G; ++g) {
+      const GraspFrame& f = t.grasp_frames[g];
+      const std::string what = "grasp frame " + std::to_string(g);
+      if (!std::all_of(f.tcp.xyz.begin(), f.tcp.xyz.end(), finite) || !unit_quat(f.tcp.quat))
+        return {LoadError::BadValue, what + ": pose not finite or zero quaternion"};
+      const double an = f.approach[0] * f.approach[0] + f.approach[1] * f.approach[1] + f.approach[2] * f.approach[2];
+      if (!std::all_of(f.approach.begin(), f.approach.end(), finite) || an == 0)
+        return {LoadError::BadValue, what + ": approach not finite and non-zero"};
+      if (!finite(f.distance) || f.distance < 0) return {LoadError::BadValue, what + ": distance not finite >= 0"};
+    }
+  }
+  if (!t.object_shape_poses.empty()) {
+    if (t.object_shape_poses.size() != n) return {LoadError::BadCount, "object shape poses: not one per object"};
+    for (std::size_t i = 0; i < n; ++i) {
+      const Frame& f = t.object_shape_poses[i];
+      if (!std::all_of(f.xyz.begin(), f.xyz.end(), finite) || !unit_quat(f.quat))
+        return {LoadError::BadValue, "object shape pose " + std::to_string(i) + ": not finite or zero quaternion"};
+    }
+  }
+  if (!t.supported_by.empty()) {
+    if (t.supported_by.size() != L) return {LoadError::BadCount, "supported_by: not one list per location"};
+    for (std::size_t l = 0; l < L; ++l) {
+      const auto& sb = t.supported_by[l];
+      for (std::size_t k = 0; k < sb.size(); ++k) {
+        if (sb[k] >= L || sb[k] == l)
+          return {LoadError::BadIndex, "supported_by of location " + std::to_string(l) + ": index out of range or itself"};
+        if (k > 0 && sb[k - 1] >= sb[k])
+          return {LoadError::BadValue, "supported_by of location " + std::to_string(l) + ": not sorted or duplicated"};
+      }
     }
   }
   // paths

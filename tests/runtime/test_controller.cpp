@@ -288,5 +288,86 @@ TEST(CApiContract, PathReadableAfterTheTableIsFreed) {
   rsc_exec_free(e);
 }
 
+// The sample table with its identity: joints j0 (revolute, ±2) and j1 (continuous), grasp
+// frames, shape poses, supported_by (l2 rests on l0), fingerprints.
+StrategyTable with_identity() {
+  StrategyTable t = sample::make_table();
+  t.scene_fingerprint = fingerprint("scene bytes");
+  t.robot_fingerprint = fingerprint("robot bytes");
+  t.joints = {{"j0", -2.0, 2.0, false}, {"j1", -6.3, 6.3, true}};
+  t.grasp_frames = {{{{0, 0, 0.02}, {1, 0, 0, 0}}, {0, 0, 1}, 0.1}, {{{0, 0, 0.025}, {0.5, 0.5, 0.5, 0.5}}, {0, 0, 1}, 0.1}};
+  t.object_shape_poses = {{{0, 0, 0.05}, {0, 0, 0, 1}}, {{0, 0, 0.05}, {0, 0, 0, 1}}};
+  t.supported_by = {{}, {}, {0}};
+  return t;
+}
+
+TEST(Identity, RoundTripAndVersion) {
+  const StrategyTable t = with_identity();
+  ASSERT_EQ(validate_table(t).first, LoadError::Ok) << validate_table(t).second;
+  const std::string bytes = write_table(t);
+  LoadResult r = load_table(bytes);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.table, t);
+  EXPECT_EQ(kFormatVersion, 2u);
+  EXPECT_EQ(fingerprint(""), 0xcbf29ce484222325ull);  // FNV-1a 64 offset basis
+  EXPECT_EQ(fingerprint("a"), 0xaf63dc4c8601ec8cull);
+}
+
+TEST(Identity, ValidatorRefusesBadIdentity) {
+  auto refused = [](void (*mutate)(StrategyTable&), LoadError want) {
+    StrategyTable t = with_identity();
+    mutate(t);
+    auto [e, m] = validate_table(t);
+    EXPECT_EQ(e, want) << m;
+    // and the loader refuses the bytes with the same code
+    EXPECT_EQ(load_table(write_table(t)).error, want);
+  };
+  refused([](StrategyTable& t) { t.joints.pop_back(); }, LoadError::BadCount);
+  refused([](StrategyTable& t) { t.joints[1].name = "j0"; }, LoadError::BadValue);
+  refused([](StrategyTable& t) { t.joints[0].lower = 3; }, LoadError::BadValue);
+  refused([](StrategyTable& t) { t.grasp_frames[0].tcp.quat = {0, 0, 0, 0}; }, LoadError::BadValue);
+  refused([](StrategyTable& t) { t.grasp_frames[1].approach = {0, 0, 0}; }, LoadError::BadValue);
+  refused([](StrategyTable& t) { t.grasp_frames.pop_back(); }, LoadError::BadCount);
+  refused([](StrategyTable& t) { t.supported_by[2] = {2}; }, LoadError::BadIndex);
+  refused([](StrategyTable& t) { t.supported_by[2] = {1, 0}; }, LoadError::BadValue);
+  refused([](StrategyTable& t) { t.object_shape_poses[0].xyz[0] = NAN; }, LoadError::BadValue);
+}
+
+TEST(Identity, JointsMappedWrappedAndLimited) {
+  const StrategyTable t = with_identity();
+  Executive ex(t);
+  std::string why;
+  auto order = ex.joint_order({"j1", "j0"}, &why);
+  ASSERT_TRUE(order) << why;
+  EXPECT_EQ(*order, (std::vector<std::uint32_t>{1, 0}));
+  EXPECT_FALSE(ex.joint_order({"j1", "jx"}, &why));
+  EXPECT_NE(why.find("j0"), std::string::npos);
+  EXPECT_FALSE(ex.joint_order({"j0", "j0"}, &why));
+  // j1 is continuous: home (0, 0) and (0, 2π) are the same configuration
+  ContinuousObs o;
+  o.objects = {{{0.5, 0, 0}, {0, 0, 0, 1}}, {{0.2, -0.4, 0}, {0, 0, 0, 1}}};
+  o.joints = {0.0, 2 * M_PI + 0.01};
+  auto v = ex.classify(o, &why);
+  ASSERT_TRUE(v) << why;
+  EXPECT_EQ(v->ee, Ee::home());
+  // j0 is limited to ±2 (+ joint_tolerance): 2.5 is another robot or another joint order
+  o.joints = {2.5, 0.0};
+  EXPECT_FALSE(ex.classify(o, &why));
+  EXPECT_NE(why.find("outside its limits"), std::string::npos) << why;
+}
+
+TEST(Identity, ObservationOfAnotherSceneIsRefused) {
+  const StrategyTable t = with_identity();
+  Executive ex(t);
+  ContinuousObs o;
+  o.objects = {{{0.5, 0, 0}, {0, 0, 0, 1}}, {{0.2, -0.4, 0}, {0, 0, 0, 1}}};
+  o.joints = t.home;
+  o.scene_fingerprint = fingerprint("another scene");
+  EXPECT_FALSE(ex.observe_continuous(o).ok);
+  EXPECT_NE(ex.last_observation().error.find("another scene"), std::string::npos);
+  o.scene_fingerprint = t.scene_fingerprint;
+  EXPECT_TRUE(ex.observe_continuous(o).ok);
+}
+
 }  // namespace
 }  // namespace rsc::rt

@@ -33,6 +33,9 @@ struct ContinuousObs {
   std::vector<double> joints;    ///< dof values
   int held_object = -1;          ///< the object in the gripper, or -1
   int held_grasp = -1;           ///< its grasp, or -1: the grasp of the robot's last grab of it
+  /// If non-zero: the `fingerprint()` of the scene the perception is configured for; an
+  /// observation of another scene than the table's is refused.
+  std::uint64_t scene_fingerprint = 0;
 };
 
 /// Settings of γ and of the executive's safeguards (docs/runtime.md "Settings").
@@ -205,6 +208,13 @@ class Executive {
   [[nodiscard]] std::optional<AbstractState> apply(const AbstractState& v, const Action& a) const;
   /// Index of v in the table's states, or -1.
   [[nodiscard]] int state_index(const AbstractState& v) const;
+  /// For a joint state in the controller's order (`names`): order[j] = the index in it of
+  /// the table's joint j (map with `joints[j] = state[order[j]]`). nullopt and `*error` if a
+  /// name is missing, repeated, or the table has no joint names.
+  [[nodiscard]] std::optional<std::vector<std::uint32_t>> joint_order(const std::vector<std::string>& names,
+                                                                      std::string* error) const;
+  /// Max-norm distance between two configurations, continuous joints modulo 2π (as γ uses).
+  [[nodiscard]] double jdist(const std::vector<double>& a, const std::vector<double>& b) const;
   /// The last continuous joints (empty after symbolic observations / reset).
   [[nodiscard]] const std::vector<double>& joints() const { return joints_; }
 
@@ -222,7 +232,8 @@ class Executive {
   AbstractState scratch_;
   mutable std::vector<int> owner_;           ///< γ scratch: object at each location
   mutable std::vector<double> owner_d_;      ///< γ scratch: its distance
-  std::vector<std::string> row_names_;       ///< readable action of each row
+  std::vector<std::string> row_names_;
+  std::vector<char> wrap_;                   ///< per joint: continuous (distances modulo 2π)       ///< readable action of each row
   std::vector<ObjPose> poses_;               ///< last continuous object poses (empty if none)
   // no-progress detection: the last decision and what happened since
   int last_row_ = -1;

@@ -17,7 +17,7 @@
 namespace rsc::rt {
 
 /// Version of the `.rstrat` format written by `write_table` and accepted by `load_table`.
-inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::uint32_t kFormatVersion = 2;
 
 /// "any object" in `GraspConfig::object`.
 inline constexpr std::uint32_t kAnyObject = 0xFFFFFFFFu;
@@ -157,6 +157,34 @@ struct GraspConfig {
   friend bool operator==(const GraspConfig&, const GraspConfig&) = default;
 };
 
+/// A planning joint of the robot, in configuration order (section IDNT).
+struct JointInfo {
+  std::string name;
+  double lower = 0;         ///< rad (or m); for a continuous joint the range the planner used
+  double upper = 0;
+  bool continuous = false;  ///< no limits: angles equal modulo 2π
+  friend bool operator==(const JointInfo&, const JointInfo&) = default;
+};
+
+/// A rigid transform: translation and unit quaternion [x, y, z, w].
+struct Frame {
+  std::array<double, 3> xyz{0, 0, 0};
+  std::array<double, 4> quat{0, 0, 0, 1};
+  friend bool operator==(const Frame&, const Frame&) = default;
+};
+
+/// How a grasp is executed (DESIGN.md "Robot actions": GRASP and PLACE primitives): the TCP
+/// pose relative to the object's shape centre when grasped, the approach direction in the
+/// TCP frame, and the distance. Pre-grasp = grasp pose moved back by `distance` along
+/// −approach; grab = approach from the pre-grasp, close, retreat the same way; drop =
+/// approach from the pre-place, open, retreat.
+struct GraspFrame {
+  Frame tcp;                                   ///< TCP in the object's shape-centre frame
+  std::array<double, 3> approach{0, 0, 1};     ///< unit, in the TCP frame
+  double distance = 0.1;                       ///< m
+  friend bool operator==(const GraspFrame&, const GraspFrame&) = default;
+};
+
 /// Everything the runtime knows about one compiled strategy.
 struct StrategyTable {
   // --- header: what produced it (echoed by `rsc show`)
@@ -194,6 +222,16 @@ struct StrategyTable {
   std::vector<PlaceGeom> else_samples;      ///< S sampled Else positions
   std::vector<GraspConfig> grasp_configs;   ///< sorted by (position, grasp, object), unique
 
+  // --- identity and execution (section IDNT; each list empty = unknown)
+  std::uint64_t scene_fingerprint = 0;      ///< `fingerprint()` of the .rscene file's bytes, 0 = unknown
+  std::uint64_t robot_fingerprint = 0;      ///< `fingerprint()` of the URDF file's bytes, 0 = unknown
+  std::vector<JointInfo> joints;            ///< dof entries (or none)
+  std::vector<GraspFrame> grasp_frames;     ///< G entries (or none)
+  std::vector<Frame> object_shape_poses;    ///< n entries (or none): shape centre in the object's frame
+  /// Per location (L entries, or none): the locations something must stand on before an
+  /// object can be put there (the scene's `supported_by`), sorted, unique.
+  std::vector<std::vector<std::uint32_t>> supported_by;
+
   friend bool operator==(const StrategyTable&, const StrategyTable&) = default;
 };
 
@@ -216,6 +254,10 @@ enum class LoadError : std::uint8_t {
   BadState,            ///< an invalid or duplicated abstract state
   BadRow,              ///< rows unsorted / duplicated, or an action not enabled in its state
 };
+
+/// FNV-1a 64-bit hash of `bytes`: the table's scene and robot fingerprints are this of the
+/// .rscene and URDF files (docs/rstrat.md "IDNT").
+std::uint64_t fingerprint(std::string_view bytes);
 
 /// Readable name of an error code ("bad checksum", ...).
 const char* to_string(LoadError e);
