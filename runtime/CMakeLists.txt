@@ -65,3 +65,27 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rscConfigVersion.cm
   VERSION ${RSC_RUNTIME_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rscConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/rscConfigVersion.cmake
   DESTINATION ${RSC_RUNTIME_CMAKE_DIR} COMPONENT rsc_runtime)
+
+# ---- Python bindings (pybind11 from Debian): module `rsc_runtime`, installed with the
+# package into ${RSC_PYTHON_INSTALL_DIR}. Not in sanitizer builds (an instrumented module
+# cannot be loaded into an uninstrumented interpreter).
+option(RSC_PYTHON "Build the Python bindings of the runtime" ON)
+if(RSC_PYTHON AND NOT RSC_SANITIZE)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    pybind11_add_module(rsc_runtime_py python/rsc_runtime_py.cpp)
+    set_target_properties(rsc_runtime_py PROPERTIES OUTPUT_NAME rsc_runtime
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
+    target_link_libraries(rsc_runtime_py PRIVATE rsc_runtime)
+    set(RSC_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+      "Where the Python module is installed, relative to the prefix")
+    install(TARGETS rsc_runtime_py LIBRARY DESTINATION ${RSC_PYTHON_INSTALL_DIR} COMPONENT rsc_runtime)
+    if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+      set(RSC_PYTHON_MODULE_DIR ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
+      set(RSC_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
+    endif()
+  else()
+    message(STATUS "rsc: Python bindings skipped (python3-dev / pybind11-dev not found)")
+  endif()
+endif()

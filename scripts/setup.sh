@@ -9,6 +9,7 @@ PKGS=(
   libfcl-dev libccd-dev libeigen3-dev libgraphviz-dev graphviz
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   mona clang libclang-rt-14-dev
+  pybind11-dev python3-pybind11 python3-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do

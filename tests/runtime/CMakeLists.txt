@@ -21,6 +21,7 @@ add_test(NAME runtime.installed_controller
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
     -DSAMPLE=$<TARGET_FILE:rsc_runtime_sample> -DGENERATOR=${CMAKE_GENERATOR}
     -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER} -DCXX_FLAGS=${_rsc_rt_flags}
+    -DPY=${RSC_PYTHON_EXECUTABLE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(runtime.installed_controller PROPERTIES TIMEOUT 300)
 
@@ -34,3 +35,13 @@ target_link_libraries(rsc_runtime_alloc_tests PRIVATE rsc_runtime GTest::gtest_m
 target_include_directories(rsc_runtime_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 rsc_warnings(rsc_runtime_alloc_tests)
 gtest_discover_tests(rsc_runtime_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# Python bindings and the Python example controller (not in sanitizer builds).
+if(RSC_PYTHON_MODULE_DIR)
+  add_test(NAME runtime.python
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${RSC_PYTHON_MODULE_DIR}
+      ${CMAKE_COMMAND} -DPY=${RSC_PYTHON_EXECUTABLE} -DSAMPLE=$<TARGET_FILE:rsc_runtime_sample>
+        -DWORK=${CMAKE_CURRENT_BINARY_DIR}/python_test -DSRC=${PROJECT_SOURCE_DIR}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/python_test.cmake)
+  set_tests_properties(runtime.python PROPERTIES TIMEOUT 120)
+endif()

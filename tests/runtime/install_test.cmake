@@ -1,7 +1,7 @@
 # Installs the runtime from the build tree into a temporary prefix, builds
 # examples/controller against it with find_package(rsc), and runs it on a sample table.
 # Variables: BUILD_DIR, SRC_DIR, WORK_DIR, SAMPLE (the sample-table writer), GENERATOR,
-# CXX, CC, CXX_FLAGS.
+# CXX, CC, CXX_FLAGS, PY (the Python interpreter; empty: no Python bindings in this build).
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 function(run)
@@ -49,6 +49,17 @@ run(${WORK_DIR}/build_c/controller_c ${WORK_DIR}/sample.rstrat)
 string(FIND "${LAST_OUT}" "first decision ok" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "C-only consumer output lacks 'first decision ok': ${LAST_OUT}")
+endif()
+# The installed Python module: the bindings' test and the Python example controller.
+if(PY)
+  file(GLOB_RECURSE pymod ${WORK_DIR}/prefix/*/rsc_runtime*.so)
+  if(NOT pymod)
+    message(FATAL_ERROR "the Python module was not installed")
+  endif()
+  get_filename_component(pydir ${pymod} DIRECTORY)
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${pydir} ${PY} ${SRC_DIR}/tests/runtime/test_python.py
+      ${WORK_DIR}/sample.rstrat ${SRC_DIR}/examples/controller/controller.py)
+  message("${LAST_OUT}")
 endif()
 # A damaged table is refused with a reason and a non-zero exit.
 file(WRITE ${WORK_DIR}/bad.rstrat "not a table")
