@@ -13,6 +13,7 @@
 #include "compiler/game/game.hpp"
 #include "compiler/game/game_emit.hpp"
 #include "rsc/executive.hpp"
+#include "rsc/rules.hpp"
 #include "rsc/strategy_table.hpp"
 #include "tool/commands.hpp"
 
@@ -21,7 +22,8 @@ namespace rsc::tool {
 namespace {
 
 // The strategy tree of a table, as the runtime sees it: at every robot turn the row of
-// (state, q, h), and for h > 0 the answer to every human move the table has a row for.
+// (state, q, h), and for h > 0 the answer to every human move (the runtime's rules,
+// rsc/rules.hpp, supported_by included) the table has a row for.
 // Values are recomputed from the rows: R(x, h) is the row's value, the human value
 // H(x, h) = max(R(x, h), max over moves of H(move(x), h - 1)) (DESIGN.md "The game").
 class TableExplainer {
@@ -46,23 +48,11 @@ class TableExplainer {
  private:
   static constexpr int kMaxLines = 5000;  // as the scene explainer
 
-  [[nodiscard]] bool accepting(std::uint32_t q) const {
-    return q < t_->dfa.accepting.size() && t_->dfa.accepting[q] != 0;
-  }
+  // The table-level rules are the runtime's (rsc/rules.hpp): human moves, rows, values.
+  [[nodiscard]] bool accepting(std::uint32_t q) const { return values_.accepting(q); }
   [[nodiscard]] const rt::Row* row(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) const {
     const int s = ex_.state_index(v);
-    if (s < 0) return nullptr;
-    const auto key = std::make_tuple(static_cast<std::uint32_t>(s), q, h);
-    const auto it = std::lower_bound(t_->rows.begin(), t_->rows.end(), key, [](const rt::Row& r, const auto& k) {
-      return std::make_tuple(r.state, r.q, r.h) < k;
-    });
-    if (it == t_->rows.end() || std::make_tuple(it->state, it->q, it->h) != key) return nullptr;
-    return &*it;
-  }
-  [[nodiscard]] double robot_value(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) const {
-    if (accepting(q)) return 0;
-    const rt::Row* r = row(v, q, h);
-    return r == nullptr ? rsc::kInfinity : r->value;
+    return s < 0 ? nullptr : rt::find_row(*t_, static_cast<std::uint32_t>(s), q, h);
   }
   struct Move {
     std::uint32_t object;
@@ -70,49 +60,16 @@ class TableExplainer {
     rt::AbstractState to;
     std::uint32_t q;
   };
-  // DESIGN.md "Human actions": move(i, t) for an object not in the hand to a free location or
-  // to Else, also within Else (a move the game has, though a controller sees no change unless
-  // it misaligns the hand).
-  // Moves onto a location whose supports are empty have no row and are left out by callers.
   [[nodiscard]] std::vector<Move> moves(const rt::AbstractState& v, std::uint32_t q) const {
-    const auto L = static_cast<std::uint32_t>(t_->locations.size());
     std::vector<Move> out;
-    for (std::uint32_t i = 0; i < v.loc.size(); ++i) {
-      if (v.loc[i] > L) continue;  // in the hand
-      const bool aligned = v.ee.kind == rt::EeKind::At && v.ee.object == i;
-      for (std::uint32_t k = 0; k <= L; ++k) {
-        const std::uint32_t target = k == 0 ? L : k - 1;  // Else first, then the locations (as the game)
-        if (target == v.loc[i] && target < L) continue;
-        bool occupied = false;
-        for (std::uint32_t j = 0; j < v.loc.size(); ++j) occupied = occupied || (target < L && j != i && v.loc[j] == target);
-        if (occupied) continue;
-        Move m{i, target, v, 0};
-        m.to.loc[i] = target;
-        if (aligned) m.to.ee = rt::Ee::elsewhere();
-        m.q = ex_.step(q, ex_.letter(m.to));
-        out.push_back(std::move(m));
-      }
+    for (rt::HumanMove& m : rt::human_moves(*t_, v)) {
+      const std::uint32_t q2 = ex_.step(q, ex_.letter(m.to));
+      out.push_back({m.object, m.target, std::move(m.to), q2});
     }
     return out;
   }
-  // A move the table knows: into an accepting DFA state, or into a state of the table.
-  [[nodiscard]] bool known(const Move& m) const { return accepting(m.q) || ex_.state_index(m.to) >= 0; }
-  double human_value(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) {
-    if (accepting(q)) return 0;
-    const int s = ex_.state_index(v);
-    if (s < 0) return rsc::kInfinity;
-    const auto key = std::make_tuple(static_cast<std::uint32_t>(s), q, h);
-    if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
-    double best = robot_value(v, q, h);
-    if (h > 0) {
-      for (const Move& m : moves(v, q)) {
-        if (!known(m)) continue;
-        best = std::max(best, human_value(m.to, m.q, h - 1));
-      }
-    }
-    memo_.emplace(key, best);
-    return best;
-  }
+  [[nodiscard]] bool known(const Move& m) const { return values_.known(m.to, m.q); }
+  double human_value(const rt::AbstractState& v, std::uint32_t q, std::uint32_t h) { return values_.human(v, q, h); }
   void line(int indent, const std::string& text) {
     if (lines_ >= kMaxLines) {
       truncated_ = true;
@@ -168,8 +125,8 @@ class TableExplainer {
 
   std::shared_ptr<const rt::StrategyTable> t_;
   rt::Executive ex_;
+  rt::Values values_{ex_};
   std::ostringstream out_;
-  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> memo_;
   int lines_ = 0;
   bool truncated_ = false;
   std::size_t skipped_ = 0;

@@ -12,4 +12,4 @@ target_link_libraries(controller PRIVATE rsc::rsc_runtime)
 
 # The same loop in C, through rsc_runtime.h.
 add_executable(controller_c controller_c.c)
-target_link_libraries(controller_c PRIVATE rsc::rsc_runtime)
+target_link_libraries(controller_c PRIVATE rsc::rsc_runtime m)

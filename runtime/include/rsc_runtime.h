@@ -101,6 +101,7 @@ typedef struct rsc_exec_options {
   double quaternion_norm_tolerance;
   double grasp_angle_tolerance;    /* rad; INFINITY: never plan for a rotated object */
   uint32_t max_repeats;
+  double grasp_position_tolerance; /* m */
 } rsc_exec_options;
 
 /* --- errors */

@@ -345,6 +345,7 @@ int rsc_exec_get_options(const rsc_exec* e, rsc_exec_options* out) {
   out->quaternion_norm_tolerance = o.quaternion_norm_tolerance;
   out->grasp_angle_tolerance = o.grasp_angle_tolerance;
   out->max_repeats = o.max_repeats;
+  out->grasp_position_tolerance = o.grasp_position_tolerance;
   return RSC_OK;
 }
 
@@ -357,6 +358,7 @@ int rsc_exec_set_options(rsc_exec* e, const rsc_exec_options* in) {
   o.quaternion_norm_tolerance = in->quaternion_norm_tolerance;
   o.grasp_angle_tolerance = in->grasp_angle_tolerance;
   o.max_repeats = in->max_repeats;
+  o.grasp_position_tolerance = in->grasp_position_tolerance;
   return e->ex.set_options(o) ? RSC_OK : RSC_ERR_INVALID_ARGUMENT;
 }
 

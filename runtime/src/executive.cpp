@@ -2,6 +2,8 @@
 // Semantics: DESIGN.md "Abstract states", "Robot actions", "Human actions", "The game".
 #include "rsc/executive.hpp"
 
+#include "rsc/rules.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -66,7 +68,7 @@ std::shared_ptr<const StrategyTable> checked(std::shared_ptr<const StrategyTable
 bool options_valid(const ExecutiveOptions& o) {
   auto ok = [](double d) { return d >= 0; };  // false for NaN
   return ok(o.position_hysteresis) && ok(o.angle_hysteresis) && ok(o.joint_hysteresis) &&
-         ok(o.quaternion_norm_tolerance) && ok(o.grasp_angle_tolerance);
+         ok(o.quaternion_norm_tolerance) && ok(o.grasp_angle_tolerance) && ok(o.grasp_position_tolerance);
 }
 std::string fmt(double d) {
   char buf[32];
@@ -588,6 +590,8 @@ void Executive::choose_motion(const Row& r, Decision& d) {
         }
         if (!place) return need_target(" is at an Else pose that is no sample: plan a transit to its pre-grasp there");
       }
+      if (dist3(place->xyz, pose.xyz) > opt_.grasp_position_tolerance)
+        return need_target(" is off its place's position by more than grasp_position_tolerance: plan a transit to its pre-grasp at its pose");
       if (rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)
         return need_target(" is rotated away from its place's orientation: plan a transit to its pre-grasp at its pose");
       target = find_config(t, p, a.grasp, a.object);
@@ -681,14 +685,12 @@ const Decision& Executive::next() {
   const int s = state_index(cur_);
   int row = -1;
   if (s >= 0) {
-    const auto key = [](const Row& r) { return std::tuple(r.state, r.q, r.h); };
-    auto lo = std::lower_bound(t.rows.begin(), t.rows.end(), std::tuple(std::uint32_t(s), q_, 0u),
-                               [&](const Row& r, const auto& k) { return key(r) < k; });
-    auto hi = lo;
-    while (hi != t.rows.end() && hi->state == static_cast<std::uint32_t>(s) && hi->q == q_) ++hi;
+    const auto [first, last] = row_range(t, static_cast<std::uint32_t>(s), q_);
+    const auto lo = t.rows.begin() + static_cast<std::ptrdiff_t>(first);
+    const auto hi = t.rows.begin() + static_cast<std::ptrdiff_t>(last);
     if (lo != hi) {
       if (h_left < 0) {
-        row = static_cast<int>(lo - t.rows.begin());  // the least h: closest to what is left
+        row = static_cast<int>(first);  // the least h: closest to what is left
         d.match = RowMatch::LowerH;
       } else {
         for (auto it = lo; it != hi; ++it)
@@ -698,7 +700,7 @@ const Decision& Executive::next() {
             break;
           }
         if (row < 0) {
-          row = static_cast<int>(hi - t.rows.begin()) - 1;
+          row = static_cast<int>(last) - 1;
           d.match = RowMatch::LowerH;
         }
       }

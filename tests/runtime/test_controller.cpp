@@ -5,11 +5,13 @@
 // on an invalid table, an honest answer for an arm just off home, and the C API contract.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
 #include "rsc/executive.hpp"
+#include "rsc/rules.hpp"
 #include "rsc_runtime.h"
 #include "sample_game.hpp"
 
@@ -96,6 +98,16 @@ TEST(Motion, NoWitnessForTheObservedPositionIsNeverOk) {
     EXPECT_EQ(d.plan.kind, PlanKind::Target);
     ASSERT_EQ(d.plan.target.size(), 2u);
     EXPECT_EQ(std::vector<double>(d.plan.target.begin(), d.plan.target.end()), f.pre1);
+  }
+  {  // b 2.5 cm from sample 0 (within its 3 cm tolerance, beyond grasp_position_tolerance)
+    Executive ex(f.t);
+    std::array<double, 3> p = f.t.else_samples[0].xyz;
+    p[0] += 0.025;
+    ASSERT_TRUE(ex.observe_continuous(TwoSamples::obs(p, f.t.home)).ok);
+    const Decision& d = ex.next();
+    EXPECT_EQ(d.status, DecisionStatus::NeedsPlanning);
+    EXPECT_EQ(d.plan.kind, PlanKind::Target);
+    EXPECT_NE(d.reason.find("grasp_position_tolerance"), std::string::npos) << d.reason;
   }
   {  // b on sample 0, turned by 90 degrees: the canonical pre-grasp does not fit
     Executive ex(f.t);
@@ -367,6 +379,46 @@ TEST(Identity, ObservationOfAnotherSceneIsRefused) {
   EXPECT_NE(ex.last_observation().error.find("another scene"), std::string::npos);
   o.scene_fingerprint = t.scene_fingerprint;
   EXPECT_TRUE(ex.observe_continuous(o).ok);
+}
+
+// The runtime's table-level rules against the independently written sample game.
+TEST(Rules, HumanMovesAndValuesAgreeWithTheSampleGame) {
+  const sample::Game g;
+  const StrategyTable& t = g.t;
+  Executive ex(t);
+  Values values(ex);
+  std::size_t compared = 0;
+  for (const AbstractState& v : t.states) {
+    std::vector<std::tuple<std::uint32_t, std::uint32_t, AbstractState>> a, b;  // as sets
+    for (const auto& m : human_moves(t, v)) a.emplace_back(m.object, m.target, m.to);
+    for (const auto& m : g.human_moves(v)) b.emplace_back(m.object, m.target, m.next);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_TRUE(a == b) << state_name(t, v);
+  }
+  for (const Row& r : t.rows) {
+    const AbstractState& v = t.states[r.state];
+    EXPECT_EQ(values.robot(v, r.q, r.h), r.value);
+    EXPECT_EQ(find_row(t, r.state, r.q, r.h), &r);
+    // HUMAN value: the game's where every move of the node (and below) is known to the table
+    const double want = g.vh.at({g.id.at(v), r.q, r.h});
+    const double got = values.human(v, r.q, r.h);
+    EXPECT_LE(got, want + 1e-9);  // unknown moves are left out: never more than the game
+    if (got == want) ++compared;
+  }
+  EXPECT_GT(compared * 2, t.rows.size()) << compared << " of " << t.rows.size();
+}
+
+TEST(Rules, SupportedByFiltersHumanMoves) {
+  StrategyTable t = with_identity();  // l2 rests on l0
+  AbstractState v;
+  v.loc = {0, 2};  // a on l0, b on l2 (supported)
+  v.ee = Ee::home();
+  for (const auto& m : human_moves(t, v)) EXPECT_NE(m.object, 0u) << "a cannot leave l0 while b rests on l2";
+  v.loc = {3, 3};  // both in Else: nothing can go onto l2 while l0 is empty
+  for (const auto& m : human_moves(t, v)) EXPECT_NE(m.target, 2u);
+  EXPECT_FALSE(supports_hold(t, AbstractState{{3, 2}, Ee::home()}));
+  EXPECT_TRUE(supports_hold(t, AbstractState{{0, 2}, Ee::home()}));
 }
 
 }  // namespace

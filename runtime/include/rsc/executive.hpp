@@ -56,6 +56,9 @@ struct ExecutiveOptions {
   /// this rotation (rad, full angle) from the place's orientation needs a planned motion
   /// (status NeedsPlanning). +inf: never.
   double grasp_angle_tolerance = 0.2;
+  /// The same for the position (m): an object farther than this from its place's position
+  /// (e.g. near an Else sample, within the sample's wider γ tolerance) needs a planned motion.
+  double grasp_position_tolerance = 0.02;
   /// The same decision at the same (state, DFA state), repeated after observations that
   /// did not confirm it (and counted no human move, or the guarantee is lost), more than
   /// this many times gives NoProgress.

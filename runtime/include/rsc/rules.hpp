@@ -1,0 +1,62 @@
+// The table-level rules of the game, from the table alone (DESIGN.md "Human actions", "The
+// game"): the human moves over abstract states, the row lookup, and the values of ROBOT and
+// HUMAN nodes recomputed from the rows. One copy, used by the executive, `rsc explain` on a
+// .rstrat, and controllers that reason about what a human may do. C++ standard library only.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "rsc/executive.hpp"
+#include "rsc/strategy_table.hpp"
+
+namespace rsc::rt {
+
+/// A human move: object `object` to `target` (a location 0..L-1, or L for Else), and the
+/// abstract state it leads to (the hand, if it was at the object's pre-grasp, becomes ELSE).
+struct HumanMove {
+  std::uint32_t object = 0;
+  std::uint32_t target = 0;
+  AbstractState to;
+};
+
+/// Whether every occupied location's supports (the table's `supported_by`) are occupied.
+[[nodiscard]] bool supports_hold(const StrategyTable& t, const AbstractState& v);
+
+/// The human moves from v, in the game's order: objects in index order, for each Else first
+/// (also from Else: a move within Else), then the free locations in order. An object in the
+/// hand never moves; a location target must be free; a move that leaves something resting
+/// on an empty location (`supported_by`) is not a move of the game.
+[[nodiscard]] std::vector<HumanMove> human_moves(const StrategyTable& t, const AbstractState& v);
+
+/// The rows of (state index s, q), as [first, last) indices into t.rows (sorted by h).
+[[nodiscard]] std::pair<std::size_t, std::size_t> row_range(const StrategyTable& t, std::uint32_t s, std::uint32_t q);
+
+/// The row of (state index s, q, h) exactly, or nullptr.
+[[nodiscard]] const Row* find_row(const StrategyTable& t, std::uint32_t s, std::uint32_t q, std::uint32_t h);
+
+/// Node values recomputed from the rows (DESIGN.md "The game"):
+///   ROBOT(v, q, h) = 0 if q is accepting, else the row's value (+inf without a row);
+///   HUMAN(v, q, h) = max(ROBOT(v, q, h), max over human moves m of HUMAN(m.to, δ(q, ρ(m.to)), h − 1)),
+/// where moves into a state the table has no row for (and not accepting) are not counted:
+/// the table does not know their value (`known`).
+class Values {
+ public:
+  /// `ex` gives the DFA steps and the state index; it must outlive this object.
+  explicit Values(const Executive& ex) : ex_(ex), t_(ex.table()) {}
+  [[nodiscard]] bool accepting(std::uint32_t q) const;
+  [[nodiscard]] double robot(const AbstractState& v, std::uint32_t q, std::uint32_t h) const;
+  /// The move leads somewhere the table knows: an accepting DFA state or a state with rows.
+  [[nodiscard]] bool known(const AbstractState& to, std::uint32_t q_to) const;
+  double human(const AbstractState& v, std::uint32_t q, std::uint32_t h);
+
+ private:
+  const Executive& ex_;
+  const StrategyTable& t_;
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> memo_;
+};
+
+}  // namespace rsc::rt
