@@ -23,12 +23,24 @@ add_library(rsc_runtime STATIC
   src/table_io.cpp
   src/describe.cpp
   src/executive.cpp
+  src/rules.cpp
   src/c_api.cpp)
 add_library(rsc::rsc_runtime ALIAS rsc_runtime)
 target_include_directories(rsc_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(rsc_runtime PUBLIC cxx_std_20)
+# A static C++ library linked by a C-only project (project(x LANGUAGES C)) needs the C++
+# standard library the C linker does not add: name it for non-C++ links (GCC: stdc++, m).
+set(_rsc_cxx_runtime "")
+foreach(lib IN LISTS CMAKE_CXX_IMPLICIT_LINK_LIBRARIES)
+  if(NOT lib MATCHES "^(c|gcc|gcc_s|gcc_eh|pthread)$" AND NOT lib IN_LIST _rsc_cxx_runtime)
+    list(APPEND _rsc_cxx_runtime ${lib})
+  endif()
+endforeach()
+foreach(lib IN LISTS _rsc_cxx_runtime)
+  target_link_libraries(rsc_runtime INTERFACE "$<$<NOT:$<LINK_LANGUAGE:CXX>>:${lib}>")
+endforeach()
 set_target_properties(rsc_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(COMMAND rsc_warnings)
   rsc_warnings(rsc_runtime)
@@ -45,7 +57,7 @@ install(TARGETS rsc_runtime EXPORT rscTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT rsc_runtime
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES include/rsc_runtime.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT rsc_runtime)
-install(FILES include/rsc/strategy_table.hpp include/rsc/executive.hpp
+install(FILES include/rsc/strategy_table.hpp include/rsc/executive.hpp include/rsc/rules.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rsc COMPONENT rsc_runtime)
 install(EXPORT rscTargets NAMESPACE rsc:: DESTINATION ${RSC_RUNTIME_CMAKE_DIR} COMPONENT rsc_runtime)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/rscConfig.cmake.in
@@ -54,3 +66,27 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rscConfigVersion.cm
   VERSION ${RSC_RUNTIME_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rscConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/rscConfigVersion.cmake
   DESTINATION ${RSC_RUNTIME_CMAKE_DIR} COMPONENT rsc_runtime)
+
+# ---- Python bindings (pybind11 from Debian): module `rsc_runtime`, installed with the
+# package into ${RSC_PYTHON_INSTALL_DIR}. Not in sanitizer builds (an instrumented module
+# cannot be loaded into an uninstrumented interpreter).
+option(RSC_PYTHON "Build the Python bindings of the runtime" ON)
+if(RSC_PYTHON AND NOT RSC_SANITIZE)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    pybind11_add_module(rsc_runtime_py python/rsc_runtime_py.cpp)
+    set_target_properties(rsc_runtime_py PROPERTIES OUTPUT_NAME rsc_runtime
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
+    target_link_libraries(rsc_runtime_py PRIVATE rsc_runtime)
+    set(RSC_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+      "Where the Python module is installed, relative to the prefix")
+    install(TARGETS rsc_runtime_py LIBRARY DESTINATION ${RSC_PYTHON_INSTALL_DIR} COMPONENT rsc_runtime)
+    if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+      set(RSC_PYTHON_MODULE_DIR ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
+      set(RSC_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
+    endif()
+  else()
+    message(STATUS "rsc: Python bindings skipped (python3-dev / pybind11-dev not found)")
+  endif()
+endif()

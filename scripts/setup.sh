@@ -10,6 +10,7 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   mona clang libclang-rt-14-dev
   chromium fonts-dejavu-core
+  pybind11-dev python3-pybind11 python3-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do
