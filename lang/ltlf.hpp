@@ -92,6 +92,9 @@ std::vector<std::string> atoms_of(Formula f);
 
 /// Prints in the syntax above, fully parenthesised where needed, such that
 /// parse(to_string(f)) == f. Uses F/G/W/-> sugar where the canonical form allows.
+/// Prints the DAG as a tree: `<->` is stored as (a & b) | (!a & !b), so n nested `<->`
+/// print 2^n copies of their innermost operand. Meant for tests and messages on small
+/// formulas; nothing in the pipeline prints a whole formula.
 std::string to_string(Formula f);
 
 /// An atom as written in the source, with its offset (0-based, in bytes) in the text.
