@@ -267,12 +267,8 @@ class GameBuilder {
     std::uint32_t object;
     std::int32_t target;  // location, -1 = ELSE
   };
-  // Whether the robot, at the end-effector value of state v, leaves the move possible
-  // (Abstraction::in_the_way: the only part of a human move that depends on the hand).
-  [[nodiscard]] bool allowed(StateId v, const HumanTarget& t) const {
-    return t.target < 0 || !abs_.has_robot_blocks() ||
-           !abs_.in_the_way(abs_.robot_place(v), static_cast<int>(t.object), t.target);
-  }
+  // Human moves do not depend on the end-effector value, except that the robot can be in the
+  // way of a location (Abstraction::in_the_way, checked per pair where the moves are used).
   std::vector<std::uint64_t> hb_begin_;
   std::vector<std::uint32_t> hb_count_;
   std::vector<HumanTarget> hb_;
@@ -404,9 +400,12 @@ bool GameBuilder::explore(Diagnostics& diags) {
         human_targets(b, v);
         const auto ee = static_cast<std::uint32_t>(v % R);
         const std::uint64_t hb = hb_begin_[b];
+        const bool robot_blocks = abs_.has_robot_blocks();
+        const Abstraction::RobotPlace place = robot_blocks ? abs_.robot_place(v) : Abstraction::RobotPlace{};
         for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
           const HumanTarget t = hb_[hb + j];
-          if (allowed(v, t)) pair_in(t.block, ee_after_move(ee, t.object));
+          if (robot_blocks && abs_.in_the_way(place, static_cast<int>(t.object), t.target)) continue;
+          pair_in(t.block, ee_after_move(ee, t.object));
         }
         human_edges_ += hb_count_[b];
       }
@@ -501,16 +500,23 @@ void GameBuilder::solve() {
     if (h > 0) {
       const std::vector<double>& Hp = sol_.human_val_[h - 1];
       const std::uint64_t R = sol_.ee_radix_;
+      const bool robot_blocks = abs_.has_robot_blocks();
+      std::vector<Abstraction::RobotPlace> places;  // per pair of the block: where the robot is
       for (std::size_t b = 0; b + 1 < block_first_.size(); ++b) {
         if (hb_begin_[b] == kNotYet) continue;
         const std::uint32_t lo = block_first_[b];
         const std::uint32_t hi = block_first_[b + 1];
         const std::uint64_t hb = hb_begin_[b];
+        if (robot_blocks) {
+          places.resize(hi - lo);
+          for (std::uint32_t x = lo; x < hi; ++x) places[x - lo] = abs_.robot_place(sol_.key_state_[x]);
+        }
         for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
           const HumanTarget t = hb_[hb + j];
           const std::uint32_t* target = &sol_.slots_[static_cast<std::size_t>(t.block) * R];
+          const bool check = robot_blocks && t.target >= 0;
           for (std::uint32_t x = lo; x < hi; ++x) {
-            if (!allowed(sol_.key_state_[x], t)) continue;
+            if (check && abs_.in_the_way(places[x - lo], static_cast<int>(t.object), t.target)) continue;
             const auto ee = static_cast<std::uint32_t>(sol_.key_state_[x] % R);
             const double hy = Hp[target[ee_after_move(ee, t.object)] - 1];
             if (hy > node[x].m) node[x].m = hy;
