@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "lang/rng.hpp"
+
 namespace rsc::scenegen {
 
 namespace {
@@ -15,20 +17,7 @@ constexpr double kPi = 3.14159265358979323846;
 // The UR5's gripper: fingers reach this far below the TCP (examples/robots/ur5).
 constexpr double kFingers = 0.04;
 
-// splitmix64: the same sequence everywhere (std distributions are not portable).
-struct Rng {
-  std::uint64_t s = 0;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double u01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uni(double a, double b) { return a + (b - a) * u01(); }
-  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
-  bool chance(double p) { return u01() < p; }
-};
+using Rng = SplitMix64;  // the same sequence everywhere (lang/rng.hpp)
 
 std::string num(double v) {
   if (std::abs(v) < 5e-5) v = 0;

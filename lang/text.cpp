@@ -49,6 +49,21 @@ std::string dot_escape(std::string_view s) {
 
 std::string dot_quote(std::string_view s) { return "\"" + dot_escape(s) + "\""; }
 
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 const char* algorithm_name(PlannerSpec::Algorithm a) {
   switch (a) {
     case PlannerSpec::Algorithm::StartGoal: return "start-goal";

@@ -1,5 +1,5 @@
-// Text that several stages write the same way: numbers, names of scene enums, JSON strings
-// and DOT strings. One definition each, so that outputs spell a value one way.
+// Text that several stages write the same way: numbers, names of scene enums, JSON strings,
+// DOT strings and XML text. One definition each, so that outputs spell a value one way.
 #pragma once
 
 #include <string>
@@ -26,6 +26,9 @@ namespace rsc {
 [[nodiscard]] std::string dot_quote(std::string_view s);
 /// The same without the surrounding quotes (for labels assembled from several parts).
 [[nodiscard]] std::string dot_escape(std::string_view s);
+
+/// `s` for XML / SVG / HTML text and attribute values: `&`, `<`, `>` and `"` as entities.
+[[nodiscard]] std::string xml_escape(std::string_view s);
 
 /// "recursive" | "start-goal", as in the scene's `planner.algorithm`.
 [[nodiscard]] const char* algorithm_name(PlannerSpec::Algorithm a);

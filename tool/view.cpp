@@ -60,13 +60,6 @@ Json pose_json(const Pose& p) {
               {"q", {r6(p.quat[0]), r6(p.quat[1]), r6(p.quat[2]), r6(p.quat[3])}}};
 }
 
-Eigen::Isometry3d to_iso(const Pose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translate(Eigen::Vector3d(p.xyz[0], p.xyz[1], p.xyz[2]));
-  t.rotate(Eigen::Quaterniond(p.quat[3], p.quat[0], p.quat[1], p.quat[2]).normalized());
-  return t;
-}
-
 std::string base64(const std::string& in) {
   static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;

@@ -9,6 +9,8 @@
 #include <optional>
 #include <set>
 
+#include "lang/text.hpp"
+
 namespace rsc {
 namespace {
 
@@ -257,20 +259,6 @@ std::string wrap(const std::string& text, std::size_t width) {
   return out;
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<Cube> minimise_guard(const std::vector<Cube>& cubes) {
@@ -376,7 +364,7 @@ std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
            "<TR><TD><B>edge</B></TD><TD><B>from → to</B></TD><TD ALIGN=\"LEFT\"><B>guard</B></TD></TR>";
     for (std::size_t k = 0; k < tabled.size(); ++k) {
       const DfaEdge& e = dfa.edges[tabled[k]];
-      std::string g = html_escape(wrap(text[tabled[k]], 70));
+      std::string g = xml_escape(wrap(text[tabled[k]], 70));
       std::string cell;
       for (char c : g) cell += c == '\n' ? std::string("<BR ALIGN=\"LEFT\"/>") : std::string(1, c);
       out += "<TR><TD>e" + std::to_string(k + 1) + "</TD><TD>" + std::to_string(e.src) + " → " + std::to_string(e.dst) +

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "compiler/world/world_impl.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
@@ -20,42 +21,6 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", std::abs(v) < 0.05 ? 0.0 : v);
   return buf;
-}
-
-std::string esc(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// Convex hull (Andrew's monotone chain), counter-clockwise.
-std::vector<P2> hull(std::vector<P2> pts) {
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  auto cross = [](const P2& o, const P2& a, const P2& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
-  std::vector<P2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (const P2& p : pts) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  h.resize(k - 1);
-  return h;
 }
 
 // The 8 world corners of a geometry's local bounding box at `pose`.
@@ -87,12 +52,34 @@ std::string polygon(const View& v, const std::array<Eigen::Vector3d, 8>& c, cons
   std::vector<P2> pts;
   for (const auto& w : c) pts.push_back(v.px(w));
   std::string out = "<polygon points=\"";
-  for (const P2& p : hull(pts)) out += num(p[0]) + "," + num(p[1]) + " ";
+  for (const P2& p : convex_hull(pts)) out += num(p[0]) + "," + num(p[1]) + " ";
   out += "\" " + style + "/>\n";
   return out;
 }
 
 }  // namespace
+
+std::vector<std::array<double, 2>> convex_hull(std::vector<std::array<double, 2>> pts) {
+  using P2 = std::array<double, 2>;
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const P2& o, const P2& a, const P2& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<P2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const P2& p : pts) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
 
 std::string scene_to_svg(const World& world, const SceneSvgMotion* motion) {
   const World::Impl& w = world.impl();
@@ -154,9 +141,9 @@ std::string scene_to_svg(const World& world, const SceneSvgMotion* motion) {
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
     << "\" viewBox=\"0 0 " << num(width) << " " << num(height) << "\" font-family=\"Helvetica, sans-serif\" font-size=\"11\">\n";
   s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"20\" y=\"22\" font-size=\"15\">" << esc(sc.name) << ": top view (x →, y ↑) and side view (x →, z ↑, seen along +y)"
+  s << "<text x=\"20\" y=\"22\" font-size=\"15\">" << xml_escape(sc.name) << ": top view (x →, y ↑) and side view (x →, z ↑, seen along +y)"
     << "</text>\n";
-  if (motion != nullptr) s << "<text x=\"20\" y=\"40\">swept volume of " << esc(motion->caption) << "</text>\n";
+  if (motion != nullptr) s << "<text x=\"20\" y=\"40\">swept volume of " << xml_escape(motion->caption) << "</text>\n";
   for (const View* v : {&top, &side}) {
     const bool is_top = v == &top;
     const double pw = (hi.x() - lo.x()) * scale;
@@ -249,7 +236,7 @@ std::string scene_to_svg(const World& world, const SceneSvgMotion* motion) {
       }
       const std::string name = is_else ? "else " + std::to_string(p - w.num_locations + 1) : sc.locations[p].name;
       if (is_top) {
-        s << "<text x=\"" << num(c[0] + 6) << "\" y=\"" << num(c[1] + 12) << "\" fill=\"" << colour << "\">" << esc(name)
+        s << "<text x=\"" << num(c[0] + 6) << "\" y=\"" << num(c[1] + 12) << "\" fill=\"" << colour << "\">" << xml_escape(name)
           << "</text>\n";
       }
       for (std::size_t g = 0; g < sc.grasps.size(); ++g) {

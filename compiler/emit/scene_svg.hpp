@@ -6,6 +6,7 @@
 // translucent, with the TCP's trace. Deterministic: same world and motion, same bytes.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct SceneSvgMotion {
   int grasp = -1;
   std::string caption;  ///< e.g. "step 3 of the nominal play: transfer(support_2), cost 0.489"
 };
+
+/// Convex hull of points in the plane (Andrew's monotone chain), counter-clockwise from the
+/// lowest-leftmost point, duplicates removed; fewer than 3 distinct points come back as they are.
+[[nodiscard]] std::vector<std::array<double, 2>> convex_hull(std::vector<std::array<double, 2>> pts);
 
 /// The picture. `motion` may be null (then only the scene).
 std::string scene_to_svg(const World& world, const SceneSvgMotion* motion);

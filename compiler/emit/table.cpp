@@ -55,6 +55,32 @@ rt::PlaceGeom geom(const Pose& p, double tol, double angle_tol) {
 
 }  // namespace
 
+rt::AbstractState to_runtime_state(const AbsState& s) {
+  rt::AbstractState v;
+  for (int loc : s.loc) v.loc.push_back(static_cast<std::uint32_t>(loc));
+  v.ee = to_rt(s.ee);
+  return v;
+}
+
+AbsState from_runtime_state(const rt::AbstractState& v) {
+  AbsState a;
+  for (std::uint32_t l : v.loc) a.loc.push_back(static_cast<int>(l));
+  switch (v.ee.kind) {
+    case rt::EeKind::Home: a.ee.kind = EndEffector::Kind::Home; break;
+    case rt::EeKind::Else: a.ee.kind = EndEffector::Kind::Else; break;
+    case rt::EeKind::Location:
+      a.ee.kind = EndEffector::Kind::Location;
+      a.ee.location = static_cast<int>(v.ee.location);
+      break;
+    case rt::EeKind::At:
+      a.ee.kind = EndEffector::Kind::At;
+      a.ee.object = static_cast<int>(v.ee.object);
+      a.ee.grasp = static_cast<int>(v.ee.grasp);
+      break;
+  }
+  return a;
+}
+
 std::optional<rt::StrategyTable> make_strategy_table(
     const Scene& scene, const Costmap& costmap, const Dfa& dfa, const GameSolution& sol,
     const std::vector<std::pair<std::string, std::string>>& parameters, Diagnostics& diags, const World* world) {
@@ -111,11 +137,7 @@ std::optional<rt::StrategyTable> make_strategy_table(
   std::uint32_t next = 0;
   for (auto& [id, idx] : state_index) {
     idx = next++;
-    AbsState s = abs.decode(id);
-    rt::AbstractState rs;
-    for (int loc : s.loc) rs.loc.push_back(static_cast<std::uint32_t>(loc));
-    rs.ee = to_rt(s.ee);
-    t.states.push_back(std::move(rs));
+    t.states.push_back(to_runtime_state(abs.decode(id)));
   }
   t.initial_state = state_index.at(sol.start_state);
 

@@ -14,6 +14,10 @@
 
 namespace rsc {
 
+/// An abstract state in the runtime's form (a row's state of the table), and back.
+[[nodiscard]] rt::AbstractState to_runtime_state(const AbsState& s);
+[[nodiscard]] AbsState from_runtime_state(const rt::AbstractState& v);
+
 /// The runtime table of a solved game: names, propositions, the DFA, the explicit states of
 /// every row (plus v0), the rows with their witness paths (argmax pair first), and the
 /// geometry the runtime's γ needs. `parameters` are echoed into the table's header.

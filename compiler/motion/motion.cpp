@@ -52,6 +52,34 @@ std::string roadmap_name(const World& world, int shape, int grasp) {
   return "hold:" + std::to_string(shape) + ":" + world.scene().grasps[static_cast<std::size_t>(grasp)].name;
 }
 
+}  // namespace
+
+motion::MotionSpace world_motion_space(const World& world, int shape, int grasp, std::uint32_t num_positions) {
+  motion::MotionSpace space;
+  space.lower = world.lower();
+  space.upper = world.upper();
+  space.num_positions = num_positions;
+  space.make_checker = [&world, shape, grasp]() -> std::unique_ptr<motion::SpaceChecker> {
+    return std::make_unique<WorldSpaceChecker>(world, shape, grasp);
+  };
+  return space;
+}
+
+double planner_resolution(const Scene& scene) { return scene.planner.resolution > 0 ? scene.planner.resolution : 0.01; }
+
+motion::RoadmapParams roadmap_params(const Scene& scene, std::size_t milestones, std::uint64_t seed, int threads) {
+  motion::RoadmapParams rp;
+  rp.milestones = milestones;
+  rp.neighbors = scene.planner.neighbors;
+  rp.seed = seed;
+  rp.resolution = planner_resolution(scene);
+  rp.threads = threads;
+  rp.metric = motion::CostMetric::from(scene.costs);
+  return rp;
+}
+
+namespace {
+
 std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagnostics& diags,
                                   const CostmapOptions& opts, CostmapStats* stats) {
   // The planner's place, or the robot's when the scene has no `planner` section.
@@ -91,7 +119,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     // holding the object): Costmap::primitive_hits.
     auto free_ck = world.make_checker();
     free_ck->clear_attached();
-    const double step = scene.planner.resolution > 0 ? scene.planner.resolution : 0.01;
+    const double step = planner_resolution(scene);
     for (std::uint32_t i = 0; i < num_objects; ++i) {
       auto held_ck = world.make_checker();
       for (std::uint32_t p = 0; p < P; ++p)
@@ -125,7 +153,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
   const int threads = motion::resolve_threads(opts.threads > 0 ? opts.threads : scene.planner.threads);
   const motion::CostMetric metric = motion::CostMetric::from(scene.costs);
   const std::uint32_t E = cm.endpoints();
-  const double resolution = scene.planner.resolution > 0 ? scene.planner.resolution : 0.01;
+  const double resolution = planner_resolution(scene);
 
   for (std::size_t r = 0; r < cm.roadmaps.size(); ++r) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -133,13 +161,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
     const int shape = info.shape;
     const int grasp = info.grasp;
 
-    motion::MotionSpace space;
-    space.lower = world.lower();
-    space.upper = world.upper();
-    space.num_positions = cm.num_positions;
-    space.make_checker = [&world, shape, grasp]() -> std::unique_ptr<motion::SpaceChecker> {
-      return std::make_unique<WorldSpaceChecker>(world, shape, grasp);
-    };
+    const motion::MotionSpace space = world_motion_space(world, shape, grasp, cm.num_positions);
 
     // Endpoints: home (free hand only) and the pre-grasp configuration of every (p, g) —
     // for a holding roadmap only those of its grasp (Alg. 2 line 2: L+ in the roadmap).
@@ -149,14 +171,10 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
       for (std::uint32_t g = 0; g < cm.num_grasps; ++g)
         if (shape < 0 || static_cast<int>(g) == grasp) ends[cm.endpoint(p, g)] = cm.pregrasp[p * cm.num_grasps + g];
 
-    motion::RoadmapParams rp;
-    rp.milestones = static_cast<std::size_t>(std::max(1, scene.planner.milestones)) *
-                    static_cast<std::size_t>(std::max(1, opts.milestone_factor));
-    rp.neighbors = scene.planner.neighbors;
-    rp.seed = roadmap_seed(scene.planner.seed, r);
-    rp.resolution = resolution;
-    rp.threads = threads;
-    rp.metric = metric;
+    motion::RoadmapParams rp = roadmap_params(scene,
+                                              static_cast<std::size_t>(std::max(1, scene.planner.milestones)) *
+                                                  static_cast<std::size_t>(std::max(1, opts.milestone_factor)),
+                                              roadmap_seed(scene.planner.seed, r), threads);
     const std::string stage = "roadmap " + info.name;
     if (opts.progress) rp.progress = [&](std::size_t d, std::size_t t) { opts.progress(stage, d, t); };
     motion::Roadmap rm = motion::build_roadmap(space, ends, rp);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "compiler/motion/costmap.hpp"
+#include "compiler/motion/roadmap.hpp"
 #include "lang/diag.hpp"
 #include "lang/scene.hpp"
 
@@ -44,6 +45,21 @@ struct CostmapStats {
 /// locations and infeasible grasps by name, and a short Else sampling. A world built
 /// without grasps (WorldOptions::compute_grasps false) leaves those three tables empty.
 void compute_grasps(const World& world, Costmap& cm, Diagnostics& diags);
+
+/// The joint space of `world` for one roadmap: its joint limits, `num_positions` position
+/// obstacles, and per-thread checkers over the world's CollisionChecker with the object of
+/// shape `shape` held with `grasp` (both -1: the free hand). The costmap stage's roadmaps
+/// and the simulator's run-time roadmaps are built over it.
+[[nodiscard]] motion::MotionSpace world_motion_space(const World& world, int shape, int grasp,
+                                                     std::uint32_t num_positions);
+
+/// The scene's edge-checking step: planner.resolution, or 0.01 rad when it is not positive.
+[[nodiscard]] double planner_resolution(const Scene& scene);
+
+/// Roadmap parameters from the scene (planner.neighbors, planner_resolution, the costs'
+/// metric) with the given size, sampler seed and worker threads.
+[[nodiscard]] motion::RoadmapParams roadmap_params(const Scene& scene, std::size_t milestones, std::uint64_t seed,
+                                                   int threads);
 
 /// Knobs of the costmap stage that are not part of the scene.
 struct CostmapOptions {

@@ -221,4 +221,35 @@ bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   return res.isCollision();
 }
 
+namespace {
+
+std::vector<Eigen::Vector3d> mesh_vertices(const Geometry& g) {
+  std::vector<Eigen::Vector3d> out;
+  const auto* m = dynamic_cast<const Model*>(g.get());
+  if (!m || !m->vertices) return out;
+  out.reserve(static_cast<std::size_t>(m->num_vertices));
+  for (int v = 0; v < m->num_vertices; ++v) out.push_back(m->vertices[v]);
+  return out;
+}
+
+}  // namespace
+
+bool World::shapes_intersect(int s, const Eigen::Isometry3d& a, int t, const Eigen::Isometry3d& b) const {
+  const Geometry& gs = impl_->shape_geoms[static_cast<std::size_t>(s)];
+  const Geometry& gt = impl_->shape_geoms[static_cast<std::size_t>(t)];
+  if (!gs || !gt) return false;
+  fcl::CollisionObjectd oa(gs, a), ob(gt, b);
+  oa.computeAABB();
+  ob.computeAABB();
+  return collide(oa, ob);
+}
+
+std::vector<Eigen::Vector3d> World::shape_mesh_vertices(int s) const {
+  return mesh_vertices(impl_->shape_geoms[static_cast<std::size_t>(s)]);
+}
+
+std::vector<Eigen::Vector3d> World::obstacle_mesh_vertices(std::size_t k) const {
+  return mesh_vertices(impl_->obstacles[k].geom);
+}
+
 }  // namespace rsc

@@ -138,6 +138,14 @@ class World {
   [[nodiscard]] Eigen::Isometry3d object_shape_pose(int i, const Eigen::Isometry3d& object_frame) const;
   /// True if grasp g applies to some object of shape s (i.e. a holding roadmap (s, g) exists).
   [[nodiscard]] bool shape_grasp_applies(int s, int g) const;
+  /// Shapes s and t (shapes() indices) with their centres at `a` and `b` intersect (FCL on
+  /// the collision geometry, meshes as loaded). For simulation: where a human may put an object.
+  [[nodiscard]] bool shapes_intersect(int s, const Eigen::Isometry3d& a, int t, const Eigen::Isometry3d& b) const;
+  /// The vertices of a mesh as the world loaded it (within the mesh limits, scaled, in the
+  /// shape's own frame): of shape s (shapes() index); empty for a primitive shape.
+  [[nodiscard]] std::vector<Eigen::Vector3d> shape_mesh_vertices(int s) const;
+  /// The same for the static obstacle scene().world[k], in the obstacle's frame.
+  [[nodiscard]] std::vector<Eigen::Vector3d> obstacle_mesh_vertices(std::size_t k) const;
 
   // --- grasp geometry (computed by build) ----------------------------------------------------
   /// TCP pose of the canonical pre-grasp (= pre-place) of grasp g at position p. Shared by
@@ -238,6 +246,9 @@ class CollisionChecker {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+/// The pose of a scene Pose (its quaternion normalised).
+[[nodiscard]] Eigen::Isometry3d to_iso(const Pose& p);
 
 /// Human-readable summary for `rsc check`: links, joints (type, limits, planning or fixed),
 /// collision parts per link (meshes with file and triangle count), static obstacles.

@@ -179,7 +179,6 @@ Geometry make_geometry(const Shape& s, Diagnostics& diags, std::size_t* triangle
 /// A mesh file (STL, OBJ, DAE, ...) as an FCL BVH model, scaled; nullptr on failure.
 Geometry load_mesh(const std::string& path, const std::array<double, 3>& scale, std::string& error,
                    std::size_t* triangles);
-Eigen::Isometry3d to_iso(const Pose& p);
 std::string describe_shape(const Shape& s);
 
 }  // namespace rsc

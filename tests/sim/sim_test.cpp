@@ -233,12 +233,6 @@ TEST_F(SimTest, CollisionWithAStaticObstacleIsDetected) {
   EXPECT_EQ(rep->violations, 1);
 }
 
-Eigen::Isometry3d to_iso(const Pose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(p.xyz[0], p.xyz[1], p.xyz[2]);
-  t.linear() = Eigen::Quaterniond(p.quat[3], p.quat[0], p.quat[1], p.quat[2]).normalized().toRotationMatrix();
-  return t;
-}
 
 TEST_F(SimTest, OffSampleElseIsFetchedWithARunTimePlannedMotion) {
   // o1 (the object of the task F at(o1, l3)) is dropped at an Else pose that is no sample.
