@@ -1,0 +1,242 @@
+// Internals of the closed-loop simulation shared by the files of compiler/sim (not a public
+// header; the API is compiler/sim/sim.hpp). One Runner per worker thread plays runs: the
+// closed loop (runner.cpp), the human models (human.cpp) and run-time planning (online.cpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "compiler/motion/motion.hpp"
+#include "compiler/sim/sim.hpp"
+#include "lang/rng.hpp"
+#include "rsc/executive.hpp"
+#include "rsc/rules.hpp"
+
+namespace rsc::sim {
+
+inline constexpr double kExact = 1e-6;       // m / rad: "the same pose / configuration"
+inline constexpr double kCostSlack = 1e-6;   // cost over E_p tolerated (rounding)
+
+/// `v` with `prec` decimals ("inf"; no "-0.000").
+std::string fmt(double v, int prec = 3);
+/// The runtime's pose of an object frame (quaternion normalised, w >= 0).
+rt::ObjPose obj_pose(const Eigen::Isometry3d& t);
+/// Equal to kExact (position and angle).
+bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
+/// Max-norm of a - b (infinite if the sizes differ).
+double max_norm(const std::vector<double>& a, const std::vector<double>& b);
+/// "(x, y)" of a frame's origin.
+std::string xy_text(const Eigen::Isometry3d& t);
+
+// ---------------------------------------------------------------------------------------
+// Values for the adversarial human: from the solved game, or recomputed from the table by
+// the runtime's table-level rules (rsc/rules.hpp), which also give the human moves.
+
+class ValueOracle {
+ public:
+  /// `ex` must outlive the oracle; `sol` may be null.
+  ValueOracle(const rt::Executive& ex, const GameSolution* sol) : ex_(ex), values_(ex), sol_(sol) {}
+
+  /// The abstract human moves from v in the game's order (rt::human_moves).
+  [[nodiscard]] std::vector<rt::HumanMove> moves(const rt::AbstractState& v) const {
+    return rt::human_moves(ex_.table(), v);
+  }
+  /// ROBOT(v, q, h) and HUMAN(v, q, h) (docs/semantics.md "The game"), h >= 0.
+  [[nodiscard]] double robot(const rt::AbstractState& v, std::uint32_t q, int h);
+  [[nodiscard]] double human(const rt::AbstractState& v, std::uint32_t q, int h);
+  [[nodiscard]] bool accepting(std::uint32_t q) const { return values_.accepting(q); }
+
+ private:
+  [[nodiscard]] StateId encode(const rt::AbstractState& v) const;
+
+  const rt::Executive& ex_;
+  rt::Values values_;
+  const GameSolution* sol_;
+};
+
+// ---------------------------------------------------------------------------------------
+// One worker: a collision checker, an executive and the oracle, reused across its runs.
+
+using Rng = SplitMix64;
+
+class Runner {
+ public:
+  Runner(const Scene& scene, const World& world, std::shared_ptr<const rt::StrategyTable> table,
+         const GameSolution* sol, const SimOptions& opts);
+
+  SimRun run(int index, bool keep_trace);
+
+ private:
+  // --- the continuous world
+  struct WorldState {
+    std::vector<Eigen::Isometry3d> frame;  // object frames (the held one follows the TCP)
+    Config q;
+    int held = -1, grasp = -1;
+    /// The joints were reached by a run-time planned motion (no witness starts there).
+    bool q_runtime = false;
+  };
+  /// The hand stands at the run-time pre-grasp of `object` (at `frame`, an off-sample Else
+  /// pose) with `grasp`, reached by a run-time planned transit.
+  struct RuntimeTarget {
+    int object = -1, grasp = -1;
+    Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+    Config q;
+  };
+
+  [[nodiscard]] Eigen::Isometry3d held_frame(const Config& q, int i, int g) const {
+    return world_.fk(q) * to_iso(scene_.grasps[static_cast<std::size_t>(g)].frame).inverse() *
+           to_iso(scene_.objects[static_cast<std::size_t>(i)].shape_pose).inverse();
+  }
+  // Exact position of L+ an object frame stands at, or -1.
+  [[nodiscard]] int position_of(const Eigen::Isometry3d& f) const {
+    for (std::uint32_t p = 0; p < P_; ++p)
+      if (same_pose(f, world_.position_pose(p))) return static_cast<int>(p);
+    return -1;
+  }
+  [[nodiscard]] std::string where(int i) const {
+    if (i == w_.held) return "the hand";
+    const int p = position_of(w_.frame[static_cast<std::size_t>(i)]);
+    if (p >= 0 && static_cast<std::uint32_t>(p) < L_) return scene_.locations[static_cast<std::size_t>(p)].name;
+    if (p >= 0) return "else sample " + std::to_string(p - static_cast<int>(L_));
+    return "else " + xy_text(w_.frame[static_cast<std::size_t>(i)]);
+  }
+  // An object other than `except` (not held) within the tolerance of location l.
+  [[nodiscard]] bool location_occupied(std::uint32_t l, int except) const {
+    const Eigen::Vector3d c = world_.position_pose(l).translation();
+    for (int j = 0; j < n_; ++j)
+      if (j != except && j != w_.held &&
+          (w_.frame[static_cast<std::size_t>(j)].translation() - c).norm() <= scene_.locations[l].tolerance)
+        return true;
+    return false;
+  }
+  // Object i standing at `f` would intersect another object not in the hand (a human cannot
+  // put it there).
+  [[nodiscard]] bool overlaps_other(int i, const Eigen::Isometry3d& f) const {
+    const int si = world_.object_shape(i);
+    const Eigen::Isometry3d a = world_.object_shape_pose(i, f);
+    for (int j = 0; j < n_; ++j) {
+      if (j == i || j == w_.held) continue;
+      if (world_.shapes_intersect(si, a, world_.object_shape(j),
+                                  world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)])))
+        return true;
+    }
+    return false;
+  }
+  [[nodiscard]] bool near_other(const Eigen::Vector3d& c, int except, double d) const {
+    for (int j = 0; j < n_; ++j)
+      if (j != except && j != w_.held && (w_.frame[static_cast<std::size_t>(j)].translation() - c).norm() < d) return true;
+    return false;
+  }
+  void set_world_objects(int except) {
+    std::vector<std::pair<int, Eigen::Isometry3d>> objs;
+    for (int j = 0; j < n_; ++j)
+      if (j != except && j != w_.held)
+        objs.emplace_back(world_.object_shape(j), world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)]));
+    checker_->set_objects(std::move(objs));
+    if (w_.held >= 0) checker_->set_attached(world_.object_shape(w_.held), w_.grasp);
+    else checker_->clear_attached();
+  }
+  // Object i could stand at `f` without touching the robot at its joints or another object.
+  bool placement_ok(int i, const Eigen::Isometry3d& f) {
+    const Eigen::Isometry3d keep = w_.frame[static_cast<std::size_t>(i)];
+    w_.frame[static_cast<std::size_t>(i)] = f;
+    set_world_objects(-1);
+    const bool ok = checker_->valid(w_.q);
+    w_.frame[static_cast<std::size_t>(i)] = keep;
+    return ok;
+  }
+
+  [[nodiscard]] rt::ContinuousObs observation() const {
+    rt::ContinuousObs o;
+    for (int i = 0; i < n_; ++i) o.objects.push_back(obj_pose(w_.frame[static_cast<std::size_t>(i)]));
+    o.joints = w_.q;
+    o.held_object = w_.held;
+    o.held_grasp = w_.grasp;
+    return o;
+  }
+  [[nodiscard]] const std::vector<double>* grasp_config(std::uint32_t p, std::uint32_t g, std::uint32_t i) const {
+    for (const rt::GraspConfig& c : t_.grasp_configs)
+      if (c.position == p && c.grasp == g && (c.object == rt::kAnyObject || c.object == i)) return &c.q;
+    return nullptr;
+  }
+
+  // --- the run
+  void event(SimEvent::Kind k, std::string text) { run_.play.push_back({k, std::move(text)}); }
+  void issue(SimIssue k, std::string detail) {
+    if (run_.guarantee_lost && k != SimIssue::Unguaranteed) detail += " (the guarantee was already lost)";
+    run_.issues.push_back({k, std::move(detail)});
+  }
+  bool observe(const std::string& after);
+  bool human_move(int i, int target, const Eigen::Isometry3d& f, const std::string& how);
+  void human_turn(int step);
+  void random_turn();
+  void adversarial_turn();
+  void scripted_turn(int step);
+  bool free_else_sample(int i, Eigen::Isometry3d& out) const;
+  bool random_else_pose(int i, Eigen::Isometry3d& out);
+  // Moving object i to location `tg` (-1: Else) leaves nothing resting on an empty location
+  // (`supported_by`); otherwise false with `why`.
+  bool supports_hold_after(int i, int tg, std::string* why) const;
+  // The adversary's Else sample for object i (moving to abstract state `to`): the free
+  // sample where the robot's answer costs most; false if none is free.
+  bool worst_else_sample(int i, const rt::AbstractState& to, Eigen::Isometry3d& out);
+  // The cost of the robot's answer to object i put on Else sample p (abstract state `to`).
+  double else_answer_cost(int i, std::uint32_t p, const rt::AbstractState& to);
+  // Executes the decision; false ends the run.
+  bool execute(const rt::Decision& d);
+  bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
+  std::string culprit(const double* a, const double* b);
+  // --- run-time motion planning (paper Sec. V-B)
+  // The observation of the world, through γ extended by the run-time pre-grasp the hand
+  // stands at (the executive's table only knows the canonical ones).
+  rt::ObserveResult observe_world();
+  [[nodiscard]] Eigen::Isometry3d pregrasp_tcp_at(const Eigen::Isometry3d& frame, int g) const;
+  [[nodiscard]] Eigen::Isometry3d grasp_tcp_at(int i, const Eigen::Isometry3d& frame, int g) const;
+  // The pre-grasp configuration of object i standing at its actual (off-sample) pose with
+  // grasp g, and the GRASP primitive's feasibility there; nullopt with `why` otherwise.
+  std::optional<Config> runtime_pregrasp(int i, int g, std::string& why);
+  bool approach_ok(int i, int g, const Config& pre, std::string& why);
+  // Some object not in the hand lies at no position of L+.
+  [[nodiscard]] bool any_off_sample() const;
+  // The witness collides with objects at off-sample Else poses only (and would be free
+  // without them): their names, else empty.
+  std::string blocked_off_sample(const std::vector<std::vector<double>>& path);
+  const motion::Roadmap& online_roadmap();
+  // Plans from the current joints to `target` and follows the path; false (PlanFailed) if
+  // there is none.
+  bool plan_and_follow(const Config& target, const std::string& what, const std::string& reason, int target_object,
+                       int target_grasp);
+
+  const Scene& scene_;
+  const World& world_;
+  const rt::StrategyTable& t_;
+  rt::Executive ex_;
+  ValueOracle oracle_;
+  const SimOptions& opts_;
+  std::unique_ptr<CollisionChecker> checker_;
+  motion::CostMetric metric_;
+  std::uint32_t L_ = 0, P_ = 0;
+  int n_ = 0;
+  WorldState w_;
+  std::optional<RuntimeTarget> rt_target_;
+  std::map<std::pair<int, int>, motion::Roadmap> roadmaps_;  // (held shape, grasp) or (-1, -1)
+  SimRun run_;
+  Rng rng_;
+  bool keep_trace_ = false;
+};
+
+/// The report text, the scene figure (first run's TCP trace) and the cost figure of
+/// simulate() (report.cpp, figures.cpp).
+std::string report_text(const Scene& scene, const rt::StrategyTable& t, const SimOptions& o, const SimReport& rep);
+std::string scene_svg(const Scene& scene, const World& world, const SimRun* first);
+std::string cost_svg(const SimReport& rep, const std::string& title);
+
+}  // namespace rsc::sim
