@@ -10,6 +10,7 @@
 
 #include "compiler/driver/pipeline.hpp"
 #include "compiler/emit/table.hpp"
+#include "compiler/sim/runner.hpp"
 #include "compiler/sim/sim.hpp"
 #include "compiler/world/world.hpp"
 #include "rsc/strategy_table.hpp"
@@ -17,32 +18,67 @@
 namespace rsc {
 namespace {
 
+// A scene compiled in memory and its strategy table, shared by the tests of a fixture.
+struct CompiledScene {
+  std::unique_ptr<Compiled> compiled;
+  std::shared_ptr<const rt::StrategyTable> table;
+};
+
+CompiledScene compile_scene(const std::string& path) {
+  CompiledScene c;
+  Diagnostics diags;
+  SourceMap sources;
+  CompileOptions o;
+  o.threads = 1;
+  o.svg = false;
+  c.compiled = compile_in_memory(path, o, diags, sources);
+  EXPECT_EQ(c.compiled->status, CompileResult::Status::Ok) << diags.render(sources);
+  if (c.compiled->status != CompileResult::Status::Ok) return c;
+  auto t = make_strategy_table(*c.compiled->scene, *c.compiled->costmap, c.compiled->dfa, *c.compiled->solution, {}, diags);
+  EXPECT_TRUE(t) << diags.render(sources);
+  if (t) c.table = std::make_shared<const rt::StrategyTable>(std::move(*t));
+  return c;
+}
+
+// Simulates `c` (with table `t` instead of its own if given; with the game's values unless
+// `with_solution` is false).
+SimReport simulate_scene(const CompiledScene& c, const SimOptions& o, std::shared_ptr<const rt::StrategyTable> t = nullptr,
+                         bool with_solution = true) {
+  Diagnostics diags;
+  auto rep = simulate(*c.compiled->scene, *c.compiled->world, t ? t : c.table,
+                      with_solution ? &*c.compiled->solution : nullptr, o, diags);
+  EXPECT_TRUE(rep.has_value()) << diags.render(SourceMap{});
+  return rep ? *rep : SimReport{};
+}
+
+// One run with the scripted human of `text` (a script of `scene`).
+SimOptions scripted(const Scene& scene, const std::string& text) {
+  Diagnostics diags;
+  auto script = parse_human_script(text, "s.txt", scene, diags);
+  EXPECT_TRUE(script) << diags.render(SourceMap{});
+  SimOptions o;
+  o.runs = 1;
+  o.human.kind = HumanModel::Kind::Scripted;
+  if (script) o.human.script = *script;
+  return o;
+}
+
 class SimTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    Diagnostics diags;
-    SourceMap sources;
-    CompileOptions o;
-    o.threads = 1;
-    o.svg = false;
-    compiled_ = compile_in_memory(std::string(RSC_SIM_TEST_DIR) + "/tiny.rscene", o, diags, sources);
-    ASSERT_EQ(compiled_->status, CompileResult::Status::Ok) << diags.render(sources);
-    auto t = make_strategy_table(*compiled_->scene, *compiled_->costmap, compiled_->dfa, *compiled_->solution, {}, diags);
-    ASSERT_TRUE(t) << diags.render(sources);
-    table_ = std::make_shared<const rt::StrategyTable>(std::move(*t));
+    scene_ = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny.rscene");
+    compiled_ = scene_.compiled.get();
+    table_ = scene_.table;
+    ASSERT_TRUE(table_);
   }
   static void TearDownTestSuite() {
     table_.reset();
-    compiled_.reset();
+    scene_ = {};
   }
 
   static SimReport run(const SimOptions& o, std::shared_ptr<const rt::StrategyTable> t = nullptr,
                        bool with_solution = true) {
-    Diagnostics diags;
-    auto rep = simulate(*compiled_->scene, *compiled_->world, t ? t : table_,
-                        with_solution ? &*compiled_->solution : nullptr, o, diags);
-    EXPECT_TRUE(rep.has_value());
-    return rep ? *rep : SimReport{};
+    return simulate_scene(scene_, o, std::move(t), with_solution);
   }
   static int count(const SimReport& r, SimIssue k) {
     int n = 0;
@@ -51,11 +87,13 @@ class SimTest : public ::testing::Test {
     return n;
   }
 
-  static std::unique_ptr<Compiled> compiled_;
+  static CompiledScene scene_;
+  static Compiled* compiled_;
   static std::shared_ptr<const rt::StrategyTable> table_;
 };
 
-std::unique_ptr<Compiled> SimTest::compiled_;
+CompiledScene SimTest::scene_;
+Compiled* SimTest::compiled_ = nullptr;
 std::shared_ptr<const rt::StrategyTable> SimTest::table_;
 
 TEST_F(SimTest, RandomHumanNoViolations) {
@@ -115,19 +153,12 @@ TEST_F(SimTest, TableOnlyAdversaryAgreesWithTheGame) {
 }
 
 TEST_F(SimTest, ScriptedHumanBeyondKIsNotGuaranteed) {
-  Diagnostics diags;
-  auto script = parse_human_script(
-      "# three moves, k = 2\n"
-      "before 1: move o2 l3\n"
-      "before 2: move o2 else\n"
-      "before 3: move o2 l3   # the third\n",
-      "script.txt", *compiled_->scene, diags);
-  ASSERT_TRUE(script) << diags.render(SourceMap{});
-  ASSERT_EQ(script->size(), 3u);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(*compiled_->scene,
+                                "# three moves, k = 2\n"
+                                "before 1: move o2 l3\n"
+                                "before 2: move o2 else\n"
+                                "before 3: move o2 l3   # the third\n");
+  ASSERT_EQ(o.human.script.size(), 3u);
   SimReport r = run(o);
   ASSERT_EQ(r.runs.size(), 1u);
   const SimRun& run0 = r.runs[0];
@@ -139,13 +170,7 @@ TEST_F(SimTest, ScriptedHumanBeyondKIsNotGuaranteed) {
 }
 
 TEST_F(SimTest, ScriptedHumanWithinKKeepsTheGuarantee) {
-  Diagnostics diags;
-  auto script = parse_human_script("before 1: move o2 l3\nbefore 3: move o1 else\n", "s.txt", *compiled_->scene, diags);
-  ASSERT_TRUE(script);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(*compiled_->scene, "before 1: move o2 l3\nbefore 3: move o1 else\n");
   SimReport r = run(o);
   EXPECT_EQ(r.violations, 0) << r.text;
   EXPECT_FALSE(r.runs[0].guarantee_lost);
@@ -188,13 +213,7 @@ TEST_F(SimTest, AWitnessBlockedOffTheSamplesIsNotExecuted) {
   // The simulated controller sees that the witness would hit o2 and plans at run time; the
   // target configuration itself is blocked, so no motion is made: "planning failed", no
   // collision and no violation.
-  Diagnostics diags;
-  auto script = parse_human_script("before 1: move o2 else 0.375 0\n", "s.txt", *compiled_->scene, diags);
-  ASSERT_TRUE(script);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(*compiled_->scene, "before 1: move o2 else 0.375 0\n");
   SimReport r = run(o);
   const std::string play = r.text;
   if (play.find("transit(o1,side)") == std::string::npos) GTEST_SKIP() << "the strategy fetched o2 first: " << play;
@@ -239,13 +258,7 @@ TEST_F(SimTest, OffSampleElseIsFetchedWithARunTimePlannedMotion) {
   const Scene& scene = *compiled_->scene;
   const World& world = *compiled_->world;
   const double x = 0.03, y = -0.42;
-  Diagnostics diags;
-  auto script = parse_human_script("before 1: move o1 else 0.03 -0.42\n", "s.txt", scene, diags);
-  ASSERT_TRUE(script);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(scene, "before 1: move o1 else 0.03 -0.42\n");
   SimReport r = run(o);
   ASSERT_EQ(r.runs.size(), 1u);
   const SimRun& run0 = r.runs[0];
@@ -312,13 +325,7 @@ TEST_F(SimTest, CostOverBoundWithRunTimeMotionsIsCountedApart) {
   // without them is a violation.
   auto t = std::make_shared<rt::StrategyTable>(*table_);
   t->value = 1.0;
-  Diagnostics diags;
-  auto script = parse_human_script("before 1: move o1 else 0.03 -0.42\n", "s.txt", *compiled_->scene, diags);
-  ASSERT_TRUE(script);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(*compiled_->scene, "before 1: move o1 else 0.03 -0.42\n");
   SimReport r = run(o, t);
   ASSERT_TRUE(r.runs[0].completed) << r.text;
   ASSERT_GT(r.runs[0].planned_motions, 0);
@@ -339,13 +346,7 @@ TEST_F(SimTest, UnreachableElsePoseIsReported) {
   f.translation().y() = 0;
   for (int gi = 0; gi < static_cast<int>(scene.grasps.size()); ++gi)
     EXPECT_FALSE(world.ik(f * world.position_pose(0).inverse() * world.grasp_tcp(0, 0, gi), world.home()));
-  Diagnostics diags;
-  auto script = parse_human_script("before 1: move o1 else 1.5 0\n", "s.txt", scene, diags);
-  ASSERT_TRUE(script);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(scene, "before 1: move o1 else 1.5 0\n");
   SimReport r = run(o);
   EXPECT_FALSE(r.runs[0].completed);
   EXPECT_EQ(count(r, SimIssue::UnreachableElse), 1) << r.text;
@@ -401,32 +402,17 @@ TEST_F(SimTest, MissingWitnessIsDetected) {
 class ArchSimTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    Diagnostics diags;
-    SourceMap sources;
-    CompileOptions o;
-    o.threads = 1;
-    o.svg = false;
-    compiled_ = compile_in_memory(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene", o, diags, sources);
-    ASSERT_EQ(compiled_->status, CompileResult::Status::Ok) << diags.render(sources);
-    auto t = make_strategy_table(*compiled_->scene, *compiled_->costmap, compiled_->dfa, *compiled_->solution, {}, diags);
-    ASSERT_TRUE(t);
-    table_ = std::make_shared<const rt::StrategyTable>(std::move(*t));
+    scene_ = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene");
+    compiled_ = scene_.compiled.get();
+    ASSERT_TRUE(scene_.table);
   }
-  static void TearDownTestSuite() {
-    table_.reset();
-    compiled_.reset();
-  }
-  static SimReport run(const SimOptions& o) {
-    Diagnostics diags;
-    auto rep = simulate(*compiled_->scene, *compiled_->world, table_, &*compiled_->solution, o, diags);
-    EXPECT_TRUE(rep.has_value());
-    return rep ? *rep : SimReport{};
-  }
-  static std::unique_ptr<Compiled> compiled_;
-  static std::shared_ptr<const rt::StrategyTable> table_;
+  static void TearDownTestSuite() { scene_ = {}; }
+  static SimReport run(const SimOptions& o) { return simulate_scene(scene_, o); }
+  static CompiledScene scene_;
+  static Compiled* compiled_;
 };
-std::unique_ptr<Compiled> ArchSimTest::compiled_;
-std::shared_ptr<const rt::StrategyTable> ArchSimTest::table_;
+CompiledScene ArchSimTest::scene_;
+Compiled* ArchSimTest::compiled_ = nullptr;
 
 TEST_F(ArchSimTest, ScriptedHumanRespectsSupports) {
   // black starts on support_1, w1 and w2 on the table. Putting black on `top` would leave
@@ -470,6 +456,65 @@ TEST_F(ArchSimTest, AdversaryReachesTheBound) {
     for (const SimEvent& e : run.play) to_else = to_else || e.text.find(" to else sample ") != std::string::npos;
   }
   EXPECT_TRUE(to_else) << r.text;  // the spoiling play uses Else
+}
+
+// The human moves the simulator's adversary enumerates (ValueOracle::moves, the runtime's
+// table-level rules rsc/rules.hpp) are the game's, for every state of the tables of arch
+// and line: the same (object, target, successor) in the same order, once the moves the game
+// leaves out because the robot stands in the way (Abstraction::in_the_way; the simulator
+// refuses those through the placement check) are counted in; and the adversary's values
+// recomputed from the table equal the game's at every row.
+void expect_rules_match_the_game(const CompiledScene& c) {
+  ASSERT_TRUE(c.table);
+  const rt::StrategyTable& t = *c.table;
+  const Abstraction& abs = *c.compiled->abstraction;
+  const GameSolution& sol = *c.compiled->solution;
+  const auto L = static_cast<std::uint32_t>(t.locations.size());
+  rt::Executive ex(c.table);
+  sim::ValueOracle from_table(ex, nullptr), from_game(ex, &sol);
+  std::size_t moves = 0, in_the_way = 0;
+  std::vector<HumanEdge> all, allowed;
+  for (const rt::AbstractState& v : t.states) {
+    const StateId s = abs.encode(from_runtime_state(v));
+    abs.human_actions(s, all, /*robot_in_the_way=*/false);
+    abs.human_actions(s, allowed);
+    const std::vector<rt::HumanMove> got = from_table.moves(v);
+    ASSERT_EQ(got.size(), all.size()) << rt::state_name(t, v);
+    std::size_t k = 0;
+    for (std::size_t m = 0; m < got.size(); ++m) {
+      EXPECT_EQ(static_cast<int>(got[m].object), all[m].object) << rt::state_name(t, v);
+      EXPECT_EQ(got[m].target == L ? -1 : static_cast<int>(got[m].target), all[m].target) << rt::state_name(t, v);
+      EXPECT_EQ(abs.encode(from_runtime_state(got[m].to)), all[m].to) << rt::state_name(t, v);
+      // The game's moves are these, but for those the robot is in the way of.
+      if (k < allowed.size() && allowed[k].object == all[m].object && allowed[k].target == all[m].target) {
+        ++k;
+      } else {
+        ++in_the_way;
+        EXPECT_GE(all[m].target, 0) << "only a location can be in the robot's way";
+      }
+    }
+    EXPECT_EQ(k, allowed.size()) << rt::state_name(t, v);
+    moves += got.size();
+  }
+  EXPECT_GT(moves, t.states.size());  // the human has moves in most states
+  std::size_t rows = 0;
+  for (const rt::Row& r : t.rows) {
+    const rt::AbstractState& v = t.states[r.state];
+    const int h = static_cast<int>(r.h);
+    EXPECT_EQ(from_table.robot(v, r.q, h), r.value);
+    EXPECT_NEAR(from_table.robot(v, r.q, h), from_game.robot(v, r.q, h), 1e-9) << rt::state_name(t, v);
+    EXPECT_NEAR(from_table.human(v, r.q, h), from_game.human(v, r.q, h), 1e-9) << rt::state_name(t, v) << " h " << h;
+    ++rows;
+  }
+  EXPECT_EQ(rows, t.rows.size());
+  ::testing::Test::RecordProperty("in_the_way_moves", static_cast<int>(in_the_way));
+}
+
+TEST_F(ArchSimTest, HumanMovesAndValuesAreTheGames) { expect_rules_match_the_game(scene_); }
+
+TEST(LineSim, HumanMovesAndValuesAreTheGames) {
+  const CompiledScene c = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/line.rscene");
+  expect_rules_match_the_game(c);
 }
 
 }  // namespace
