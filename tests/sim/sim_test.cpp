@@ -418,15 +418,9 @@ TEST_F(ArchSimTest, ScriptedHumanRespectsSupports) {
   // black starts on support_1, w1 and w2 on the table. Putting black on `top` would leave
   // top over two empty supports; taking w1 from support_2 once w2 rests on top would pull
   // a support from under it: both are skipped with a note, the other two moves are made.
-  Diagnostics diags;
-  auto script = parse_human_script("before 1: move black top\nbefore 1: move w1 support_2\nbefore 1: move w2 top\n"
-                                   "before 1: move w1 else\n",
-                                   "s.txt", *compiled_->scene, diags);
-  ASSERT_TRUE(script);
-  SimOptions o;
-  o.runs = 1;
-  o.human.kind = HumanModel::Kind::Scripted;
-  o.human.script = *script;
+  const SimOptions o = scripted(*compiled_->scene,
+                                "before 1: move black top\nbefore 1: move w1 support_2\nbefore 1: move w2 top\n"
+                                "before 1: move w1 else\n");
   SimReport r = run(o);
   ASSERT_EQ(r.runs.size(), 1u);
   EXPECT_EQ(r.runs[0].human_moves, 2) << r.text;
