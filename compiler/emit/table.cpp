@@ -213,6 +213,35 @@ std::optional<rt::StrategyTable> make_strategy_table(
     t.supported_by.push_back(std::move(sb));
   }
 
+  // Where the robot is in the way of a human move (Abstraction::robot_place / in_the_way,
+  // docs/semantics.md "Human moves"), so that the table's rules (rsc/rules.hpp) give the
+  // game's human moves exactly.
+  if (abs.has_robot_blocks()) {
+    const auto L = static_cast<std::uint32_t>(scene.locations.size());
+    const auto G = static_cast<std::uint32_t>(scene.grasps.size());
+    auto add = [&](rt::RobotBlock b, std::size_t roadmap, std::uint32_t endpoint) {
+      for (std::uint32_t l = 0; l < L; ++l) {
+        b.target = l;
+        b.objects = costmap.end_hit(roadmap, endpoint, l);
+        if (b.objects != 0) t.robot_blocks.push_back(b);
+      }
+    };
+    add(rt::RobotBlock{}, 0, Costmap::home_endpoint());
+    for (std::uint32_t l = 0; l < L; ++l)
+      for (std::uint32_t g = 0; g < G; ++g)
+        add(rt::RobotBlock{rt::RobotBlock::Place::PreGrasp, l, g, 0, 0, 0}, 0, costmap.endpoint(l, g));
+    for (std::uint32_t l = 0; l < L; ++l)
+      for (std::uint32_t g = 0; g < G; ++g)
+        for (std::uint32_t j = 0; j < scene.objects.size(); ++j) {
+          const std::size_t hr = static_cast<std::size_t>(costmap.object_shape[j]) * G + g;
+          const int r = hr < costmap.holding_roadmap.size() ? costmap.holding_roadmap[hr] : -1;
+          if (r >= 0)
+            add(rt::RobotBlock{rt::RobotBlock::Place::PrePlace, l, g, j, 0, 0}, static_cast<std::size_t>(r),
+                costmap.endpoint(l, g));
+        }
+    std::sort(t.robot_blocks.begin(), t.robot_blocks.end());
+  }
+
   auto [err, msg] = rt::validate_table(t);
   if (err != rt::LoadError::Ok) {
     diags.error({scene.path, 0, 0}, std::string("internal error: the strategy table fails the runtime's checks (") +

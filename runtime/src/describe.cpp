@@ -84,6 +84,7 @@ std::string describe_table(const StrategyTable& t) {
   std::size_t wp = 0;
   for (const auto& p : t.paths) wp += p.waypoints.size();
   line("witness paths", std::to_string(t.paths.size()) + " (" + std::to_string(wp) + " waypoints)");
+  line("robot blocks", std::to_string(t.robot_blocks.size()) + " (places where the robot is in the way of a human move)");
   line("dof", std::to_string(t.dof));
   line("grasp configurations", std::to_string(t.grasp_configs.size()));
   if (!t.joints.empty()) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <tuple>
 
 namespace rsc::rt {
 
@@ -17,6 +18,41 @@ bool supports_hold(const StrategyTable& t, const AbstractState& v) {
   return true;
 }
 
+std::uint64_t robot_in_the_way(const StrategyTable& t, const AbstractState& v, std::uint32_t target) {
+  if (t.robot_blocks.empty()) return 0;
+  const auto L = static_cast<std::uint32_t>(t.locations.size());
+  RobotBlock key;
+  key.target = target;
+  switch (v.ee.kind) {
+    case EeKind::Home: break;
+    case EeKind::Else: return 0;
+    case EeKind::At:
+      if (v.ee.object >= v.loc.size() || v.loc[v.ee.object] >= L) return 0;  // the object in Else: unknown
+      key.place = RobotBlock::Place::PreGrasp;
+      key.location = v.loc[v.ee.object];
+      key.grasp = v.ee.grasp;
+      break;
+    case EeKind::Location: {
+      key.place = RobotBlock::Place::PrePlace;
+      key.location = v.ee.location;
+      bool holding = false;
+      for (std::uint32_t j = 0; j < v.loc.size() && !holding; ++j)
+        if (v.loc[j] > L) key.held = j, key.grasp = v.loc[j] - L - 1, holding = true;
+      if (!holding) return 0;
+      break;
+    }
+  }
+  const auto it = std::lower_bound(t.robot_blocks.begin(), t.robot_blocks.end(), key,
+                                   [](const RobotBlock& a, const RobotBlock& b) {
+                                     return std::tie(a.place, a.location, a.grasp, a.held, a.target) <
+                                            std::tie(b.place, b.location, b.grasp, b.held, b.target);
+                                   });
+  if (it == t.robot_blocks.end() || std::tie(it->place, it->location, it->grasp, it->held, it->target) !=
+                                        std::tie(key.place, key.location, key.grasp, key.held, key.target))
+    return 0;
+  return it->objects;
+}
+
 std::vector<HumanMove> human_moves(const StrategyTable& t, const AbstractState& v) {
   const auto L = static_cast<std::uint32_t>(t.locations.size());
   std::vector<HumanMove> out;
@@ -26,6 +62,7 @@ std::vector<HumanMove> human_moves(const StrategyTable& t, const AbstractState& 
     for (std::uint32_t k = 0; k <= L; ++k) {
       const std::uint32_t target = k == 0 ? L : k - 1;  // Else first, then the locations (as the game)
       if (target < L && std::find(v.loc.begin(), v.loc.end(), target) != v.loc.end()) continue;  // occupied (or itself)
+      if (target < L && ((robot_in_the_way(t, v, target) >> i) & 1u) != 0) continue;  // the robot is in the way
       HumanMove m{i, target, v};
       m.to.loc[i] = target;
       if (aligned) m.to.ee = Ee::elsewhere();

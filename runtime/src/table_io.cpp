@@ -385,6 +385,24 @@ void parse_payload(std::string_view payload, StrategyTable& t, Fail& fail) {
     r.finish();
   }
   if (!top.ok()) return;
+  {  // BLCK
+    Reader r = top.section("BLCK");
+    std::uint32_t nb = r.count("robot block count", 25);
+    t.robot_blocks.resize(nb);
+    for (auto& b : t.robot_blocks) {
+      if (!r.ok()) break;
+      const std::uint8_t p = r.u8("robot block place");
+      if (p > 2) r.fail(LoadError::BadValue, "robot block place not 0, 1 or 2");
+      b.place = static_cast<RobotBlock::Place>(p);
+      b.location = r.u32("robot block location");
+      b.grasp = r.u32("robot block grasp");
+      b.held = r.u32("robot block held object");
+      b.target = r.u32("robot block target");
+      b.objects = r.u64("robot block objects");
+    }
+    r.finish();
+  }
+  if (!top.ok()) return;
   {  // PATH
     Reader r = top.section("PATH");
     std::uint32_t np = r.count("path count", 4);
@@ -758,6 +776,18 @@ std::string write_table(const StrategyTable& t) {
   }
   w.end();
 
+  w.begin("BLCK");
+  w.count(t.robot_blocks.size());
+  for (const auto& b : t.robot_blocks) {
+    w.u8(static_cast<std::uint8_t>(b.place));
+    w.u32(b.location);
+    w.u32(b.grasp);
+    w.u32(b.held);
+    w.u32(b.target);
+    w.u64(b.objects);
+  }
+  w.end();
+
   w.begin("PATH");
   w.count(t.paths.size());
   for (const auto& p : t.paths) {
@@ -924,6 +954,25 @@ std::pair<LoadError, std::string> validate_table(const StrategyTable& t) {
         if (k > 0 && sb[k - 1] >= sb[k])
           return {LoadError::BadValue, "supported_by of location " + std::to_string(l) + ": not sorted or duplicated"};
       }
+    }
+  }
+  // robot blocks
+  for (std::size_t i = 0; i < t.robot_blocks.size(); ++i) {
+    const RobotBlock& b = t.robot_blocks[i];
+    const std::string what = "robot block " + std::to_string(i);
+    if (b.place > RobotBlock::Place::PrePlace) return {LoadError::BadValue, what + ": place not 0, 1 or 2"};
+    const bool home = b.place == RobotBlock::Place::Home;
+    const bool pre_place = b.place == RobotBlock::Place::PrePlace;
+    if (home ? (b.location != 0 || b.grasp != 0) : (b.location >= L || b.grasp >= G))
+      return {LoadError::BadIndex, what + ": location or grasp out of range (or not 0 at home)"};
+    if (pre_place ? b.held >= n : b.held != 0) return {LoadError::BadIndex, what + ": held object out of range (or not 0)"};
+    if (b.target >= L) return {LoadError::BadIndex, what + ": target location out of range"};
+    if (b.objects == 0 || (n < 64 && (b.objects >> n) != 0))
+      return {LoadError::BadValue, what + ": object mask empty or naming objects beyond n"};
+    if (i > 0) {
+      const RobotBlock& a = t.robot_blocks[i - 1];
+      if (std::tie(a.place, a.location, a.grasp, a.held, a.target) >= std::tie(b.place, b.location, b.grasp, b.held, b.target))
+        return {LoadError::BadValue, what + ": not sorted by (place, location, grasp, held, target) or duplicated"};
     }
   }
   // paths

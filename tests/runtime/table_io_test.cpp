@@ -255,11 +255,32 @@ TEST(TableIo, ValidatorNamesTheProblem) {
       break;
     }
   expect(t, LoadError::BadRow);
+  // robot blocks (section BLCK)
+  const RobotBlock home_block{RobotBlock::Place::Home, 0, 0, 0, 1, 0b01};
+  const RobotBlock at_block{RobotBlock::Place::PreGrasp, 0, 0, 0, 1, 0b10};
+  t = sample();
+  t.robot_blocks = {home_block, at_block};
+  EXPECT_EQ(validate_table(t).first, LoadError::Ok) << validate_table(t).second;
+  EXPECT_EQ(load_table(write_table(t)).table, t);
+  t.robot_blocks = {at_block, home_block};  // not sorted
+  expect(t, LoadError::BadValue);
+  t.robot_blocks = {home_block, home_block};  // duplicated
+  expect(t, LoadError::BadValue);
+  t.robot_blocks = {RobotBlock{RobotBlock::Place::Home, 0, 0, 0, 1, 0}};  // no object
+  expect(t, LoadError::BadValue);
+  t.robot_blocks = {RobotBlock{RobotBlock::Place::Home, 0, 0, 0, 1, 0b100}};  // object 2 of 2
+  expect(t, LoadError::BadValue);
+  t.robot_blocks = {RobotBlock{RobotBlock::Place::PreGrasp, 0, 0, 0, 9, 1}};  // no location 9
+  expect(t, LoadError::BadIndex);
+  t.robot_blocks = {RobotBlock{RobotBlock::Place::PrePlace, 0, 0, 7, 1, 1}};  // no object 7 to hold
+  expect(t, LoadError::BadIndex);
+  t.robot_blocks = {RobotBlock{static_cast<RobotBlock::Place>(3), 0, 0, 0, 1, 1}};
+  expect(t, LoadError::BadValue);
 }
 
 TEST(TableIo, DescribeShowsTheHeader) {
   const std::string d = describe_table(sample());
-  for (const char* s : {"format: rstrat 2", "scene: sample", "algorithm: recursive", "human moves k: 2",
+  for (const char* s : {"format: rstrat 3", "scene: sample", "algorithm: recursive", "human moves k: 2",
                         "param milestones: 2000", "winning: yes", "objects: 2", "rows: "})
     EXPECT_NE(d.find(s), std::string::npos) << s << "\n" << d;
   EXPECT_NE(d.find("value E_p: "), std::string::npos);

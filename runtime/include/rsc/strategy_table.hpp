@@ -17,7 +17,7 @@
 namespace rsc::rt {
 
 /// Version of the `.rstrat` format written by `write_table` and accepted by `load_table`.
-inline constexpr std::uint32_t kFormatVersion = 2;
+inline constexpr std::uint32_t kFormatVersion = 3;
 
 /// "any object" in `GraspConfig::object`.
 inline constexpr std::uint32_t kAnyObject = 0xFFFFFFFFu;
@@ -185,6 +185,25 @@ struct GraspFrame {
   friend bool operator==(const GraspFrame&, const GraspFrame&) = default;
 };
 
+/// Where the robot is in the way of a human move (docs/semantics.md "Human moves"): with the
+/// hand at `place`, a human cannot set the objects of `objects` (bit i = object i) down at
+/// location `target`: the robot, or what it holds, would overlap them there. Section BLCK.
+struct RobotBlock {
+  enum class Place : std::uint8_t {
+    Home = 0,      ///< hand empty at home
+    PreGrasp = 1,  ///< hand empty at the pre-grasp `grasp` of location `location` (AT(i, g), i at it)
+    PrePlace = 2,  ///< holding object `held` with `grasp` at the pre-place of location `location`
+  };
+  Place place = Place::Home;
+  std::uint32_t location = 0;  ///< PreGrasp / PrePlace (0 for Home)
+  std::uint32_t grasp = 0;     ///< PreGrasp / PrePlace (0 for Home)
+  std::uint32_t held = 0;      ///< PrePlace (0 otherwise)
+  std::uint32_t target = 0;    ///< the location the human cannot use
+  std::uint64_t objects = 0;   ///< the objects that cannot be put there, non-zero
+  friend bool operator==(const RobotBlock&, const RobotBlock&) = default;
+  friend auto operator<=>(const RobotBlock&, const RobotBlock&) = default;
+};
+
 /// Everything the runtime knows about one compiled strategy.
 struct StrategyTable {
   // --- header: what produced it (echoed by `rsc show`)
@@ -231,6 +250,11 @@ struct StrategyTable {
   /// Per location (L entries, or none): the locations something must stand on before an
   /// object can be put there (the scene's `supported_by`), sorted, unique.
   std::vector<std::vector<std::uint32_t>> supported_by;
+
+  // --- human moves the robot's place forbids (section BLCK)
+  /// Sorted by (place, location, grasp, held, target), unique keys; empty = the robot is
+  /// never in the way (or the table does not know: tables built by hand).
+  std::vector<RobotBlock> robot_blocks;
 
   friend bool operator==(const StrategyTable&, const StrategyTable&) = default;
 };
