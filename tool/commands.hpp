@@ -29,6 +29,7 @@ struct SimulateArgs {
   std::string out;          ///< directory for the SVG/PNG figures (default: out/NAME/sim)
   int threads = -1;
   int online_milestones = 0;  ///< milestones of the run-time roadmaps; 0 = min(planner.milestones, 1000)
+  int record = 20;          ///< runs in NAME.runs.json (run 1 and violating runs); 0 = no file
   bool quiet = false;
 };
 void add_simulate_options(CLI::App& cmd, SimulateArgs& args);

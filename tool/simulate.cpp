@@ -48,6 +48,10 @@ void add_simulate_options(CLI::App& cmd, SimulateArgs& args) {
   cmd.add_option("--online-milestones", args.online_milestones,
                  "Milestones of the roadmaps planned at run time for off-sample Else (default min(planner.milestones, 1000))")
       ->check(CLI::Range(0, 100000));
+  cmd.add_option("--record", args.record,
+                 "Runs kept in NAME.runs.json for `rsc view --runs`: run 1 and the violating runs, at most N (default 20; "
+                 "0: no file)")
+      ->check(CLI::Range(0, 100000));
   cmd.add_flag("-q,--quiet", args.quiet, "Print only the summary line and the violations");
 }
 
@@ -59,6 +63,7 @@ int cmd_simulate(const SimulateArgs& args) {
   so.seed = args.seed;
   so.threads = args.threads <= 0 ? 1 : args.threads;
   so.online_milestones = args.online_milestones;
+  so.record_runs = args.record;
 
   std::unique_ptr<Compiled> compiled;
   std::optional<Scene> scene_holder;
@@ -171,6 +176,7 @@ int cmd_simulate(const SimulateArgs& args) {
   out.add(stem + ".sim.report.txt", rep->text);
   out.add(stem + ".sim.scene.svg", rep->scene_svg);
   out.add(stem + ".sim.cost.svg", rep->cost_svg);
+  if (!rep->runs_json.empty()) out.add(stem + ".runs.json", rep->runs_json);
   Diagnostics wd;
   if (!out.commit(wd)) {
     print_diags(wd, sources);

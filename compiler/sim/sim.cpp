@@ -16,6 +16,7 @@
 
 #include "compiler/motion/online_planner.hpp"
 #include "compiler/motion/roadmap.hpp"
+#include "compiler/sim/record.hpp"
 #include "rsc/executive.hpp"
 
 namespace rsc {
@@ -189,7 +190,7 @@ class Runner {
   Runner(const Scene& scene, const World& world, std::shared_ptr<const rt::StrategyTable> table,
          const GameSolution* sol, const SimOptions& opts)
       : scene_(scene), world_(world), t_(*table), ex_(table), oracle_(scene, t_, ex_, sol), opts_(opts),
-        checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)) {
+        checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)), rec_(scene, world) {
     L_ = world.num_locations();
     P_ = world.num_positions();
     n_ = static_cast<int>(scene.objects.size());
@@ -309,7 +310,13 @@ class Runner {
   }
 
   // --- the run
-  void event(SimEvent::Kind k, std::string text) { run_.play.push_back({k, std::move(text)}); }
+  void event(SimEvent::Kind k, std::string text) {
+    rec_.event(k == SimEvent::Kind::Human   ? RecordedEvent::Kind::Human
+               : k == SimEvent::Kind::Robot ? RecordedEvent::Kind::Robot
+                                            : RecordedEvent::Kind::Note,
+               text);
+    run_.play.push_back({k, std::move(text)});
+  }
   void issue(SimIssue k, std::string detail) {
     if (run_.guarantee_lost && k != SimIssue::Unguaranteed) detail += " (the guarantee was already lost)";
     run_.issues.push_back({k, std::move(detail)});
@@ -372,6 +379,7 @@ class Runner {
   SimRun run_;
   Rng rng_;
   bool keep_trace_ = false;
+  RunRecorder rec_;  // the run record (compiler/sim/record.hpp)
 };
 
 bool Runner::observe(const std::string& after) {
@@ -619,16 +627,19 @@ bool Runner::plan_and_follow(const Config& target, const std::string& what, cons
   if (target_object >= 0) pm.target_frame = w_.frame[static_cast<std::size_t>(target_object)];
   ++run_.planned_motions;
   run_.planned.push_back(std::move(pm));
+  rec_.planned(reason);
   return follow(*path, what + " [run-time planned: " + reason + "]");
 }
 
 bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std::string& how) {
   const std::string from = where(i);
+  const Eigen::Isometry3d from_frame = w_.frame[static_cast<std::size_t>(i)];
   w_.frame[static_cast<std::size_t>(i)] = f;
   ++run_.human_moves;
   std::string to = target >= 0 ? scene_.locations[static_cast<std::size_t>(target)].name : where(i);
   event(SimEvent::Kind::Human, "human moves " + scene_.objects[static_cast<std::size_t>(i)].name + " from " + from +
                                    " to " + to + (how.empty() ? "" : " (" + how + ")"));
+  rec_.human(i, from_frame, f, from, to);
   return observe("a human move");
 }
 
@@ -874,6 +885,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
   };
   double cost = 0;
   bool collided = false;
+  std::optional<RecordedCollision> where_hit;
   if (keep_trace_ && !path.empty()) tcp(path.front().data());
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
     const double* a = path[k].data();
@@ -881,6 +893,10 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
     cost += metric_(a, b, static_cast<std::uint32_t>(world_.dof()));
     if (!collided && !checker_->motion_valid(a, b, res)) {
       collided = true;
+      std::vector<int> order;  // set_world_objects(-1)'s objects
+      for (int j = 0; j < n_; ++j)
+        if (j != w_.held) order.push_back(j);
+      where_hit = rec_.find_collision(*checker_, a, b, res, static_cast<int>(k), order, w_.held);
       issue(SimIssue::Collision, what + ": segment " + std::to_string(k + 1) + " of " + std::to_string(path.size() - 1) +
                                      " collides with " + culprit(a, b));
     }
@@ -897,6 +913,10 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
     }
   }
   if (path.size() == 1 && !checker_->valid(path.front())) {
+    std::vector<int> order;
+    for (int j = 0; j < n_; ++j)
+      if (j != w_.held) order.push_back(j);
+    where_hit = rec_.find_collision(*checker_, path.front().data(), path.front().data(), res, 0, order, w_.held);
     collided = true;
     issue(SimIssue::Collision, what + ": the configuration collides");
   }
@@ -905,6 +925,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
   run_.cost += cost;
   if (keep_trace_ && trace.size() > 1) run_.tcp_trace.push_back(std::move(trace));
   event(SimEvent::Kind::Robot, what + " cost " + fmt(cost) + " (total " + fmt(run_.cost) + ")");
+  rec_.motion(what, path, w_.held, w_.grasp, cost, run_.cost, std::move(where_hit));
   return true;
 }
 
@@ -1015,6 +1036,7 @@ bool Runner::execute(const rt::Decision& d) {
       w_.frame[a.object] = held_frame(w_.q, i, w_.grasp);
       run_.cost += scene_.costs.grasp;
       event(SimEvent::Kind::Robot, d.name + " cost " + fmt(scene_.costs.grasp) + " (total " + fmt(run_.cost) + ")");
+      rec_.primitive(d.name, i, w_.grasp, w_.frame[a.object], scene_.costs.grasp, run_.cost);
       return true;
     }
     case rt::ActionKind::Drop: {
@@ -1029,6 +1051,7 @@ bool Runner::execute(const rt::Decision& d) {
       w_.grasp = -1;
       run_.cost += scene_.costs.place;
       event(SimEvent::Kind::Robot, d.name + " cost " + fmt(scene_.costs.place) + " (total " + fmt(run_.cost) + ")");
+      rec_.primitive(d.name, i, static_cast<int>(a.grasp), w_.frame[a.object], scene_.costs.place, run_.cost);
       return true;
     }
   }
@@ -1057,7 +1080,11 @@ SimRun Runner::run(int index, bool keep_trace) {
     }
   }
   ex_.reset();
-  if (!observe("the start")) return std::move(run_);
+  rec_.start(w_.q, w_.frame);
+  if (!observe("the start")) {
+    run_.record = rec_.finish();
+    return std::move(run_);
+  }
 
   bool stopped = false;  // ended by an issue
   for (int step = 1;; ++step) {
@@ -1117,6 +1144,7 @@ SimRun Runner::run(int index, bool keep_trace) {
         issue(SimIssue::CostOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6));
     }
   }
+  run_.record = rec_.finish();
   return std::move(run_);
 }
 
@@ -1652,7 +1680,15 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
   const int threads = std::max(1, std::min(opts.threads, std::max(1, opts.runs)));
   auto work = [&](int w) {
     Runner runner(scene, world, table, solution, opts);
-    for (int i = w; i < opts.runs; i += threads) rep.runs[static_cast<std::size_t>(i)] = runner.run(i, i == 0);
+    for (int i = w; i < opts.runs; i += threads) {
+      SimRun& run = rep.runs[static_cast<std::size_t>(i)];
+      run = runner.run(i, i == 0);
+      // Records are kept for run 1 and violating runs only (recorded_runs picks from them).
+      const bool keep = opts.record_runs > 0 && (i == 0 || std::any_of(run.issues.begin(), run.issues.end(), [](const SimIssueRecord& r) {
+                                                   return is_violation(r.kind);
+                                                 }));
+      if (!keep) run.record.reset();
+    }
   };
   if (threads == 1) {
     work(0);
@@ -1676,6 +1712,7 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     rep.planned_over_bound += over ? 1 : 0;
   }
   rep.text = report_text(scene, t, opts, rep);
+  if (opts.record_runs > 0) rep.runs_json = runs_json(scene, world, t, opts, rep);
   rep.scene_svg = scene_svg(scene, world, rep.runs.empty() ? nullptr : &rep.runs.front());
   const char* human = opts.human.kind == HumanModel::Kind::Random        ? "random"
                       : opts.human.kind == HumanModel::Kind::Adversarial ? "adversarial"

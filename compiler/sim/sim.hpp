@@ -37,6 +37,8 @@
 
 namespace rsc {
 
+struct RunRecord;  // compiler/sim/record.hpp
+
 /// One line of a scripted human: `before N: move OBJ TARGET` (docs/simulate.md). Before the
 /// N-th robot action of a run (N >= 1), move object `object` to `target`.
 struct ScriptedMove {
@@ -76,6 +78,9 @@ struct SimOptions {
   /// Milestones of the run-time roadmaps (paper Sec. V-B; one per held object shape and
   /// grasp, and the free hand); 0 = min(planner.milestones, 1000).
   int online_milestones = 0;
+  /// Runs kept in the run record (SimReport::runs_json, docs/simulate.md "Run record"):
+  /// run 1 and the violating runs, at most this many; 0 = no record.
+  int record_runs = 20;
 };
 
 /// A motion planned at run time (the abstraction had no witness for it), with the world it
@@ -139,6 +144,9 @@ struct SimRun {
   /// TCP positions (world x, y, z) along every executed motion, in order; one polyline per
   /// motion. Kept for the first run only.
   std::vector<std::vector<std::array<double, 3>>> tcp_trace;
+  /// The replayable record of the run (compiler/sim/record.hpp); kept for the runs the run
+  /// record holds (run 1 and violating runs), null otherwise.
+  std::shared_ptr<RunRecord> record;
 };
 
 struct SimReport {
@@ -152,6 +160,7 @@ struct SimReport {
   std::string text;             ///< the report (deterministic)
   std::string scene_svg;        ///< the scene from above with the first run's TCP trace
   std::string cost_svg;         ///< cost per run against the E_p line
+  std::string runs_json;        ///< the run record (rsc-runs/1); empty when record_runs is 0
 };
 
 /// Runs the simulation. `table` is the strategy the Executive runs; `solution` (may be null)

@@ -214,17 +214,30 @@ std::vector<std::uint32_t> CollisionChecker::colliding_positions(const double* q
   return out;
 }
 
-std::string CollisionChecker::describe_collision(const double* q) {
+CollisionChecker::Contact CollisionChecker::first_contact(const double* q) {
   Impl& c = *impl_;
   const World::Impl& w = *c.w;
+  Contact out;
   for (std::size_t k = 0; k < w.dof; ++k)
-    if (!(q[k] >= w.lower[k] && q[k] <= w.upper[k])) return "a joint is outside its limits";
+    if (!(q[k] >= w.lower[k] && q[k] <= w.upper[k])) {
+      out.kind = Contact::Kind::Limits;
+      return out;
+    }
   c.update(q);
+  auto link = [&](std::size_t l, int& index, std::string& name) {
+    index = static_cast<int>(l);
+    name = w.links[l].name;
+  };
   for (const auto& [a, b] : w.self_pairs) {
     const auto la = static_cast<std::size_t>(a), lb = static_cast<std::size_t>(b);
     for (std::size_t ka = 0; ka < c.robot[la].size(); ++ka)
       for (std::size_t kb = 0; kb < c.robot[lb].size(); ++kb)
-        if (c.parts_hit(la, ka, lb, kb)) return "link `" + w.links[la].name + "` touches link `" + w.links[lb].name + "`";
+        if (c.parts_hit(la, ka, lb, kb)) {
+          out.kind = Contact::Kind::Link;
+          link(la, out.link, out.link_name);
+          link(lb, out.other_link, out.other_name);
+          return out;
+        }
   }
   const fcl::CollisionObjectd* held =
       c.attached_shape >= 0 ? &c.attached_objs[static_cast<std::size_t>(c.attached_shape)] : nullptr;
@@ -232,32 +245,54 @@ std::string CollisionChecker::describe_collision(const double* q) {
     for (std::size_t l = 0; l < c.robot.size(); ++l) {
       if (!w.link_vs_attached[l]) continue;
       for (const auto& part : c.robot[l])
-        if (collide(part, *held)) return "the held object touches link `" + w.links[l].name + "`";
+        if (collide(part, *held)) {
+          out.kind = Contact::Kind::Link;
+          link(l, out.other_link, out.other_name);
+          return out;
+        }
     }
-  auto name_hit = [&](const fcl::CollisionObjectd& o, bool include_root) -> std::string {
+  // Who of the robot (a link, else the held object) touches o.
+  auto hit = [&](const fcl::CollisionObjectd& o, bool include_root) {
     for (std::size_t l = 0; l < c.robot.size(); ++l) {
       if (!include_root && !w.link_vs_static[l]) continue;
       for (const auto& part : c.robot[l])
-        if (collide(part, o)) return "link `" + w.links[l].name + "`";
+        if (collide(part, o)) {
+          link(l, out.link, out.link_name);
+          return true;
+        }
     }
-    if (held != nullptr && collide(*held, o)) return "the held object";
-    return "";
+    return held != nullptr && collide(*held, o);
   };
-  for (std::size_t k = 0; k < c.statics.size(); ++k) {
-    const std::string who = name_hit(c.statics[k], false);
-    if (!who.empty())
-      return who + " touches obstacle `" + (k < w.scene.world.size() ? w.scene.world[k].name : std::to_string(k)) + "`";
-  }
+  auto found = [&](Contact::Kind kind, std::size_t index) {
+    out.kind = kind;
+    out.index = static_cast<int>(index);
+    return out;
+  };
+  for (std::size_t k = 0; k < c.statics.size(); ++k)
+    if (hit(c.statics[k], false)) {
+      out.other_name = k < w.scene.world.size() ? w.scene.world[k].name : std::to_string(k);
+      return found(Contact::Kind::Obstacle, k);
+    }
   for (std::size_t p = 0; p < c.positions.size(); ++p) {
     if (!c.active[p]) continue;
-    for (const auto& o : c.positions[p]) {
-      const std::string who = name_hit(o, true);
-      if (!who.empty()) return who + " touches the object at position " + std::to_string(p);
-    }
+    for (const auto& o : c.positions[p])
+      if (hit(o, true)) return found(Contact::Kind::Position, p);
   }
-  for (const auto& o : c.sim) {
-    const std::string who = name_hit(o, true);
-    if (!who.empty()) return who + " touches the object standing there";
+  for (std::size_t k = 0; k < c.sim.size(); ++k)
+    if (hit(c.sim[k], true)) return found(Contact::Kind::Object, k);
+  return out;
+}
+
+std::string CollisionChecker::describe_collision(const double* q) {
+  const Contact c = first_contact(q);
+  const std::string who = c.link >= 0 ? "link `" + c.link_name + "`" : "the held object";
+  switch (c.kind) {
+    case Contact::Kind::None: return "";
+    case Contact::Kind::Limits: return "a joint is outside its limits";
+    case Contact::Kind::Link: return who + " touches link `" + c.other_name + "`";
+    case Contact::Kind::Obstacle: return who + " touches obstacle `" + c.other_name + "`";
+    case Contact::Kind::Position: return who + " touches the object at position " + std::to_string(c.index);
+    case Contact::Kind::Object: return who + " touches the object standing there";
   }
   return "";
 }

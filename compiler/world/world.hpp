@@ -215,6 +215,24 @@ class CollisionChecker {
   /// What valid(q) finds first, in words ("link `wrist_3_link` touches obstacle `table`",
   /// "the held object touches link `forearm_link`"); "" when q is valid. For diagnostics.
   [[nodiscard]] std::string describe_collision(const double* q);
+  /// What collides first at q (the pair describe_collision names): a robot link or the held
+  /// object, and what it touches. For the simulator's run record (which link to show red).
+  struct Contact {
+    enum class Kind : std::uint8_t {
+      None,      ///< q is valid
+      Limits,    ///< a joint is outside its limits
+      Link,      ///< `other_link` (self-collision, or the held object touching that link)
+      Obstacle,  ///< static obstacle `index` (Scene::world)
+      Position,  ///< the position obstacle of position `index` (set_obstacles)
+      Object,    ///< the `index`-th object of set_objects
+    };
+    Kind kind = Kind::None;
+    int link = -1;        ///< the colliding robot link (World link index); -1: the held object
+    int other_link = -1;  ///< Kind::Link: the link touched
+    int index = -1;       ///< Obstacle, Position, Object: which one
+    std::string link_name, other_name;  ///< link names ("" for the held object); obstacle name
+  };
+  [[nodiscard]] Contact first_contact(const double* q);
   /// The objects (bit i = object i) whose shape, standing at position p, collides with the
   /// robot or the attached object at q, regardless of set_obstacles. Objects of equal shape
   /// and shape pose share one collision object (and so one answer).
