@@ -611,7 +611,51 @@ std::string template_path() {
 
 }  // namespace
 
-std::string view_data_json(const Compiled& c, std::string* error) {
+bool check_runs(const Compiled& c, const std::string& path, const std::string& text, Diagnostics& diags) {
+  const std::string fix = "record it with `rsc simulate SCENE -o DIR` of this scene (DIR/NAME.runs.json)";
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Line and column of the byte the parser stopped at.
+    int line = 1, col = 1;
+    for (std::size_t k = 0; k + 1 < e.byte && k < text.size(); ++k) {
+      if (text[k] == '\n') ++line, col = 1;
+      else ++col;
+    }
+    std::string what = e.what();
+    if (auto at = what.find("syntax error"); at != std::string::npos) what = what.substr(at);
+    diags.error({path, line, col}, "the run record is not valid JSON: " + what, fix);
+    return false;
+  }
+  const SrcLoc at{path, 1, 1};
+  if (!j.is_object() || !j.contains("format") || j["format"] != "rsc-runs/1") {
+    diags.error(at, "not a run record of `rsc simulate` (format rsc-runs/1)", fix);
+    return false;
+  }
+  const Scene& sc = *c.scene;
+  if (!j.contains("scene") || j["scene"] != sc.name) {
+    diags.error(at, "the run record is of scene `" + (j.contains("scene") ? j["scene"].dump() : std::string("?")) +
+                        "`, not `" + sc.name + "`", fix);
+    return false;
+  }
+  Json objs = Json::array();
+  for (const Object& o : sc.objects) objs.push_back(o.name);
+  if (!j.contains("objects") || j["objects"] != objs || !j.contains("joints") || j["joints"] != Json(sc.robot.joints) ||
+      !j.contains("runs") || !j["runs"].is_array()) {
+    diags.error(at, "the run record's objects or joints are not the scene's (or it has no runs)", fix);
+    return false;
+  }
+  const double ep = j.contains("E_p") && j["E_p"].is_number() ? j["E_p"].get<double>() : INFINITY;
+  const double v = c.solution ? c.solution->value : INFINITY;
+  if (!(std::isinf(ep) && std::isinf(v)) && !(std::abs(ep - v) <= 1e-9 * std::max(1.0, std::abs(v))))
+    diags.warning(at, "the runs were simulated with another strategy (E_p " + format_value(ep) + ", this one " +
+                          format_value(v) + "); they replay as recorded",
+                  "simulate again after compiling");
+  return true;
+}
+
+std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json) {
   if (!c.scene || !c.world || !c.costmap || !c.solution) {
     if (error != nullptr) *error = "the scene was not compiled up to the game";
     return {};
@@ -619,6 +663,14 @@ std::string view_data_json(const Compiled& c, std::string* error) {
   ViewBuilder b(c);
   std::optional<Json> j = b.build(error);
   if (!j) return {};
+  if (!runs_json.empty()) {
+    try {
+      (*j)["runs"] = Json::parse(runs_json);
+    } catch (const nlohmann::json::parse_error& e) {
+      if (error != nullptr) *error = std::string("the run record is not valid JSON: ") + e.what();
+      return {};
+    }
+  }
   // '<' only occurs inside JSON strings, where \u003c means the same: the data can then sit
   // in a <script> element whatever the URDF or names contain.
   std::string text = j->dump();
@@ -666,6 +718,9 @@ void add_view_options(CLI::App& cmd, ViewArgs& a) {
   cmd.add_option("input", a.input, "A compile output directory (with --scene) or a .rscene scene")->required();
   cmd.add_option("--scene", a.scene, "The scene the directory was compiled from");
   cmd.add_option("-o,--output", a.out, "Directory of NAME.html (default: the input directory, or out/NAME)");
+  cmd.add_option("--runs", a.runs,
+                 "A run record of `rsc simulate` (NAME.runs.json) to replay in the page (default: OUT/sim/NAME.runs.json "
+                 "when it exists)");
   cmd.add_option("--seed", a.seed, "Override planner.seed (as given to rsc compile)");
   cmd.add_option("--milestones", a.milestones, "Override planner.milestones (as given to rsc compile)")
       ->check(CLI::Range(10, 1000000));
@@ -742,8 +797,27 @@ int cmd_view(const ViewArgs& a) {
       return kInput;
     }
   }
+  const std::string out_dir = !a.out.empty() ? a.out : input_is_dir ? dir : "out/" + stem;
+  // The run record: given, or the one `rsc simulate` writes by default next to the page.
+  std::string runs_path = a.runs, runs_text;
+  if (runs_path.empty()) {
+    const fs::path auto_path = fs::path(out_dir) / "sim" / (stem + ".runs.json");
+    if (fs::is_regular_file(auto_path)) runs_path = auto_path.string();
+  }
+  if (!runs_path.empty()) {
+    if (!read_file(runs_path, runs_text)) {
+      std::fprintf(stderr, "rsc view: %s: cannot read the run record\n", runs_path.c_str());
+      return kInput;
+    }
+    // (Not in the source map: a record is one long line, a caret under it helps nobody.)
+    Diagnostics rd;
+    const bool ok = check_runs(*c, runs_path, runs_text, rd);
+    print_diags(rd, SourceMap{});
+    if (!ok) return kInput;
+    if (!a.quiet) std::printf("  runs from %s\n", runs_path.c_str());
+  }
   std::string err;
-  const std::string data = view_data_json(*c, &err);
+  const std::string data = view_data_json(*c, &err, runs_text);
   if (data.empty()) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
     return kInput;
@@ -753,7 +827,6 @@ int cmd_view(const ViewArgs& a) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
     return kNoViewer;
   }
-  const std::string out_dir = !a.out.empty() ? a.out : input_is_dir ? dir : "out/" + stem;
   OutputSet set(out_dir);
   set.add(stem + ".html", std::move(*page));
   Diagnostics wd;

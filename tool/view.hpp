@@ -14,6 +14,7 @@ class App;
 
 namespace rsc {
 struct Compiled;
+class Diagnostics;
 }
 
 namespace rsc::tool {
@@ -22,6 +23,9 @@ struct ViewArgs {
   std::string input;  ///< a compile output directory (then --scene) or a .rscene
   std::string scene;  ///< the scene a directory was compiled from
   std::string out;    ///< output directory (default: the input directory, or out/NAME)
+  /// A run record of `rsc simulate` (NAME.runs.json) to embed; empty: OUT/sim/NAME.runs.json
+  /// when it exists.
+  std::string runs;
   std::optional<std::uint64_t> seed;
   std::optional<int> milestones;
   std::optional<int> k;
@@ -34,8 +38,14 @@ void add_view_options(CLI::App& cmd, ViewArgs& args);
 int cmd_view(const ViewArgs& args);
 
 /// The viewer's data (rsc-view/1 JSON) of a compiled scene; empty when the compile did not
-/// reach the game. `error` receives a reason for a failure (unreadable mesh).
-std::string view_data_json(const Compiled& c, std::string* error);
+/// reach the game. `error` receives a reason for a failure (unreadable mesh). `runs_json`,
+/// when not empty, is a run record (rsc-runs/1, checked by check_runs) put in as `runs`.
+std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json = {});
+
+/// Checks that `text` (file `path`) is a run record of the compiled scene `c`: JSON, format
+/// rsc-runs/1, the scene's name, objects and joints. Problems go to `diags`, located in the
+/// file; a record of another strategy (E_p differs) is a warning.
+bool check_runs(const Compiled& c, const std::string& path, const std::string& text, Diagnostics& diags);
 
 /// The page: the viewer template (bundle inlined) with `data_json` put in. nullopt and
 /// `error` set when the template is missing (the viewer was not built).

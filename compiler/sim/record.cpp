@@ -192,6 +192,25 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
   for (const Grasp& g : scene.grasps) grasps.push_back(g.name);
   j["grasps"] = grasps;
   j["links"] = world.link_names();
+  // The static obstacles the runs were simulated with (a table simulated with --scene may
+  // have others than the page's): primitive shapes in full, meshes by name only.
+  Json obstacles = Json::array();
+  for (const Obstacle& ob : scene.world) {
+    Json shape;
+    const Shape& sh = ob.shape;
+    switch (sh.kind) {
+      case Shape::Kind::Box: shape = {{"kind", "box"}, {"size", {sh.size[0], sh.size[1], sh.size[2]}}}; break;
+      case Shape::Kind::Cylinder: shape = {{"kind", "cylinder"}, {"radius", sh.radius}, {"length", sh.length}}; break;
+      case Shape::Kind::Sphere: shape = {{"kind", "sphere"}, {"radius", sh.radius}}; break;
+      case Shape::Kind::Capsule: shape = {{"kind", "capsule"}, {"radius", sh.radius}, {"length", sh.length}}; break;
+      case Shape::Kind::Mesh: shape = {{"kind", "mesh"}}; break;
+    }
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translate(Eigen::Vector3d(ob.pose.xyz[0], ob.pose.xyz[1], ob.pose.xyz[2]));
+    t.rotate(Eigen::Quaterniond(ob.pose.quat[3], ob.pose.quat[0], ob.pose.quat[1], ob.pose.quat[2]).normalized());
+    obstacles.push_back(Json{{"name", ob.name}, {"shape", shape}, {"pose", pose_json(t)}});
+  }
+  j["obstacles"] = obstacles;
   Json runs = Json::array();
   for (int i : recorded_runs(rep, opts)) {
     const SimRun& run = rep.runs[static_cast<std::size_t>(i)];

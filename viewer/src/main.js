@@ -429,6 +429,7 @@ function button(text, title, fn) {
   return b;
 }
 function show() {
+  clearCollision();
   const cur = current();
   const st = S[N[cur.node].s];
   placeObjects(st);
@@ -598,6 +599,283 @@ async function replaySpoil() {
   show();
 }
 
+// --- recorded `rsc simulate` runs (rsc-runs/1, docs/simulate.md "Run record") -----------
+// A run replays from its start: objects at their recorded frames, the arm along the joint
+// waypoints it followed, the held object hanging from the gripper. At a colliding segment
+// the arm stops at the configuration where the collision was found, the colliding link (or
+// held object) turns red, what it hit orange, and a label names them; "continue" goes on.
+let RUNS = null;
+let runState = null;  // {index, event, total, status, collision, frames, held, grasp}
+const redMaterial = new THREE.MeshStandardMaterial({ color: 0xff0000, emissive: 0x660000, roughness: 0.5 });
+const hitMaterial = new THREE.MeshStandardMaterial({ color: 0xff9900, emissive: 0x442200, roughness: 0.5 });
+let painted = [];    // {mesh, material}: meshes recoloured for a collision
+let redParts = [];   // names of what is drawn red
+let collisionLabel = null;
+// Obstacles of the run's world that the page's scene does not have (a table simulated with
+// another --scene), drawn translucent violet with their names.
+const runObstacles = new THREE.Group();
+scene.add(runObstacles);
+function drawRunObstacles(doc) {
+  for (const c of runObstacles.children.slice()) runObstacles.remove(c);
+  const extra = [];
+  for (const o of doc.obstacles || []) {
+    const mine = W.obstacles.find((p) => p.name === o.name);
+    if (mine && dist3(mine.pose.p, o.pose.p) < 1e-6) continue;
+    extra.push(o.name);
+    if (o.shape.kind === 'mesh') continue;  // not in the record
+    const g = shapeObject(o.shape, new THREE.MeshStandardMaterial({ color: 0x8e44ad, transparent: true, opacity: 0.6 }));
+    applyPose(g, o.pose);
+    runObstacles.add(g);
+    const l = textSprite(`${o.name} (run's world)`, '#6c2a8a');
+    l.position.set(o.pose.p[0], o.pose.p[1], o.pose.p[2] + 0.06);
+    runObstacles.add(l);
+  }
+  return extra;
+}
+function dist3(a, b) { return Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+
+function linkMeshes(name) {
+  const link = robot.links[name];
+  const out = [];
+  if (!link) return out;
+  for (const c of link.children) {
+    if (c.isURDFVisual || c.isURDFCollider) c.traverse((m) => { if (m.isMesh) out.push(m); });
+  }
+  return out;
+}
+function objectMeshes(i) {
+  const out = [];
+  objects[i].children[0].traverse((m) => { if (m.isMesh) out.push(m); });
+  return out;
+}
+function paint(meshes, material) {
+  for (const m of meshes) {
+    painted.push({ mesh: m, material: m.material });
+    m.material = material;
+  }
+}
+function clearCollision() {
+  for (const p of painted.reverse()) p.mesh.material = p.material;
+  painted = [];
+  redParts = [];
+  if (collisionLabel) {
+    collisionLabel.parent.remove(collisionLabel);
+    collisionLabel = null;
+  }
+}
+// Object frames as recorded; the held one hangs from the gripper.
+function placeFrames(rs) {
+  objects.forEach((holder, i) => {
+    if (rs.held === i) {
+      graspFrames[rs.grasp].add(holder);
+      holder.matrixAutoUpdate = true;
+      holder.userData.shapeOffset.clone().invert().decompose(holder.position, holder.quaternion, holder.scale);
+    } else {
+      scene.add(holder);
+      applyPose(holder, rs.frames[i]);
+    }
+    holder.visible = true;
+  });
+}
+function sleep(ms) { return new Promise((r) => setTimeout(r, speed > 0 ? ms / speed : 0)); }
+function runStatus(text, cls = '') {
+  const s = $('run-status');
+  s.textContent = text;
+  s.className = cls;
+}
+function runIssueText(run) {
+  const v = run.issues.filter((i) => i.violation).map((i) => i.kind);
+  const o = run.issues.filter((i) => !i.violation).map((i) => i.kind);
+  return [...new Set(v)].join(', ') + (o.length ? `${v.length ? '; ' : ''}${[...new Set(o)].join(', ')}` : '');
+}
+function setupRuns(doc, source) {
+  RUNS = null;
+  for (const c of runObstacles.children.slice()) runObstacles.remove(c);
+  $('runs').innerHTML = '';
+  $('run-log').innerHTML = '';
+  runStatus('');
+  const names = W.objects.map((o) => o.name);
+  if (!doc || doc.format !== 'rsc-runs/1') {
+    $('runs-summary').textContent = `${source}: not a run record of rsc simulate (format rsc-runs/1)`;
+    return false;
+  }
+  if (doc.scene !== D.name || JSON.stringify(doc.objects) !== JSON.stringify(names) ||
+      JSON.stringify(doc.joints) !== JSON.stringify(R.joints)) {
+    $('runs-summary').textContent = `${source}: the runs are of scene ${doc.scene}, not of this page's ${D.name} (or its objects or joints differ)`;
+    return false;
+  }
+  RUNS = doc;
+  $('runs-source').textContent = source;
+  const extra = drawRunObstacles(doc);
+  const same = doc.E_p === D.value || (doc.E_p !== null && D.value !== null && Math.abs(doc.E_p - D.value) <= 1e-9 * Math.max(1, Math.abs(D.value)));
+  $('runs-summary').textContent = `${doc.runs_simulated} runs simulated (${doc.human} human, seed ${doc.seed}), ` +
+    `${doc.violations} with violations; ${doc.runs.length} recorded (run 1 and violating runs)` +
+    (same ? '' : ` — simulated with another strategy (E_p ${fmt(doc.E_p)})`) +
+    (extra.length ? ` — obstacles only in the runs' world: ${extra.join(', ')}` : '');
+  doc.runs.forEach((run, i) => {
+    const li = document.createElement('li');
+    if (run.violation) li.className = 'violation';
+    const issues = runIssueText(run);
+    const b = button(`${run.violation ? '⚠ ' : ''}run ${run.run}: cost ${fmt(run.cost)}, ${run.completed ? 'completed' : 'not completed'}` +
+      `, ${run.human_moves} human move${run.human_moves === 1 ? '' : 's'}${issues ? ` — ${issues}` : ''}`,
+      run.issues.map((x) => `${x.kind}: ${x.detail}`).join('\n') || 'no issues', () => replayRun(i));
+    b.dataset.run = String(i);
+    li.appendChild(b);
+    $('runs').appendChild(li);
+  });
+  document.body.dataset.runs = String(doc.runs.length);
+  return true;
+}
+// Moves object i from its frame to `to` in a short glide (pose interpolation).
+async function glideObject(i, from, to) {
+  const steps = speed > 0 ? 12 : 0;
+  const a = poseMatrix(from), b = poseMatrix(to);
+  const pa = new THREE.Vector3(), qa = new THREE.Quaternion(), pb = new THREE.Vector3(), qb = new THREE.Quaternion(), sc = new THREE.Vector3();
+  a.decompose(pa, qa, sc);
+  b.decompose(pb, qb, sc);
+  const lift = 0.08;
+  for (let s = 1; s <= steps; ++s) {
+    const u = s / steps;
+    const h = objects[i];
+    h.position.lerpVectors(pa, pb, u);
+    h.position.z += lift * Math.sin(Math.PI * u);
+    h.quaternion.slerpQuaternions(qa, qb, u);
+    await sleep(40);
+  }
+}
+function runLog(run) {
+  const log = $('run-log');
+  log.innerHTML = '';
+  run.events.forEach((e) => {
+    const li = document.createElement('li');
+    li.textContent = e.kind === 'note' ? `note: ${e.text}` : e.kind === 'robot' ? `robot ${e.text}` : e.text;
+    log.appendChild(li);
+  });
+}
+async function replayRun(i) {
+  if (busy || !RUNS) return;
+  const run = RUNS.runs[i];
+  clearCollision();
+  stopRequested = false;
+  for (const li of $('runs').children) li.classList.toggle('current', li.firstChild.dataset.run === String(i));
+  runState = { index: i, event: -1, total: 0, status: 'running', collision: null, frames: run.start.objects.slice(), held: -1, grasp: -1 };
+  setConfig(run.start.q);
+  placeFrames(runState);
+  runLog(run);
+  $('run-buttons').hidden = false;
+  await continueRun();
+}
+async function continueRun() {
+  if (busy || !runState) return;
+  const run = RUNS.runs[runState.index];
+  busy = true;
+  render();
+  $('run-continue').disabled = true;
+  clearCollision();
+  document.body.dataset.run = 'running';
+  runStatus(`replaying run ${run.run}…`);
+  const items = $('run-log').children;
+  let ev = runState.event + 1;
+  for (; ev < run.events.length && !stopRequested; ++ev) {
+    const e = run.events[ev];
+    for (const li of items) li.classList.remove('current');
+    if (items[ev]) { items[ev].classList.add('current'); items[ev].scrollIntoView({ block: 'nearest' }); }
+    runState.event = ev;
+    if (e.kind === 'human' && e.object !== undefined) {
+      await glideObject(e.object, runState.frames[e.object], e.to);
+      runState.frames[e.object] = e.to;
+      placeFrames(runState);
+      await sleep(200);
+    } else if (e.kind === 'robot' && e.primitive) {
+      if (e.primitive === 'grab') {
+        runState.held = e.object;
+        runState.grasp = e.grasp;
+      } else {
+        runState.held = -1;
+        runState.grasp = -1;
+        runState.frames[e.object] = e.pose;
+      }
+      placeFrames(runState);
+      runState.total += e.cost;
+      await sleep(250);
+    } else if (e.kind === 'robot' && e.path) {
+      runState.held = e.held;
+      runState.grasp = e.grasp;
+      placeFrames(runState);
+      const c = e.collision;
+      if (c) {
+        await animate([...e.path.slice(0, c.segment + 1), c.q]);
+        setConfig(c.q);
+        runState.total += e.cost;
+        showCollision(e, c);
+        runState.status = 'collision';
+        document.body.dataset.run = 'collision';
+        busy = false;
+        $('run-continue').disabled = false;
+        render();
+        return;
+      }
+      await animate(e.path);
+      if (e.path.length) setConfig(e.path[e.path.length - 1]);
+      runState.total += e.cost;
+    }
+  }
+  busy = false;
+  runState.event = ev - 1;
+  if (stopRequested) {
+    runState.status = 'stopped';
+    document.body.dataset.run = 'stopped';
+    runStatus(`run ${run.run} stopped at event ${ev}`);
+  } else {
+    runState.status = 'done';
+    document.body.dataset.run = 'done';
+    const issues = runIssueText(run);
+    runStatus(`run ${run.run} replayed to the end: cost ${fmt(runState.total)} (recorded ${fmt(run.cost)}), ` +
+      `${run.completed ? 'completed' : 'not completed'}${issues ? ` — ${issues}` : ''}`, run.violation ? 'collision' : 'done');
+  }
+  render();
+}
+function showCollision(e, c) {
+  const who = c.link !== null ? c.link : W.objects[c.held_object].name;
+  if (c.link !== null) paint(linkMeshes(c.link), redMaterial);
+  else paint(objectMeshes(c.held_object), redMaterial);
+  redParts.push(who);
+  if (c.hits === 'object' && c.object !== undefined) paint(objectMeshes(c.object), hitMaterial);
+  if (c.hits === 'link' && c.what) paint(linkMeshes(c.what), hitMaterial);
+  runState.collision = { action: e.action, segment: c.segment, t: c.t, link: c.link, held_object: c.held_object, what: c.what, text: c.text };
+  scene.updateMatrixWorld(true);
+  const at = new THREE.Vector3();
+  (c.link !== null ? robot.links[c.link] : objects[c.held_object]).getWorldPosition(at);
+  collisionLabel = textSprite(`collision: ${who} hits ${c.what || c.hits}`, '#b00000');
+  collisionLabel.scale.multiplyScalar(1.3);
+  collisionLabel.position.set(at.x, at.y, at.z + 0.12);
+  scene.add(collisionLabel);
+  const items = $('run-log').children;
+  if (items[runState.event]) items[runState.event].classList.add('collision');
+  runStatus(`collision in ${e.action}, segment ${c.segment + 1} of ${e.path.length - 1} at ${Math.round(c.t * 100)}%: ${c.text}`, 'collision');
+}
+function materialColour(meshes) {
+  return meshes.length ? `#${meshes[0].material.color.getHexString()}` : null;
+}
+function setupRunsPanel() {
+  $('run-continue').onclick = () => continueRun();
+  $('run-stop').onclick = () => { stopRequested = true; };
+  $('runs-file').onchange = async (ev) => {
+    const f = ev.target.files[0];
+    if (!f) return;
+    let doc = null;
+    try {
+      doc = JSON.parse(await f.text());
+    } catch (e) {
+      $('runs-summary').textContent = `${f.name}: not JSON (${e.message})`;
+      document.body.dataset.runsLoaded = 'error';
+      return;
+    }
+    document.body.dataset.runsLoaded = setupRuns(doc, f.name) ? f.name : 'error';
+  };
+  if (D.runs) setupRuns(D.runs, 'embedded');
+}
+
 // --- main loop ----------------------------------------------------------------------------
 let last = performance.now();
 function frame(now) {
@@ -612,6 +890,7 @@ function frame(now) {
 
 try {
   setupPanels();
+  setupRunsPanel();
   const start = 0;
   const st0 = S[N[start].s];
   push({ node: start, spent: 0, label: `start: ${st0.name}`, config: R.home.slice() });
@@ -647,6 +926,35 @@ window.rscView = {
   spent() { return current().spent; },
   autoplay,
   pass: doPass,
+  /// Recorded runs: replay(i) plays run i of the record until a collision or the end;
+  /// state() says where it is; colour(name) is the material colour drawn for a robot link
+  /// or an object (#rrggbb); red() names what is drawn red.
+  runs: {
+    get record() { return RUNS; },
+    replay: replayRun,
+    resume: continueRun,
+    state() { return runState && { ...runState, frames: undefined }; },
+    red() { return redParts.slice(); },
+    colour(name) {
+      const i = W.objects.findIndex((o) => o.name === name);
+      return materialColour(i >= 0 ? objectMeshes(i) : linkMeshes(name));
+    },
+    /// The TCP (world pose, as tcp()) the page draws at configuration q.
+    tcpAt(q) {
+      const keep = config.slice();
+      setConfig(q);
+      const t = window.rscView.tcp();
+      setConfig(keep);
+      return t;
+    },
+    /// World frame of object i as drawn (holder = the object's frame).
+    objectFrame(i) {
+      scene.updateMatrixWorld(true);
+      const p = new THREE.Vector3(), q = new THREE.Quaternion(), s = new THREE.Vector3();
+      objects[i].matrixWorld.decompose(p, q, s);
+      return { p: p.toArray(), q: q.toArray() };
+    },
+  },
   move: doMove,
   worst: doWorst,
 };

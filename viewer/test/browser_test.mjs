@@ -7,12 +7,17 @@
 //   * clicking a human-move button changes the state text to the successor that
 //     abstraction.json gives for that move, and the values shown are the table's;
 //   * the nominal autoplay reaches an accepting DFA state, every robot step is the table's
-//     row with its cost, and the total is the sum; the adversarial autoplay's total is E_p.
+//     row with its cost, and the total is the sum; the adversarial autoplay's total is E_p;
+//   * recorded `rsc simulate` runs (NAME.runs.json) replay: for arch (random human) run 1
+//     replays to the end with the recorded cost, objects where the human and the robot left
+//     them; for hop (a scripted human moving b into the held block's way) the replay stops
+//     at the recorded collision with the arm at the recorded configuration and the colliding
+//     part drawn red, and a clean record loaded through the file input replays to the end.
 // Usage: node browser_test.mjs --rsc RSC --root SRC --work DIR [--screenshots DIR] [--only NAME]
 // Exits 77 (skipped) only when chromium or puppeteer-core is absent.
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
-import { join, resolve } from 'node:path';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
 
 const args = {};
@@ -41,6 +46,11 @@ const scenes = [
   { name: 'arch', scene: join(root, 'examples/arch.rscene') },
   { name: 'line', scene: join(root, 'examples/line.rscene') },
   { name: 'five', scene: join(root, 'viewer/test/five.rscene') },
+  // k = 0; the script moves b onto l3 while the robot carries a there: a real collision.
+  { name: 'hop', scene: join(root, 'tests/e2e/scenes/hop.rscene'), script: join(root, 'viewer/test/hop-collide.script'), clean: true },
+  // The planar arm of the simulation tests; its table is simulated in a world with a ball
+  // put on the arm's first motion (a workcell changed after compiling): a link collides.
+  { name: 'tiny', scene: join(root, 'tests/sim/tiny.rscene'), ball: true },
 ].filter((s) => !args.only || args.only.split(',').includes(s.name));
 
 let failures = 0;
@@ -55,9 +65,17 @@ function check(cond, what) {
 const close = (a, b) => a !== null && b !== null && Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b));
 const fmt = (v) => (v === null || !Number.isFinite(v) ? 'inf' : String(Math.round(v * 1000) / 1000));
 
-function run(cmd, argv) {
+// Runs cmd; exit codes other than okCodes throw. Its warnings are shown only when it fails.
+function run(cmd, argv, okCodes = [0]) {
   const t0 = Date.now();
-  execFileSync(cmd, argv, { stdio: ['ignore', 'ignore', 'inherit'] });
+  try {
+    execFileSync(cmd, argv, { stdio: ['ignore', 'ignore', 'pipe'] });
+  } catch (e) {
+    if (e.status === null || !okCodes.includes(e.status)) {
+      if (e.stderr) process.stderr.write(e.stderr);
+      throw e;
+    }
+  }
   return (Date.now() - t0) / 1000;
 }
 
@@ -89,12 +107,173 @@ async function openPage(url) {
   return { page, errors, requests, seconds: (Date.now() - t0) / 1000 };
 }
 
+// Where a recorded run leaves every object (frames; held objects: null) and the arm.
+function runEnd(run) {
+  const frames = run.start.objects.slice();
+  let held = -1, q = run.start.q;
+  for (const e of run.events) {
+    if (e.kind === 'human' && e.object !== undefined) frames[e.object] = e.to;
+    if (e.primitive === 'grab') { held = e.object; frames[e.object] = null; }
+    if (e.primitive === 'drop') { held = -1; frames[e.object] = e.pose; }
+    if (e.path && e.path.length) q = e.path[e.path.length - 1];
+  }
+  return { frames, held, q };
+}
+const dist = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
+const rotClose = (a, b) => Math.abs(a.reduce((s, v, i) => s + v * b[i], 0)) > 1 - 1e-6;
+
+async function waitRun(page) {
+  await page.waitForFunction(() => ['done', 'collision', 'stopped'].includes(document.body.dataset.run), { timeout: 120000 });
+  return page.evaluate(() => window.rscView.runs.state());
+}
+
+// Replays recorded runs and checks them against the record.
+async function checkRuns(page, sc, dir, record) {
+  const listed = await page.$$eval('#runs li', (ls) => ls.map((l) => l.className.includes('violation')));
+  check(listed.length === record.runs.length && listed.every((v, i) => v === record.runs[i].violation),
+    `Runs panel lists the ${record.runs.length} recorded run(s), violations marked (${listed.filter((v) => v).length})`);
+  const colliding = record.runs.findIndex((r) => r.events.some((e) => e.collision));
+  const clean = record.runs.findIndex((r) => !r.violation);
+  if (colliding >= 0) {
+    const run = record.runs[colliding];
+    const ev = run.events.findIndex((e) => e.collision);
+    const c = run.events[ev].collision;
+    const part = c.link !== null ? c.link : record.objects[c.held_object];
+    await page.evaluate(() => window.rscView.setSpeed(3));  // animated
+    await page.click(`#runs button[data-run="${colliding}"]`);
+    const st = await waitRun(page);
+    check(st.status === 'collision' && st.event === ev, `replay of run ${run.run} stops at the recorded collision (event ${ev + 1}: ${run.events[ev].action}, ${c.text})`);
+    const fk = await page.evaluate(() => window.rscView.tcp());
+    check(dist(fk.config, c.q) < 1e-9, 'the arm stands at the recorded colliding configuration');
+    const dp = dist(fk.p, c.tcp.p);
+    check(dp < 1e-4 && rotClose(fk.q, c.tcp.q), `the drawn TCP is at the record's TCP of that configuration (${(dp * 1000).toFixed(3)} mm)`);
+    const colour = await page.evaluate((n) => window.rscView.runs.colour(n), part);
+    check(colour === '#ff0000', `the colliding ${c.link !== null ? 'link' : 'held object'} \`${part}\` is drawn red (${colour})`);
+    const others = await page.evaluate((n) => ['shoulder_link', 'upper_arm_link', ...window.rscView.data.world.objects.map((o) => o.name)]
+      .filter((x) => x !== n).map((x) => window.rscView.runs.colour(x)), part);
+    check(!others.includes('#ff0000'), `nothing else is red (${others.join(' ')})`);
+    check(JSON.stringify(await page.evaluate(() => window.rscView.runs.red())) === JSON.stringify([part]), 'the page names the red part');
+    const status = await page.$eval('#run-status', (e) => e.textContent);
+    check(c.what !== null && status.includes(c.text), `the page says what it hit: "${status}"`);
+    if (args.screenshots) {
+      mkdirSync(args.screenshots, { recursive: true });
+      await new Promise((r) => setTimeout(r, 500));
+      const file = join(args.screenshots, 'viewer-collision.png');
+      await page.screenshot({ path: file });
+      console.log(`  screenshot ${file}`);
+    }
+    await page.click('#run-continue');
+    const st2 = await waitRun(page);
+    check(st2.status === 'done' && close(st2.total, run.cost), `after "continue" the run replays to its end, cost ${fmt(st2.total)} = recorded ${fmt(run.cost)}`);
+    check((await page.evaluate(() => window.rscView.runs.red())).length === 0, 'after "continue" the red is gone');
+  }
+  let cleanRecord = record, cleanIndex = clean;
+  if (sc.clean) {
+    // A clean record of the same scene (no human moves) through the file input.
+    const cdir = join(dir, 'clean');
+    run(args.rsc, ['simulate', sc.scene, '--human', 'random', '--runs', '1', '-o', cdir, '-q']);
+    const file = join(cdir, `${sc.name}.runs.json`);
+    cleanRecord = JSON.parse(readFileSync(file, 'utf8'));
+    cleanIndex = 0;
+    const input = await page.$('#runs-file');
+    await input.uploadFile(file);
+    await page.waitForFunction(() => document.body.dataset.runsLoaded !== undefined, { timeout: 10000 });
+    check(await page.$eval('body', (b) => b.dataset.runsLoaded) === `${sc.name}.runs.json`, 'a run record loads through the file input');
+  }
+  if (cleanIndex >= 0) {
+    const run = cleanRecord.runs[cleanIndex];
+    await page.evaluate(() => window.rscView.setSpeed(0));
+    await page.click(`#runs button[data-run="${cleanIndex}"]`);
+    const st = await waitRun(page);
+    const sum = run.events.reduce((a, e) => a + (e.cost || 0), 0);
+    check(st.status === 'done' && close(st.total, run.cost) && close(sum, run.cost),
+      `clean run ${run.run} (${run.human_moves} human moves, ${run.robot_actions} robot actions) replays to the end with the recorded cost ${fmt(run.cost)} (${fmt(st.total)})`);
+    const end = runEnd(run);
+    const drawn = await page.evaluate((n) => Array.from({ length: n }, (_, i) => window.rscView.runs.objectFrame(i)), end.frames.length);
+    const placed = end.frames.every((f, i) => f === null || (dist(drawn[i].p, f.p) < 1e-5 && rotClose(drawn[i].q, f.q)));
+    check(placed, 'every object is drawn where the run left it (human moves and drops)');
+    const fk = await page.evaluate(() => window.rscView.tcp());
+    check(dist(fk.config, end.q) < 1e-9, 'the arm ends at the last waypoint followed');
+    check((await page.evaluate(() => window.rscView.runs.red())).length === 0, 'nothing is drawn red');
+  }
+  if (sc.ball) await checkBallRun(page, sc, dir, record);
+  if (sc.clean) {
+    // Something that is not a run record of this scene is refused, and says so.
+    const bad = join(dir, 'not-runs.json');
+    writeFileSync(bad, JSON.stringify({ format: 'rsc-runs/1', scene: 'another', runs: [] }));
+    await page.evaluate(() => { delete document.body.dataset.runsLoaded; });
+    await (await page.$('#runs-file')).uploadFile(bad);
+    await page.waitForFunction(() => document.body.dataset.runsLoaded !== undefined, { timeout: 10000 });
+    check(await page.$eval('body', (b) => b.dataset.runsLoaded) === 'error' &&
+      (await page.$eval('#runs-summary', (e) => e.textContent)).includes('not of this page'), 'a record of another scene is refused');
+  }
+}
+
+// The table of `sc` simulated in its world plus a ball on the TCP's way, halfway along the
+// longest segment of run 1's first motion (the page's own kinematics place it): the replay
+// stops there with the arm's link that touches the ball drawn red, and the ball is drawn.
+async function checkBallRun(page, sc, dir, record) {
+  const first = record.runs[0].events.find((e) => e.path && e.path.length > 1);
+  let best = 0, len = -1;
+  for (let k = 0; k + 1 < first.path.length; ++k) {
+    const l = Math.max(...first.path[k].map((v, j) => Math.abs(first.path[k + 1][j] - v)));
+    if (l > len) { len = l; best = k; }
+  }
+  const mid = first.path[best].map((v, j) => (v + first.path[best + 1][j]) / 2);
+  const at = (await page.evaluate((q) => window.rscView.runs.tcpAt(q), mid)).p;
+  let text = readFileSync(sc.scene, 'utf8');
+  text = text.replace(/urdf: (\S+)/, (m, f) => `urdf: ${join(dirname(sc.scene), f)}`);
+  text = text.replace(/^world:\n/m, `world:\n  - name: ball\n    shape: {sphere: {radius: 0.02}}\n    pose: {xyz: [${at.join(', ')}]}\n`);
+  const ballScene = join(dir, 'ball.rscene');
+  writeFileSync(ballScene, text);
+  const bdir = join(dir, 'ball');
+  run(args.rsc, ['simulate', join(dir, `${sc.name}.rstrat`), '--scene', ballScene, '--human', 'random', '--runs', '1', '--seed', '1', '-o', bdir, '-q'], [7]);
+  const file = join(bdir, `${sc.name}.runs.json`);
+  const rec = JSON.parse(readFileSync(file, 'utf8'));
+  const runB = rec.runs[0];
+  const ev = runB.events.findIndex((e) => e.collision);
+  check(ev >= 0 && runB.events[ev].collision.what === 'ball' && runB.events[ev].collision.link !== null,
+    `simulated with a ball on its way, run 1 collides: ${ev >= 0 ? runB.events[ev].collision.text : 'no collision'}`);
+  if (ev < 0) return;
+  const c = runB.events[ev].collision;
+  await page.evaluate(() => { delete document.body.dataset.runsLoaded; });
+  await (await page.$('#runs-file')).uploadFile(file);
+  await page.waitForFunction(() => document.body.dataset.runsLoaded !== undefined, { timeout: 10000 });
+  const summary = await page.$eval('#runs-summary', (e) => e.textContent);
+  check(summary.includes('obstacles only in the runs\' world: ball'), `the page says the ball is only in the runs' world: "${summary}"`);
+  await page.evaluate(() => window.rscView.setSpeed(0));
+  await page.click('#runs button[data-run="0"]');
+  const st = await waitRun(page);
+  check(st.status === 'collision' && st.event === ev, `the replay stops at the collision (${runB.events[ev].action})`);
+  const fk = await page.evaluate(() => window.rscView.tcp());
+  check(dist(fk.config, c.q) < 1e-9 && dist(fk.p, c.tcp.p) < 1e-4, 'the arm stands at the recorded colliding configuration, TCP where rsc puts it');
+  const colour = await page.evaluate((n) => window.rscView.runs.colour(n), c.link);
+  check(colour === '#ff0000', `the colliding link \`${c.link}\` is drawn red (${colour})`);
+  const others = await page.evaluate((n) => window.rscView.data.robot.urdf.match(/<link name="[^"]+"/g).map((m) => m.slice(12, -1))
+    .filter((x) => x !== n).map((x) => [x, window.rscView.runs.colour(x)]), c.link);
+  check(others.every(([, col]) => col !== '#ff0000'), `no other link is red (${others.map(([n, col]) => `${n} ${col}`).join(', ')})`);
+  if (args.screenshots) {
+    await new Promise((r) => setTimeout(r, 500));
+    const shot = join(args.screenshots, 'viewer-collision-link.png');
+    await page.screenshot({ path: shot });
+    console.log(`  screenshot ${shot}`);
+  }
+}
+
 try {
   for (const sc of scenes) {
     console.log(`${sc.name}:`);
     const dir = join(resolve(args.work), sc.name);
     mkdirSync(dir, { recursive: true });
     const tc = run(args.rsc, ['compile', sc.scene, '-o', dir, '-q', '--no-svg']);
+    // A run record next to the directory (DIR/sim/NAME.runs.json): `rsc view` embeds it.
+    let record = null;
+    if (sc.name === 'arch' || sc.script || sc.ball) {
+      const human = sc.script ? `scripted:${sc.script}` : 'random';
+      // Exit 7: the script's collision is a violation.
+      run(args.rsc, ['simulate', sc.scene, '--human', human, '--runs', sc.script ? '2' : sc.ball ? '1' : '4', '--seed', '1', '-o', join(dir, 'sim'), '-q'], [0, 7]);
+      record = JSON.parse(readFileSync(join(dir, 'sim', `${sc.name}.runs.json`), 'utf8'));
+    }
     const tv = run(args.rsc, ['view', dir, '--scene', sc.scene, '-q']);
     const html = join(dir, `${sc.name}.html`);
     const size = readFileSync(html).length;
@@ -226,8 +405,9 @@ try {
       // Back to the start for the next play.
       await page.evaluate(() => { while (!document.getElementById('back').disabled) document.getElementById('back').click(); });
     }
+    if (record) await checkRuns(page, sc, dir, record);
     check(errors.length === 0, `still no console errors${errors.length ? `: ${errors.slice(0, 3).join(' | ')}` : ''}`);
-    if (args.screenshots) {
+    if (args.screenshots && !sc.script) {
       mkdirSync(args.screenshots, { recursive: true });
       await page.evaluate(() => window.rscView.setSpeed(0));
       await page.evaluate(async () => { for (let i = 0; i < 3; ++i) await window.rscView.pass(); });
