@@ -635,8 +635,10 @@ bool check_runs(const Compiled& c, const std::string& path, const std::string& t
   }
   const Scene& sc = *c.scene;
   if (!j.contains("scene") || j["scene"] != sc.name) {
-    diags.error(at, "the run record is of scene `" + (j.contains("scene") ? j["scene"].dump() : std::string("?")) +
-                        "`, not `" + sc.name + "`", fix);
+    const std::string other = !j.contains("scene")       ? "?"
+                              : j["scene"].is_string() ? j["scene"].get<std::string>()
+                                                       : j["scene"].dump();
+    diags.error(at, "the run record is of scene `" + other + "`, not `" + sc.name + "`", fix);
     return false;
   }
   Json objs = Json::array();

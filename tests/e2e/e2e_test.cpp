@@ -578,3 +578,60 @@ TEST_P(ElseSampleMotions, TransitEndsAtTheObservedSamplesPreGrasp) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ElseSampleMotions, ::testing::Values("arch", "line"));
+
+// `rsc simulate -o DIR` writes the run record (docs/simulate.md "Run record"); `rsc view`
+// embeds it (from --runs, or DIR/sim/NAME.runs.json next to the page) and refuses, with the
+// file and place, what is not a record of the scene.
+TEST(Simulate, RunRecordReplaysInTheViewer) {
+  const std::string hop = std::string(RSC_E2E_SCENES) + "/hop.rscene";
+  const fs::path dir = temp_dir("runs");
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "collide.script") << "before 3: move b l3\n";
+  }
+  CmdResult c = run_rsc("compile " + hop + " -q -o " + (dir / "hop").string());
+  ASSERT_EQ(c.code, 0) << c.out;
+  CmdResult sim = run_rsc("simulate " + hop + " --human scripted:" + (dir / "collide.script").string() +
+                          " --runs 2 -o " + (dir / "hop" / "sim").string());
+  EXPECT_EQ(sim.code, 7) << sim.out;  // the collision is a violation
+  const fs::path rec = dir / "hop" / "sim" / "hop.runs.json";
+  EXPECT_NE(sim.out.find("wrote " + rec.string()), std::string::npos) << sim.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(rec));
+  ASSERT_EQ(j["runs"].size(), 2u);
+  int collisions = 0;
+  for (const auto& e : j["runs"][0]["events"])
+    if (e.contains("collision")) {
+      ++collisions;
+      EXPECT_EQ(e["action"], "transfer(l3)");
+      EXPECT_EQ(e["collision"]["what"], "b");
+    }
+  EXPECT_EQ(collisions, 1);
+  CmdResult none = run_rsc("simulate " + hop + " --human scripted:" + (dir / "collide.script").string() +
+                           " --runs 1 --record 0 -o " + (dir / "norec").string());
+  EXPECT_EQ(none.code, 7) << none.out;
+  EXPECT_FALSE(fs::exists(dir / "norec" / "hop.runs.json"));
+
+  const std::string view = "view " + (dir / "hop").string() + " --scene " + hop;
+  CmdResult v = run_rsc(view);
+  if (v.code == 8) GTEST_SKIP() << "the viewer is not built: " << v.out;
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("runs from " + rec.string()), std::string::npos) << v.out;  // picked up next to the page
+  const std::string page = slurp(dir / "hop" / "hop.html");
+  EXPECT_NE(page.find("\"format\":\"rsc-runs/1\""), std::string::npos);
+  EXPECT_NE(page.find("the held object `a` touches object `b`"), std::string::npos);
+
+  {
+    std::ofstream(dir / "bad.json") << "{\"format\": \"rsc-runs/1\",\n  \"scene\": }\n";
+  }
+  CmdResult bad = run_rsc(view + " --runs " + (dir / "bad.json").string());
+  EXPECT_EQ(bad.code, 1) << bad.out;
+  EXPECT_NE(bad.out.find((dir / "bad.json").string() + ":2:"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("not valid JSON"), std::string::npos) << bad.out;
+  // A record of another scene.
+  CmdResult t = run_rsc("simulate " + kTiny + " --runs 1 -q -o " + (dir / "tiny").string());
+  ASSERT_EQ(t.code, 0) << t.out;
+  CmdResult other = run_rsc(view + " --runs " + (dir / "tiny" / "tiny.runs.json").string());
+  EXPECT_EQ(other.code, 1) << other.out;
+  EXPECT_NE(other.out.find("is of scene `tiny`, not `hop`"), std::string::npos) << other.out;
+  fs::remove_all(dir);
+}
