@@ -115,8 +115,10 @@ void RunRecorder::primitive(const std::string& action, int i, int g, const Eigen
 }
 
 std::optional<RecordedCollision> RunRecorder::find_collision(CollisionChecker& checker, const double* a, const double* b,
-                                                             double resolution, int segment, const std::vector<int>& objects,
-                                                             int held) const {
+                                                             double resolution, int segment, int held) const {
+  std::vector<int> objects;  // set_objects index -> object
+  for (int j = 0; j < static_cast<int>(scene_.objects.size()); ++j)
+    if (j != held) objects.push_back(j);
   // The configurations motion_valid checks (a, b and every i/n between), in the robot's order.
   const std::size_t dof = world_.dof();
   double d = 0;
@@ -163,6 +165,8 @@ std::shared_ptr<RunRecord> RunRecorder::finish() {
   planned_.clear();
   return std::move(rec_);
 }
+
+bool may_be_recorded(const SimRun& run, int index) { return index == 0 || violating(run); }
 
 std::vector<int> recorded_runs(const SimReport& rep, const SimOptions& opts) {
   std::vector<int> out;

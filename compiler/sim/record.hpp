@@ -25,6 +25,7 @@ namespace rsc {
 
 struct SimOptions;
 struct SimReport;
+struct SimRun;
 
 /// Where an executed segment collides (the first colliding configuration in the order the
 /// robot moves, at the planner's resolution).
@@ -83,11 +84,12 @@ class RunRecorder {
   /// frame after a drop.
   void primitive(const std::string& action, int i, int g, const Eigen::Isometry3d& frame, double cost, double total);
   /// The first colliding configuration of segment `segment` (a → b) at `resolution` and
-  /// its contact, with `checker` set up as the simulation checks (objects not held in
-  /// `objects` order, the held object attached); nullopt if none is found.
+  /// its contact, with `checker` set up as the simulation checks a motion: set_objects with
+  /// every object but the held one, in index order, and the held object attached; nullopt
+  /// if none is found.
   [[nodiscard]] std::optional<RecordedCollision> find_collision(CollisionChecker& checker, const double* a,
                                                                 const double* b, double resolution, int segment,
-                                                                const std::vector<int>& objects, int held) const;
+                                                                int held) const;
   /// The record collected since start().
   std::shared_ptr<RunRecord> finish();
 
@@ -97,6 +99,10 @@ class RunRecorder {
   std::shared_ptr<RunRecord> rec_;
   std::string planned_;
 };
+
+/// Run `index` is one the record may hold (run 1, or a violating run): its record is kept
+/// until the report is written.
+[[nodiscard]] bool may_be_recorded(const SimRun& run, int index);
 
 /// The runs to record of a report: run 1 and the violating runs, in index order, at most
 /// `opts.record_runs` in all (0: none).

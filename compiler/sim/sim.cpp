@@ -893,10 +893,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
     cost += metric_(a, b, static_cast<std::uint32_t>(world_.dof()));
     if (!collided && !checker_->motion_valid(a, b, res)) {
       collided = true;
-      std::vector<int> order;  // set_world_objects(-1)'s objects
-      for (int j = 0; j < n_; ++j)
-        if (j != w_.held) order.push_back(j);
-      where_hit = rec_.find_collision(*checker_, a, b, res, static_cast<int>(k), order, w_.held);
+      where_hit = rec_.find_collision(*checker_, a, b, res, static_cast<int>(k), w_.held);
       issue(SimIssue::Collision, what + ": segment " + std::to_string(k + 1) + " of " + std::to_string(path.size() - 1) +
                                      " collides with " + culprit(a, b));
     }
@@ -913,10 +910,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
     }
   }
   if (path.size() == 1 && !checker_->valid(path.front())) {
-    std::vector<int> order;
-    for (int j = 0; j < n_; ++j)
-      if (j != w_.held) order.push_back(j);
-    where_hit = rec_.find_collision(*checker_, path.front().data(), path.front().data(), res, 0, order, w_.held);
+    where_hit = rec_.find_collision(*checker_, path.front().data(), path.front().data(), res, 0, w_.held);
     collided = true;
     issue(SimIssue::Collision, what + ": the configuration collides");
   }
@@ -1080,7 +1074,7 @@ SimRun Runner::run(int index, bool keep_trace) {
     }
   }
   ex_.reset();
-  rec_.start(w_.q, w_.frame);
+  if (opts_.record_runs > 0) rec_.start(w_.q, w_.frame);  // else the recorder stays off
   if (!observe("the start")) {
     run_.record = rec_.finish();
     return std::move(run_);
@@ -1683,11 +1677,7 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     for (int i = w; i < opts.runs; i += threads) {
       SimRun& run = rep.runs[static_cast<std::size_t>(i)];
       run = runner.run(i, i == 0);
-      // Records are kept for run 1 and violating runs only (recorded_runs picks from them).
-      const bool keep = opts.record_runs > 0 && (i == 0 || std::any_of(run.issues.begin(), run.issues.end(), [](const SimIssueRecord& r) {
-                                                   return is_violation(r.kind);
-                                                 }));
-      if (!keep) run.record.reset();
+      if (!may_be_recorded(run, i)) run.record.reset();
     }
   };
   if (threads == 1) {

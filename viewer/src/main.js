@@ -700,7 +700,7 @@ function setupRuns(doc, source) {
     return false;
   }
   if (doc.scene !== D.name || JSON.stringify(doc.objects) !== JSON.stringify(names) ||
-      JSON.stringify(doc.joints) !== JSON.stringify(R.joints)) {
+      JSON.stringify(doc.joints) !== JSON.stringify(R.joints) || !Array.isArray(doc.runs)) {
     $('runs-summary').textContent = `${source}: the runs are of scene ${doc.scene}, not of this page's ${D.name} (or its objects or joints differ)`;
     return false;
   }
