@@ -171,7 +171,7 @@ async function checkRuns(page, sc, dir, record) {
   if (sc.clean) {
     // A clean record of the same scene (no human moves) through the file input.
     const cdir = join(dir, 'clean');
-    run(args.rsc, ['simulate', sc.scene, '--human', 'random', '--runs', '1', '-o', cdir, '-q']);
+    run(args.rsc, ['simulate', join(dir, `${sc.name}.rstrat`), '--scene', sc.scene, '--human', 'random', '--runs', '1', '-o', cdir, '-q']);
     const file = join(cdir, `${sc.name}.runs.json`);
     cleanRecord = JSON.parse(readFileSync(file, 'utf8'));
     cleanIndex = 0;
@@ -270,8 +270,9 @@ try {
     let record = null;
     if (sc.name === 'arch' || sc.script || sc.ball) {
       const human = sc.script ? `scripted:${sc.script}` : 'random';
-      // Exit 7: the script's collision is a violation.
-      run(args.rsc, ['simulate', sc.scene, '--human', human, '--runs', sc.script ? '2' : sc.ball ? '1' : '4', '--seed', '1', '-o', join(dir, 'sim'), '-q'], [0, 7]);
+      // The compiled table (no second compile), with its scene's geometry. Exit 7: the
+      // script's collision is a violation.
+      run(args.rsc, ['simulate', join(dir, `${sc.name}.rstrat`), '--scene', sc.scene, '--human', human, '--runs', sc.script ? '2' : sc.ball ? '1' : '4', '--seed', '1', '-o', join(dir, 'sim'), '-q'], [0, 7]);
       record = JSON.parse(readFileSync(join(dir, 'sim', `${sc.name}.runs.json`), 'utf8'));
     }
     const tv = run(args.rsc, ['view', dir, '--scene', sc.scene, '-q']);
