@@ -765,8 +765,21 @@ async function replayRun(i) {
   $('run-buttons').hidden = false;
   await continueRun();
 }
+// A record that does not fit the page (indices out of range in a hand-edited file) ends the
+// replay with its reason instead of leaving the page busy.
 async function continueRun() {
   if (busy || !runState) return;
+  try {
+    await continueRunSteps();
+  } catch (e) {
+    busy = false;
+    runState.status = 'error';
+    document.body.dataset.run = 'error';
+    runStatus(`the record cannot be replayed here: ${e.message}`, 'collision');
+    render();
+  }
+}
+async function continueRunSteps() {
   const run = RUNS.runs[runState.index];
   busy = true;
   render();

@@ -123,7 +123,7 @@ const dist = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
 const rotClose = (a, b) => Math.abs(a.reduce((s, v, i) => s + v * b[i], 0)) > 1 - 1e-6;
 
 async function waitRun(page) {
-  await page.waitForFunction(() => ['done', 'collision', 'stopped'].includes(document.body.dataset.run), { timeout: 120000 });
+  await page.waitForFunction(() => ['done', 'collision', 'stopped', 'error'].includes(document.body.dataset.run), { timeout: 120000 });
   return page.evaluate(() => window.rscView.runs.state());
 }
 
@@ -197,6 +197,23 @@ async function checkRuns(page, sc, dir, record) {
     check((await page.evaluate(() => window.rscView.runs.red())).length === 0, 'nothing is drawn red');
   }
   if (sc.ball) await checkBallRun(page, sc, dir, record);
+  if (sc.clean && colliding >= 0) {
+    // A hand-edited record whose collision names an object the scene lacks: the replay ends
+    // with the reason, and the page is not left busy.
+    const bad = JSON.parse(JSON.stringify(record));
+    bad.runs[colliding].events.find((e) => e.collision).collision.held_object = 99;
+    bad.runs[colliding].events.find((e) => e.collision).collision.link = null;
+    const file = join(dir, 'tampered.runs.json');
+    writeFileSync(file, JSON.stringify(bad));
+    await page.evaluate(() => { delete document.body.dataset.runsLoaded; });
+    await (await page.$('#runs-file')).uploadFile(file);
+    await page.waitForFunction(() => document.body.dataset.runsLoaded !== undefined, { timeout: 10000 });
+    await page.click(`#runs button[data-run="${colliding}"]`);
+    const st = await waitRun(page);
+    const status = await page.$eval('#run-status', (e) => e.textContent);
+    check(st.status === 'error' && !(await page.evaluate(() => window.rscView.busy)) && status.includes('cannot be replayed'),
+      `a tampered record stops with its reason, the page not busy: "${status}"`);
+  }
   if (sc.clean) {
     // Something that is not a run record of this scene is refused, and says so.
     const bad = join(dir, 'not-runs.json');
