@@ -28,11 +28,13 @@ StateId ValueOracle::encode(const rt::AbstractState& v) const {
 
 bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std::string& how) {
   const std::string from = where(i);
+  const Eigen::Isometry3d from_frame = w_.frame[static_cast<std::size_t>(i)];
   w_.frame[static_cast<std::size_t>(i)] = f;
   ++run_.human_moves;
   std::string to = target >= 0 ? scene_.locations[static_cast<std::size_t>(target)].name : where(i);
   event(SimEvent::Kind::Human, "human moves " + scene_.objects[static_cast<std::size_t>(i)].name + " from " + from +
                                    " to " + to + (how.empty() ? "" : " (" + how + ")"));
+  rec_.human(i, from_frame, f, from, to);
   return observe("a human move");
 }
 

@@ -220,6 +220,7 @@ bool Runner::plan_and_follow(const Config& target, const std::string& what, cons
   if (target_object >= 0) pm.target_frame = w_.frame[static_cast<std::size_t>(target_object)];
   ++run_.planned_motions;
   run_.planned.push_back(std::move(pm));
+  rec_.planned(reason);
   return follow(*path, what + " [run-time planned: " + reason + "]");
 }
 

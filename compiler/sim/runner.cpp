@@ -47,7 +47,7 @@ std::string xy_text(const Eigen::Isometry3d& t) {
 Runner::Runner(const Scene& scene, const World& world, std::shared_ptr<const rt::StrategyTable> table,
                const GameSolution* sol, const SimOptions& opts)
     : scene_(scene), world_(world), t_(*table), ex_(table), oracle_(ex_, sol), opts_(opts),
-      checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)) {
+      checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)), rec_(scene, world) {
   L_ = world.num_locations();
   P_ = world.num_positions();
   n_ = static_cast<int>(scene.objects.size());
@@ -91,6 +91,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
   };
   double cost = 0;
   bool collided = false;
+  std::optional<RecordedCollision> where_hit;
   if (keep_trace_ && !path.empty()) tcp(path.front().data());
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
     const double* a = path[k].data();
@@ -98,6 +99,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
     cost += metric_(a, b, static_cast<std::uint32_t>(world_.dof()));
     if (!collided && !checker_->motion_valid(a, b, res)) {
       collided = true;
+      where_hit = rec_.find_collision(*checker_, a, b, res, static_cast<int>(k), w_.held);
       issue(SimIssue::Collision, what + ": segment " + std::to_string(k + 1) + " of " + std::to_string(path.size() - 1) +
                                      " collides with " + culprit(a, b));
     }
@@ -114,6 +116,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
     }
   }
   if (path.size() == 1 && !checker_->valid(path.front())) {
+    where_hit = rec_.find_collision(*checker_, path.front().data(), path.front().data(), res, 0, w_.held);
     collided = true;
     issue(SimIssue::Collision, what + ": the configuration collides");
   }
@@ -122,6 +125,7 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
   run_.cost += cost;
   if (keep_trace_ && trace.size() > 1) run_.tcp_trace.push_back(std::move(trace));
   event(SimEvent::Kind::Robot, what + " cost " + fmt(cost) + " (total " + fmt(run_.cost) + ")");
+  rec_.motion(what, path, w_.held, w_.grasp, cost, run_.cost, std::move(where_hit));
   return true;
 }
 
@@ -232,6 +236,7 @@ bool Runner::execute(const rt::Decision& d) {
       w_.frame[a.object] = held_frame(w_.q, i, w_.grasp);
       run_.cost += scene_.costs.grasp;
       event(SimEvent::Kind::Robot, d.name + " cost " + fmt(scene_.costs.grasp) + " (total " + fmt(run_.cost) + ")");
+      rec_.primitive(d.name, i, w_.grasp, w_.frame[a.object], scene_.costs.grasp, run_.cost);
       return true;
     }
     case rt::ActionKind::Drop: {
@@ -246,6 +251,7 @@ bool Runner::execute(const rt::Decision& d) {
       w_.grasp = -1;
       run_.cost += scene_.costs.place;
       event(SimEvent::Kind::Robot, d.name + " cost " + fmt(scene_.costs.place) + " (total " + fmt(run_.cost) + ")");
+      rec_.primitive(d.name, i, static_cast<int>(a.grasp), w_.frame[a.object], scene_.costs.place, run_.cost);
       return true;
     }
   }
@@ -274,7 +280,11 @@ SimRun Runner::run(int index, bool keep_trace) {
     }
   }
   ex_.reset();
-  if (!observe("the start")) return std::move(run_);
+  if (opts_.record_runs > 0) rec_.start(w_.q, w_.frame);  // else the recorder stays off
+  if (!observe("the start")) {
+    run_.record = rec_.finish();
+    return std::move(run_);
+  }
 
   bool stopped = false;  // ended by an issue
   for (int step = 1;; ++step) {
@@ -334,6 +344,7 @@ SimRun Runner::run(int index, bool keep_trace) {
         issue(SimIssue::CostOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6));
     }
   }
+  run_.record = rec_.finish();
   return std::move(run_);
 }
 

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "compiler/motion/motion.hpp"
+#include "compiler/sim/record.hpp"
 #include "compiler/sim/sim.hpp"
 #include "lang/rng.hpp"
 #include "rsc/executive.hpp"
@@ -169,7 +170,13 @@ class Runner {
   }
 
   // --- the run
-  void event(SimEvent::Kind k, std::string text) { run_.play.push_back({k, std::move(text)}); }
+  void event(SimEvent::Kind k, std::string text) {
+    rec_.event(k == SimEvent::Kind::Human   ? RecordedEvent::Kind::Human
+               : k == SimEvent::Kind::Robot ? RecordedEvent::Kind::Robot
+                                            : RecordedEvent::Kind::Note,
+               text);
+    run_.play.push_back({k, std::move(text)});
+  }
   void issue(SimIssue k, std::string detail) {
     if (run_.guarantee_lost && k != SimIssue::Unguaranteed) detail += " (the guarantee was already lost)";
     run_.issues.push_back({k, std::move(detail)});
@@ -231,6 +238,7 @@ class Runner {
   SimRun run_;
   Rng rng_;
   bool keep_trace_ = false;
+  RunRecorder rec_;  // the run record (compiler/sim/record.hpp)
 };
 
 /// The report text, the scene figure (first run's TCP trace) and the cost figure of

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "compiler/sim/record.hpp"
 #include "compiler/sim/runner.hpp"
 
 namespace rsc {
@@ -79,7 +80,11 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
   const int threads = std::max(1, std::min(opts.threads, std::max(1, opts.runs)));
   auto work = [&](int w) {
     sim::Runner runner(scene, world, table, solution, opts);
-    for (int i = w; i < opts.runs; i += threads) rep.runs[static_cast<std::size_t>(i)] = runner.run(i, i == 0);
+    for (int i = w; i < opts.runs; i += threads) {
+      SimRun& run = rep.runs[static_cast<std::size_t>(i)];
+      run = runner.run(i, i == 0);
+      if (!may_be_recorded(run, i)) run.record.reset();
+    }
   };
   if (threads == 1) {
     work(0);
@@ -103,6 +108,7 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     rep.planned_over_bound += over ? 1 : 0;
   }
   rep.text = sim::report_text(scene, t, opts, rep);
+  if (opts.record_runs > 0) rep.runs_json = runs_json(scene, world, t, opts, rep);
   rep.scene_svg = sim::scene_svg(scene, world, rep.runs.empty() ? nullptr : &rep.runs.front());
   const char* human = opts.human.kind == HumanModel::Kind::Random        ? "random"
                       : opts.human.kind == HumanModel::Kind::Adversarial ? "adversarial"
