@@ -97,6 +97,7 @@ target_link_libraries(rsc_ompl INTERFACE ${OMPL_LIBRARIES} Boost::serialization 
 
 add_subdirectory(lang)
 add_subdirectory(compiler)
+add_subdirectory(runtime/planning)  # the optional run-time planning library (component rsc_planning)
 add_subdirectory(viewer)
 add_subdirectory(tool)
 

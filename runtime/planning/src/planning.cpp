@@ -1,0 +1,532 @@
+// The run-time planning library (rsc/planning.hpp; docs/runtime.md "The planning library").
+#include "rsc/planning.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "compiler/motion/online_planner.hpp"
+#include "compiler/motion/online_world.hpp"
+#include "compiler/motion/roadmap.hpp"
+#include "compiler/world/world.hpp"
+#include "lang/diag.hpp"
+#include "lang/ltlf.hpp"
+#include "lang/scene.hpp"
+
+namespace rsc::planning {
+
+namespace {
+
+constexpr double kSame = 1e-6;            // m / rad: scene and table geometry agree
+constexpr double kQuatNormTolerance = 1e-3;  // as the executive's default
+
+// The table parameter holding the Else sample draws the compiler skipped; the format of
+// compiler/driver/pipeline.hpp encode_else_excluded ("x,y,z;x,y,z", %.17g), decoded here
+// so that the library does not link the whole pipeline.
+constexpr const char* kElseExcluded = "else_excluded";
+std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text) {
+  std::vector<std::array<double, 3>> out;
+  if (!text.empty() && text.back() == ';') return std::nullopt;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(';', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(at, end - at);
+    std::array<double, 3> x{};
+    int used = 0;
+    if (std::sscanf(item.c_str(), "%lf,%lf,%lf%n", &x[0], &x[1], &x[2], &used) != 3 ||
+        static_cast<std::size_t>(used) != item.size() || !std::isfinite(x[0]) || !std::isfinite(x[1]) ||
+        !std::isfinite(x[2]))
+      return std::nullopt;
+    out.push_back(x);
+    at = end + 1;
+  }
+  return out;
+}
+
+std::string fmt(double v, int prec = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  std::string s = buf;
+  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s = s.substr(1);
+  return s;
+}
+
+std::string join(const std::vector<std::string>& xs) {
+  std::string s;
+  for (const std::string& x : xs) s += (s.empty() ? "" : ", ") + x;
+  return s.empty() ? "none" : s;
+}
+
+double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) d = std::max(d, std::fabs(a[k] - b[k]));
+  return d;
+}
+
+bool finite(const std::vector<double>& q) {
+  return std::all_of(q.begin(), q.end(), [](double x) { return std::isfinite(x); });
+}
+
+Eigen::Isometry3d iso(const std::array<double, 3>& xyz, const std::array<double, 4>& quat) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  t.linear() = Eigen::Quaterniond(quat[3], quat[0], quat[1], quat[2]).normalized().toRotationMatrix();
+  return t;
+}
+
+Pose pose_of(const Eigen::Isometry3d& t) {
+  Pose p;
+  for (int k = 0; k < 3; ++k) p.xyz[static_cast<std::size_t>(k)] = t.translation()[k];
+  Eigen::Quaterniond q(t.rotation());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;
+  p.quat = {q.x(), q.y(), q.z(), q.w()};
+  return p;
+}
+
+bool read_bytes(const std::string& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return !in.bad();
+}
+
+}  // namespace
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Ok: return "ok";
+    case PlanStatus::BadRequest: return "bad request";
+    case PlanStatus::NoIk: return "no IK";
+    case PlanStatus::ApproachCollides: return "approach collides";
+    case PlanStatus::StartCollides: return "start collides";
+    case PlanStatus::TargetCollides: return "target collides";
+    case PlanStatus::NoPath: return "no path";
+  }
+  return "?";
+}
+
+struct Planner::Impl {
+  std::shared_ptr<const rt::StrategyTable> table;
+  PlannerOptions opt;
+  FormulaManager fm;
+  std::optional<Scene> scene;
+  std::unique_ptr<World> world;
+  std::unique_ptr<CollisionChecker> checker;
+  motion::CostMetric metric;
+  std::map<std::pair<int, int>, motion::Roadmap> roadmaps;  // (held shape, grasp) or (-1, -1)
+  double resolution = 0.01;
+  std::size_t milestones = 1000;
+
+  [[nodiscard]] std::uint32_t dof() const { return static_cast<std::uint32_t>(world->dof()); }
+  [[nodiscard]] int n() const { return static_cast<int>(scene->objects.size()); }
+
+  const motion::Roadmap& roadmap(int shape, int grasp) {
+    const auto key = std::pair(shape, grasp);
+    if (auto it = roadmaps.find(key); it != roadmaps.end()) return it->second;
+    const std::uint64_t seed = motion::online_roadmap_seed(opt.seed, scene->planner.seed, shape, grasp);
+    return roadmaps
+        .emplace(key, motion::build_static_roadmap(*world, shape, grasp, milestones, scene->planner.neighbors, seed,
+                                                   resolution, metric))
+        .first->second;
+  }
+
+  // The observation as frames, checked; `fallback_grasp` is the grasp of a held object whose
+  // grasp the observation leaves open (-1: none). False with `why` if it is refused.
+  bool observed(const WorldState& w, int fallback_grasp, motion::ObservedObjects& out, std::string& why) const {
+    const rt::StrategyTable& t = *table;
+    if (w.joints.size() != dof()) {
+      why = "the observation has " + std::to_string(w.joints.size()) + " joint values, the robot " + std::to_string(dof());
+      return false;
+    }
+    if (!finite(w.joints)) {
+      why = "a joint value is not finite";
+      return false;
+    }
+    if (!world->within_limits(w.joints.data())) {
+      for (std::uint32_t j = 0; j < dof(); ++j)
+        if (w.joints[j] < world->lower()[j] || w.joints[j] > world->upper()[j]) {
+          why = "joint " + (j < t.joints.size() ? t.joints[j].name : std::to_string(j)) + " = " + fmt(w.joints[j]) +
+                " is outside its limits [" + fmt(world->lower()[j]) + ", " + fmt(world->upper()[j]) + "]";
+          return false;
+        }
+    }
+    if (w.objects.size() != static_cast<std::size_t>(n())) {
+      why = "the observation has " + std::to_string(w.objects.size()) + " object poses, the scene " + std::to_string(n()) +
+            " objects";
+      return false;
+    }
+    if (w.held_object < -1 || w.held_object >= n()) {
+      why = "held_object " + std::to_string(w.held_object) + " is no object (-1 or 0.." + std::to_string(n() - 1) + ")";
+      return false;
+    }
+    const int G = static_cast<int>(scene->grasps.size());
+    if (w.held_grasp < -1 || w.held_grasp >= G) {
+      why = "held_grasp " + std::to_string(w.held_grasp) + " is no grasp (-1 or 0.." + std::to_string(G - 1) + ")";
+      return false;
+    }
+    out = motion::ObservedObjects{};
+    out.held = w.held_object;
+    out.grasp = w.held_object >= 0 ? (w.held_grasp >= 0 ? w.held_grasp : fallback_grasp) : -1;
+    if (out.held >= 0 && out.grasp < 0) {
+      why = "the observation holds " + scene->objects[static_cast<std::size_t>(out.held)].name +
+            " without saying its grasp (held_grasp -1) and the decision does not either";
+      return false;
+    }
+    for (int i = 0; i < n(); ++i) {
+      const rt::ObjPose& p = w.objects[static_cast<std::size_t>(i)];
+      if (i == w.held_object) {
+        out.frame.push_back(Eigen::Isometry3d::Identity());
+        continue;
+      }
+      const double nq = std::sqrt(p.quat[0] * p.quat[0] + p.quat[1] * p.quat[1] + p.quat[2] * p.quat[2] + p.quat[3] * p.quat[3]);
+      if (!std::isfinite(p.xyz[0]) || !std::isfinite(p.xyz[1]) || !std::isfinite(p.xyz[2]) || !std::isfinite(nq)) {
+        why = "the pose of " + scene->objects[static_cast<std::size_t>(i)].name + " is not finite";
+        return false;
+      }
+      if (std::fabs(nq - 1) > kQuatNormTolerance) {
+        why = "the quaternion of " + scene->objects[static_cast<std::size_t>(i)].name + " has norm " + fmt(nq, 4) +
+              ", not 1 (a perception system that is not ready?)";
+        return false;
+      }
+      out.frame.push_back(iso(p.xyz, p.quat));
+    }
+    return true;
+  }
+
+  PlanResult bad(std::string why) const {
+    PlanResult r;
+    r.status = PlanStatus::BadRequest;
+    r.reason = std::move(why);
+    return r;
+  }
+
+  [[nodiscard]] double cost(const std::vector<std::vector<double>>& path) const {
+    double c = 0;
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) c += metric(path[k].data(), path[k + 1].data(), dof());
+    return c;
+  }
+
+  [[nodiscard]] std::string describe_target(const std::vector<double>& target) const {
+    const rt::StrategyTable& t = *table;
+    if (max_norm(target, t.home) <= kSame) return "home";
+    for (const rt::GraspConfig& c : t.grasp_configs)
+      if (max_norm(target, c.q) <= kSame) {
+        const std::uint32_t L = static_cast<std::uint32_t>(t.locations.size());
+        return "the " + t.grasps[c.grasp] + " pre-grasp of " +
+               (c.position < L ? "location " + t.locations[c.position] : "Else sample " + std::to_string(c.position - L));
+      }
+    return "the target configuration";
+  }
+
+  PlanResult plan_to(const std::vector<double>& target, const std::vector<double>& joints, const motion::ObservedObjects& obs,
+                     const std::string& what) {
+    PlanResult r;
+    r.target = target;
+    if (target.size() != dof() || !finite(target)) return bad("the target has " + std::to_string(target.size()) + " values (dof " +
+                                                              std::to_string(dof()) + ") or a non-finite one");
+    const int shape = obs.held >= 0 ? world->object_shape(obs.held) : -1;
+    const int grasp = obs.held >= 0 ? obs.grasp : -1;
+    const motion::Roadmap& rm = roadmap(shape, grasp);
+    r.roadmap_milestones = rm.num_vertices();
+    CollisionChecker& c = *checker;
+    motion::set_observed_objects(*world, c, obs);
+    if (!c.valid(joints)) {
+      r.status = PlanStatus::StartCollides;
+      r.blocked_by = motion::culprit(*world, c, obs, joints.data(), joints.data(), resolution);
+      r.reason = what + ": the arm's joints collide in the observed world (with " + r.blocked_by + ")";
+      return r;
+    }
+    if (!c.valid(target)) {
+      r.status = PlanStatus::TargetCollides;
+      r.blocked_by = motion::culprit(*world, c, obs, target.data(), target.data(), resolution);
+      r.reason = what + ": " + describe_target(target) + " collides in the observed world (with " + r.blocked_by + ")";
+      return r;
+    }
+    motion::OnlineParams op;
+    op.neighbors = scene->planner.neighbors;
+    op.resolution = resolution;
+    op.recheck_resolution = resolution / 4;
+    op.max_searches = opt.max_searches;
+    motion::OnlineStats st;
+    auto path = motion::plan_online(
+        rm, metric, joints, target, [&c](const double* q) { return c.valid(q); },
+        [&c](const double* a, const double* b, double step) { return c.motion_valid(a, b, step); }, op, &st);
+    r.searches = st.searches;
+    if (!path) {
+      r.status = PlanStatus::NoPath;
+      r.reason = what + ": no collision-free path from the joints to " + describe_target(target) + " (" +
+                 std::to_string(rm.num_vertices()) + " milestones, " + std::to_string(st.searches) + " searches)";
+      return r;
+    }
+    r.status = PlanStatus::Ok;
+    r.path = std::move(*path);
+    r.connect_waypoints = r.path.size();
+    r.cost = cost(r.path);
+    r.reason = what + ": " + std::to_string(r.path.size()) + " waypoints to " + describe_target(target) + ", cost " + fmt(r.cost);
+    return r;
+  }
+};
+
+Planner::Planner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Planner::~Planner() = default;
+
+const rt::StrategyTable& Planner::table() const { return *impl_->table; }
+const PlannerOptions& Planner::options() const { return impl_->opt; }
+std::size_t Planner::roadmaps_built() const { return impl_->roadmaps.size(); }
+
+std::unique_ptr<Planner> Planner::load(const std::string& scene_path, std::shared_ptr<const rt::StrategyTable> table,
+                                       std::string* diag_out, const PlannerOptions& options) {
+  Diagnostics diags;
+  SourceMap sources;
+  auto finish = [&](std::unique_ptr<Planner> p) {
+    diags.sort();
+    if (diag_out) *diag_out = diags.render(sources);
+    return p;
+  };
+  if (!table) {
+    diags.error({scene_path, 0, 0}, "no strategy table given (null)", "load the table with rsc::rt::load_table_file first");
+    return finish(nullptr);
+  }
+  if (auto [e, msg] = rt::validate_table(*table); e != rt::LoadError::Ok) {
+    diags.error({scene_path, 0, 0}, std::string("the strategy table is invalid: ") + msg);
+    return finish(nullptr);
+  }
+  if (options.milestones < 0 || options.max_searches == 0) {
+    diags.error({scene_path, 0, 0}, "bad planner options: milestones must be >= 0 and max_searches > 0");
+    return finish(nullptr);
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->table = table;
+  impl->opt = options;
+  impl->scene = load_scene(scene_path, impl->fm, diags, sources);
+  if (!impl->scene) return finish(nullptr);
+  const Scene& s = *impl->scene;
+  const rt::StrategyTable& t = *table;
+  const SrcLoc top{scene_path, 1, 1};
+  const std::string recompile = "compile the table from this scene (rsc compile " + scene_path +
+                                ") or give the scene the table was compiled from";
+
+  // Identity: fingerprints of the files, then names and sizes (every mismatch is reported).
+  std::string bytes;
+  if (t.scene_fingerprint != 0 && read_bytes(scene_path, bytes) && rt::fingerprint(bytes) != t.scene_fingerprint)
+    diags.error(top, "the table was compiled from another scene: `" + t.scene + "` has fingerprint " +
+                         std::to_string(t.scene_fingerprint) + ", this file " + std::to_string(rt::fingerprint(bytes)),
+                recompile);
+  if (t.robot_fingerprint != 0 && read_bytes(s.robot.urdf, bytes) && rt::fingerprint(bytes) != t.robot_fingerprint)
+    diags.error(s.robot.loc, "the robot description `" + s.robot.urdf + "` is not the one the table was compiled with",
+                recompile);
+  auto names_agree = [&](const char* what, const std::vector<std::string>& in_table, const std::vector<std::string>& in_scene,
+                         const SrcLoc& loc) {
+    if (in_table == in_scene) return;
+    diags.error(loc, std::string("the table's ") + what + " (" + join(in_table) + ") are not the scene's (" + join(in_scene) + ")",
+                recompile);
+  };
+  std::vector<std::string> names;
+  for (const Object& o : s.objects) names.push_back(o.name);
+  names_agree("objects", t.objects, names, s.objects.empty() ? top : s.objects.front().loc);
+  names.clear();
+  for (const Location& l : s.locations) names.push_back(l.name);
+  names_agree("locations", t.locations, names, s.locations.empty() ? top : s.locations.front().loc);
+  names.clear();
+  for (const Grasp& g : s.grasps) names.push_back(g.name);
+  names_agree("grasps", t.grasps, names, s.grasps.empty() ? top : s.grasps.front().loc);
+  if (t.dof != s.robot.joints.size())
+    diags.error(s.robot.loc, "the table is for " + std::to_string(t.dof) + " joints, the scene's robot has " +
+                                 std::to_string(s.robot.joints.size()),
+                recompile);
+  if (!t.joints.empty()) {
+    names.clear();
+    for (const rt::JointInfo& j : t.joints) names.push_back(j.name);
+    names_agree("joints", names, s.robot.joints, s.robot.loc);
+  }
+  if (diags.has_errors()) return finish(nullptr);
+
+  // The world, as the compiler built it for this table.
+  WorldOptions wopts;
+  for (const auto& [k, v] : t.parameters) {
+    if (k != kElseExcluded) continue;
+    auto xs = decode_else_excluded(v);
+    if (!xs) {
+      diags.error(top, std::string("the table parameter `") + kElseExcluded + "` is malformed: `" + v + "`",
+                  "recompile the table with rsc compile");
+      return finish(nullptr);
+    }
+    wopts.else_excluded = std::move(*xs);
+  }
+  impl->world = World::build(s, diags, wopts);
+  if (!impl->world) return finish(nullptr);
+  const World& w = *impl->world;
+  if (w.dof() != t.dof || max_norm(w.home(), t.home) > kSame)
+    diags.error(s.robot.loc, "the robot's home configuration is not the table's", recompile);
+  const std::uint32_t L = w.num_locations();
+  if (t.location_geom.size() == L) {
+    for (std::uint32_t l = 0; l < L; ++l) {
+      const rt::PlaceGeom& g = t.location_geom[l];
+      const Eigen::Isometry3d a = iso(g.xyz, g.quat), &b = w.position_pose(l);
+      if ((a.translation() - b.translation()).norm() > kSame ||
+          Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle() > kSame)
+        diags.error(s.locations[l].loc, "location `" + s.locations[l].name + "` is not where the table has it", recompile);
+    }
+  }
+  const std::uint32_t S = w.num_positions() - L;
+  if (S != t.else_samples.size()) {
+    diags.error(s.else_region ? s.else_region->loc : top,
+                "the world has " + std::to_string(S) + " Else samples, the table " + std::to_string(t.else_samples.size()),
+                recompile);
+  } else {
+    for (std::uint32_t k = 0; k < S; ++k) {
+      const Eigen::Vector3d b = w.position_pose(L + k).translation();
+      const auto& x = t.else_samples[k].xyz;
+      if ((Eigen::Vector3d(x[0], x[1], x[2]) - b).norm() > kSame) {
+        diags.error(s.else_region ? s.else_region->loc : top,
+                    "Else sample " + std::to_string(k) + " is not where the table has it", recompile);
+        break;
+      }
+    }
+  }
+  if (diags.has_errors()) return finish(nullptr);
+  impl->checker = w.make_checker();
+  impl->metric = motion::CostMetric::from(s.costs);
+  impl->resolution = s.planner.resolution > 0 ? s.planner.resolution : 0.01;
+  impl->milestones = static_cast<std::size_t>(options.milestones > 0 ? options.milestones : std::min(s.planner.milestones, 1000));
+  return finish(std::unique_ptr<Planner>(new Planner(std::move(impl))));
+}
+
+PlanResult Planner::plan_to(const std::vector<double>& target, const WorldState& observed) {
+  Impl& m = *impl_;
+  motion::ObservedObjects obs;
+  std::string why;
+  if (!m.observed(observed, -1, obs, why)) return m.bad(why);
+  return m.plan_to(target, observed.joints, obs, "plan_to");
+}
+
+PlanResult Planner::plan(const rt::Decision& d, const WorldState& observed) {
+  Impl& m = *impl_;
+  const rt::StrategyTable& t = *m.table;
+  const std::string name = d.name.empty() ? std::string("the decision") : d.name;
+  if (d.status != rt::DecisionStatus::NeedsPlanning || d.plan.kind == rt::PlanKind::None)
+    return m.bad(name + ": the decision does not ask for planning (status " + rt::to_string(d.status) + ")");
+  const rt::Action& a = d.action;
+  if (a.kind != rt::ActionKind::Transit && a.kind != rt::ActionKind::Transfer)
+    return m.bad(name + ": only transit and transfer actions have motions to plan");
+  if (a.object >= t.objects.size() || a.grasp >= t.grasps.size() || d.plan.object != a.object || d.plan.grasp != a.grasp)
+    return m.bad(name + ": the planning request's object or grasp is not the action's");
+  motion::ObservedObjects obs;
+  std::string why;
+  if (!m.observed(observed, a.kind == rt::ActionKind::Transfer ? static_cast<int>(a.grasp) : -1, obs, why))
+    return m.bad(name + ": " + why);
+  const int i = static_cast<int>(a.object);
+  const int g = static_cast<int>(a.grasp);
+  if (a.kind == rt::ActionKind::Transit && obs.held >= 0)
+    return m.bad(name + ": a transit needs the hand empty, the observation holds " + t.objects[static_cast<std::size_t>(obs.held)]);
+  if (a.kind == rt::ActionKind::Transfer && (obs.held != i || obs.grasp != g))
+    return m.bad(name + ": a transfer needs " + t.objects[a.object] + " held with " + t.grasps[a.grasp]);
+  const World& w = *m.world;
+
+  switch (d.plan.kind) {
+    case rt::PlanKind::None: break;
+    case rt::PlanKind::Target: {
+      if (a.kind != rt::ActionKind::Transit) {
+        if (d.plan.target.empty()) return m.bad(name + ": a Target request for a transfer needs plan.target");
+        return m.plan_to({d.plan.target.begin(), d.plan.target.end()}, observed.joints, obs, name);
+      }
+      if (!w.shape_grasp_applies(w.object_shape(i), g))
+        return m.bad(name + ": grasp " + t.grasps[a.grasp] + " does not apply to " + t.objects[a.object]);
+      const std::string at = motion::object_at(w, obs, i);
+      std::vector<double> target;
+      if (!d.plan.target.empty()) {  // the table's canonical pre-grasp: check the primitive where the object is
+        target.assign(d.plan.target.begin(), d.plan.target.end());
+        if (target.size() != m.dof()) return m.bad(name + ": plan.target has the wrong size");
+        std::string who;
+        if (!motion::approach_ok(w, *m.checker, obs, i, g, target, why, &who)) {
+          PlanResult r;
+          r.status = PlanStatus::ApproachCollides;
+          r.target = target;
+          r.blocked_by = who;
+          r.reason = name + ": " + t.grasps[a.grasp] + " grasp of " + at + " is infeasible: " + why;
+          return r;
+        }
+      } else {  // the pre-grasp at the observed pose, computed now (paper Sec. V-B)
+        bool no_ik = false;
+        std::string who;
+        std::optional<Config> pre = motion::runtime_pregrasp(w, *m.checker, obs, i, g, why, &no_ik, &who);
+        if (!pre) {
+          PlanResult r;
+          r.status = no_ik ? PlanStatus::NoIk : PlanStatus::ApproachCollides;
+          r.blocked_by = who;
+          r.reason = name + ": " + t.grasps[a.grasp] + " grasp of " + at + " is infeasible: " + why;
+          return r;
+        }
+        target = std::move(*pre);
+      }
+      PlanResult r = m.plan_to(target, observed.joints, obs, name);
+      if (r.ok()) r.reason += " (the " + t.grasps[a.grasp] + " pre-grasp of " + at + ")";
+      return r;
+    }
+    case rt::PlanKind::Connect: {
+      // Plan to the witness's start and follow it when it is free in the observed world;
+      // otherwise (or when no path reaches its start) plan straight to the target.
+      std::string witness_note;
+      if (!d.motion.empty()) {
+        const std::vector<std::vector<double>> wp(d.motion.begin(), d.motion.end());
+        std::string hit;
+        for (std::size_t k = 0; k + 1 < wp.size() && hit.empty(); ++k)
+          hit = motion::culprit(w, *m.checker, obs, wp[k].data(), wp[k + 1].data(), m.resolution / 4);
+        if (wp.size() == 1) hit = motion::culprit(w, *m.checker, obs, wp[0].data(), wp[0].data(), m.resolution / 4);
+        if (hit.empty()) {
+          PlanResult r = m.plan_to(wp.front(), observed.joints, obs, name);
+          if (r.ok()) {
+            r.connect_waypoints = r.path.size();
+            r.path.insert(r.path.end(), wp.begin() + 1, wp.end());
+            r.target = wp.back();
+            r.cost = m.cost(r.path);
+            r.reason = name + ": a connecting motion of " + std::to_string(r.connect_waypoints) +
+                       " waypoints to the witness's start, then the witness (" + std::to_string(wp.size()) +
+                       " waypoints) to " + m.describe_target(r.target) + ", cost " + fmt(r.cost);
+            return r;
+          }
+          if (d.plan.target.empty()) return r;
+          witness_note = " (no path to the witness's start: " + r.reason + ")";
+        } else {
+          witness_note = " (the witness collides with " + hit + ")";
+          if (d.plan.target.empty()) {
+            PlanResult r;
+            r.status = PlanStatus::TargetCollides;
+            r.blocked_by = hit;
+            r.reason = name + ": the witness motion collides in the observed world with " + hit +
+                       " and the request has no target to plan to";
+            return r;
+          }
+        }
+      }
+      if (d.plan.target.empty()) return m.bad(name + ": a Connect request needs a motion or plan.target");
+      PlanResult r = m.plan_to({d.plan.target.begin(), d.plan.target.end()}, observed.joints, obs, name);
+      r.reason += witness_note;
+      return r;
+    }
+  }
+  return m.bad(name + ": unknown planning request");
+}
+
+std::optional<Pose> Planner::pregrasp_tcp(std::uint32_t object, std::uint32_t grasp, const rt::ObjPose& pose) const {
+  const Impl& m = *impl_;
+  if (object >= static_cast<std::uint32_t>(m.n()) || grasp >= m.world->num_grasps()) return std::nullopt;
+  return pose_of(motion::pregrasp_tcp_at(*m.world, iso(pose.xyz, pose.quat), static_cast<int>(grasp)));
+}
+
+std::optional<Pose> Planner::tcp(const std::vector<double>& q) const {
+  if (q.size() != impl_->dof() || !finite(q)) return std::nullopt;
+  return pose_of(impl_->world->fk(q));
+}
+
+}  // namespace rsc::planning
