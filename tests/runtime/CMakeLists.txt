@@ -15,8 +15,14 @@ set(_rsc_rt_flags "")
 if(RSC_SANITIZE)
   set(_rsc_rt_flags "-fsanitize=address,undefined")
 endif()
+# With the planning library: it is installed too and the planning controller runs on the
+# arch table compiled by `rsc`.
+set(_rsc_planning_args "")
+if(TARGET rsc_planning AND TARGET rsc)
+  set(_rsc_planning_args -DRSC=$<TARGET_FILE:rsc>)
+endif()
 add_test(NAME runtime.installed_controller
-  COMMAND ${CMAKE_COMMAND}
+  COMMAND ${CMAKE_COMMAND} ${_rsc_planning_args}
     -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSRC_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
     -DSAMPLE=$<TARGET_FILE:rsc_runtime_sample> -DGENERATOR=${CMAKE_GENERATOR}

@@ -1,7 +1,9 @@
 # Installs the runtime from the build tree into a temporary prefix, builds
 # examples/controller against it with find_package(rsc), and runs it on a sample table.
 # Variables: BUILD_DIR, SRC_DIR, WORK_DIR, SAMPLE (the sample-table writer), GENERATOR,
-# CXX, CC, CXX_FLAGS, PY (the Python interpreter; empty: no Python bindings in this build).
+# CXX, CC, CXX_FLAGS, PY (the Python interpreter; empty: no Python bindings in this build),
+# RSC (the rsc tool; given when the planning library is built: its component is installed
+# too, and the planning controller runs on examples/arch.rscene compiled by it).
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 function(run)
@@ -17,6 +19,13 @@ foreach(f include/rsc_runtime.h include/rsc/executive.hpp include/rsc/strategy_t
     message(FATAL_ERROR "not installed: ${f}")
   endif()
 endforeach()
+if(RSC)
+  run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix --component rsc_planning)
+  file(GLOB_RECURSE planning_lib ${WORK_DIR}/prefix/*/librsc_planning.so)
+  if(NOT EXISTS ${WORK_DIR}/prefix/include/rsc/planning.hpp OR NOT planning_lib)
+    message(FATAL_ERROR "the planning component is not installed (rsc/planning.hpp, librsc_planning.so)")
+  endif()
+endif()
 file(GLOB_RECURSE cfg ${WORK_DIR}/prefix/*/rscConfig.cmake)
 if(NOT cfg)
   message(FATAL_ERROR "rscConfig.cmake not installed")
@@ -42,6 +51,28 @@ foreach(want "first decision ok" "human moved 1 object" "result: done")
     message(FATAL_ERROR "C controller output lacks '${want}'")
   endif()
 endforeach()
+# The planning controller (rsc::planning from the installed package) on the arch: black
+# left by a human at an Else pose that is no sample, turned, and the arm off home.
+if(RSC)
+  if(NOT EXISTS ${WORK_DIR}/build/controller_planning)
+    message(FATAL_ERROR "find_package(rsc COMPONENTS planning) did not give rsc::planning")
+  endif()
+  run(${RSC} compile ${SRC_DIR}/examples/arch.rscene -o ${WORK_DIR}/arch -q)
+  run(${WORK_DIR}/build/controller_planning ${WORK_DIR}/arch/arch.rstrat ${SRC_DIR}/examples/arch.rscene
+      black 0.35 -0.41 0.4 0.1)
+  message("${LAST_OUT}")
+  foreach(want "needs planning (target): ok" "needs planning (connect): ok" "result: done")
+    string(FIND "${LAST_OUT}" "${want}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "planning controller output lacks '${want}'")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${WORK_DIR}/build/controller_planning ${WORK_DIR}/arch/arch.rstrat
+                  ${SRC_DIR}/examples/line.rscene RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR NOT err MATCHES "line.rscene:1:1: error: the table was compiled from another scene")
+    message(FATAL_ERROR "a table with another scene's was not refused: ${rc} ${err}")
+  endif()
+endif()
 # A pure C project (LANGUAGES C only) links the installed package with the C linker.
 run(${CMAKE_COMMAND} -S ${SRC_DIR}/tests/runtime/c_consumer -B ${WORK_DIR}/build_c -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_C_COMPILER=${CC} -DRSC_EXAMPLES_DIR=${SRC_DIR}/examples

@@ -222,7 +222,7 @@ struct Planner::Impl {
     for (const rt::GraspConfig& c : t.grasp_configs)
       if (max_norm(target, c.q) <= kSame) {
         const std::uint32_t L = static_cast<std::uint32_t>(t.locations.size());
-        return "the " + t.grasps[c.grasp] + " pre-grasp of " +
+        return "the " + t.grasps[c.grasp] + (c.position < L ? " pre-grasp (pre-place) of " : " pre-grasp of ") +
                (c.position < L ? "location " + t.locations[c.position] : "Else sample " + std::to_string(c.position - L));
       }
     return "the target configuration";
