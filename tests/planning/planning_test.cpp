@@ -308,6 +308,65 @@ TEST_F(PlanningTest, ConnectFromAnArmJustOffHome) {
   EXPECT_EQ(ex.next().status, rt::DecisionStatus::Ok);
 }
 
+TEST_F(PlanningTest, ClosedLoopEpisodeWithEveryPlannedMotionChecked) {
+  // black left turned at an off-sample Else pose, the arm off home: the whole task is played
+  // with a perfect robot; every planned motion (free hand and holding) is checked
+  // independently, and the task completes.
+  const int black = object("black");
+  rt::Executive ex(table_);
+  rt::ContinuousObs o = start();
+  o.objects[static_cast<std::size_t>(black)] = off_sample(0.4);
+  o.joints[0] += 0.1;
+  int planned = 0, planned_holding = 0;
+  bool runtime_at = false, done = false;
+  for (int step = 0; step < 30 && !done; ++step) {
+    if (runtime_at) {  // the hand at a run-time pre-grasp: γ says ELSE, the executive has AT
+      std::optional<rt::AbstractState> v = ex.classify(o, nullptr);
+      ASSERT_TRUE(v);
+      v->ee = ex.state().ee;
+      ASSERT_TRUE(ex.observe_state(*v).ok);
+    } else {
+      ASSERT_TRUE(ex.observe_continuous(o).ok);
+    }
+    const rt::Decision& d = ex.next();
+    std::vector<std::vector<double>> motion(d.motion.begin(), d.motion.end());
+    bool at = false;
+    switch (d.status) {
+      case rt::DecisionStatus::Done: done = true; continue;
+      case rt::DecisionStatus::Ok: break;
+      case rt::DecisionStatus::NeedsPlanning: {
+        const PlanResult r = planner_->plan(d, o);
+        check_path(r, o);
+        ++planned;
+        if (o.held_object >= 0) ++planned_holding;
+        at = d.plan.kind == rt::PlanKind::Target && d.plan.target.empty();
+        if (at) check_pregrasp(r, o.objects[d.plan.object], static_cast<int>(d.plan.grasp));
+        motion = r.path;
+        break;
+      }
+      case rt::DecisionStatus::NotGuaranteed:
+      case rt::DecisionStatus::NoAction:
+      case rt::DecisionStatus::NoProgress: FAIL() << d.name << ": " << rt::to_string(d.status) << ": " << d.reason;
+    }
+    const rt::Action& a = d.action;
+    switch (a.kind) {
+      case rt::ActionKind::Transit:
+      case rt::ActionKind::Transfer: o.joints = motion.back(); break;
+      case rt::ActionKind::Grab: o.held_object = static_cast<int>(a.object), o.held_grasp = static_cast<int>(a.grasp); break;
+      case rt::ActionKind::Drop:
+        o.objects[a.object] = {t().location_geom[a.location].xyz, t().location_geom[a.location].quat};
+        o.held_object = o.held_grasp = -1;
+        break;
+    }
+    runtime_at = at || (runtime_at && a.kind != rt::ActionKind::Grab);
+    if (at) ex.action_done();
+  }
+  EXPECT_TRUE(done);
+  EXPECT_GE(planned, 3) << "connect from off home, target for black, connect holding black";
+  EXPECT_GE(planned_holding, 1);
+  EXPECT_EQ(planner_->roadmaps_built(), 2u) << "the free hand and black held with top";
+}
+
 TEST_F(PlanningTest, Deterministic) {
   rt::Executive ex(table_);
   rt::ContinuousObs o = start();
