@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -111,6 +112,7 @@ const char* to_string(PlanStatus s) {
     case PlanStatus::StartCollides: return "start collides";
     case PlanStatus::TargetCollides: return "target collides";
     case PlanStatus::NoPath: return "no path";
+    case PlanStatus::Internal: return "internal error";
   }
   return "?";
 }
@@ -284,8 +286,10 @@ const rt::StrategyTable& Planner::table() const { return *impl_->table; }
 const PlannerOptions& Planner::options() const { return impl_->opt; }
 std::size_t Planner::roadmaps_built() const { return impl_->roadmaps.size(); }
 
-std::unique_ptr<Planner> Planner::load(const std::string& scene_path, std::shared_ptr<const rt::StrategyTable> table,
-                                       std::string* diag_out, const PlannerOptions& options) {
+namespace {
+std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_ptr<const rt::StrategyTable> table,
+                                   std::string* diag_out, const PlannerOptions& options,
+                                   const std::function<std::unique_ptr<Planner>(std::unique_ptr<Planner::Impl>)>& make) {
   Diagnostics diags;
   SourceMap sources;
   auto finish = [&](std::unique_ptr<Planner> p) {
@@ -305,7 +309,7 @@ std::unique_ptr<Planner> Planner::load(const std::string& scene_path, std::share
     diags.error({scene_path, 0, 0}, "bad planner options: milestones must be >= 0 and max_searches > 0");
     return finish(nullptr);
   }
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<Planner::Impl>();
   impl->table = table;
   impl->opt = options;
   impl->scene = load_scene(scene_path, impl->fm, diags, sources);
@@ -399,10 +403,47 @@ std::unique_ptr<Planner> Planner::load(const std::string& scene_path, std::share
   impl->metric = motion::CostMetric::from(s.costs);
   impl->resolution = s.planner.resolution > 0 ? s.planner.resolution : 0.01;
   impl->milestones = static_cast<std::size_t>(options.milestones > 0 ? options.milestones : std::min(s.planner.milestones, 1000));
-  return finish(std::unique_ptr<Planner>(new Planner(std::move(impl))));
+  return finish(make(std::move(impl)));
+}
+}  // namespace
+
+// No exception crosses the API: a failure of a library underneath (out of memory, say)
+// becomes a diagnostic or the status Internal.
+std::unique_ptr<Planner> Planner::load(const std::string& scene_path, std::shared_ptr<const rt::StrategyTable> table,
+                                       std::string* diag_out, const PlannerOptions& options) {
+  try {
+    return load_impl(scene_path, std::move(table), diag_out, options, [](std::unique_ptr<Impl> impl) {
+      return std::unique_ptr<Planner>(new Planner(std::move(impl)));
+    });
+  } catch (const std::exception& e) {
+    if (diag_out) *diag_out = scene_path + ": error: internal error while loading the planner: " + e.what() + "\n";
+    return nullptr;
+  }
 }
 
+namespace {
+template <class F>
+PlanResult guarded(F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    PlanResult r;
+    r.status = PlanStatus::Internal;
+    r.reason = std::string("internal error: ") + e.what();
+    return r;
+  }
+}
+}  // namespace
+
 PlanResult Planner::plan_to(const std::vector<double>& target, const WorldState& observed) {
+  return guarded([&] { return plan_to_impl(target, observed); });
+}
+
+PlanResult Planner::plan(const rt::Decision& d, const WorldState& observed) {
+  return guarded([&] { return plan_impl(d, observed); });
+}
+
+PlanResult Planner::plan_to_impl(const std::vector<double>& target, const WorldState& observed) {
   Impl& m = *impl_;
   motion::ObservedObjects obs;
   std::string why;
@@ -410,7 +451,7 @@ PlanResult Planner::plan_to(const std::vector<double>& target, const WorldState&
   return m.plan_to(target, observed.joints, obs, "plan_to");
 }
 
-PlanResult Planner::plan(const rt::Decision& d, const WorldState& observed) {
+PlanResult Planner::plan_impl(const rt::Decision& d, const WorldState& observed) {
   Impl& m = *impl_;
   const rt::StrategyTable& t = *m.table;
   const std::string name = d.name.empty() ? std::string("the decision") : d.name;

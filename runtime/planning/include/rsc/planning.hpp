@@ -62,9 +62,12 @@ enum class PlanStatus : std::uint8_t {
   TargetCollides = 5,
   /// The roadmap has no collision-free path from the joints to the target.
   NoPath = 6,
+  /// A library underneath failed (e.g. out of memory): `reason` has its message.
+  Internal = 7,
 };
 
-/// "ok", "bad request", "no IK", "approach collides", "start collides", "target collides", "no path".
+/// "ok", "bad request", "no IK", "approach collides", "start collides", "target collides",
+/// "no path", "internal error".
 const char* to_string(PlanStatus s);
 
 /// A planned motion.
@@ -137,6 +140,8 @@ class Planner {
 
  private:
   explicit Planner(std::unique_ptr<Impl> impl);
+  PlanResult plan_impl(const rt::Decision& decision, const WorldState& observed);
+  PlanResult plan_to_impl(const std::vector<double>& target, const WorldState& observed);
   std::unique_ptr<Impl> impl_;
 };
 
