@@ -1,5 +1,5 @@
 // The run-time planning library (rsc/planning.hpp) on the paper's arch, compiled the way a
-// controller gets its table (compile_scene writes arch.rstrat, the runtime loads it): the
+// controller gets its table (`rsc compile` writes arch.rstrat, the runtime loads it): the
 // executive is driven until it asks for planning, the planner answers, and the path is
 // checked independently with the compiler's own World built from the scene — starts at the
 // joints, ends where the TCP is at the pre-grasp of the object's observed pose (FK), every
@@ -54,18 +54,21 @@ double max_norm(const std::vector<double>& a, const std::vector<double>& b) {
 class PlanningTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("rsc_planning_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
     Diagnostics diags;
     SourceMap sources;
-    CompileOptions o;
-    o.out_dir = dir_.string();
-    o.threads = 1;
-    o.svg = false;
-    o.abstraction_json = false;
-    const CompileResult r = compile_scene(kArch, o, diags, sources);
-    ASSERT_EQ(r.status, CompileResult::Status::Ok) << diags.render(sources);
-    rt::LoadResult lr = rt::load_table_file((dir_ / "arch.rstrat").string());
+    const fs::path table = fs::path(RSC_PLANNING_TABLE_DIR) / "arch.rstrat";
+    if (!fs::exists(table)) {  // not run by CTest (whose fixture planning.compile_arch made it)
+      dir_ = fs::temp_directory_path() / ("rsc_planning_test_" + std::to_string(::getpid()));
+      fs::remove_all(dir_);
+      CompileOptions o;
+      o.out_dir = dir_.string();
+      o.threads = 1;
+      o.svg = false;
+      o.abstraction_json = false;
+      const CompileResult r = compile_scene(kArch, o, diags, sources);
+      ASSERT_EQ(r.status, CompileResult::Status::Ok) << diags.render(sources);
+    }
+    rt::LoadResult lr = rt::load_table_file(dir_.empty() ? table.string() : (dir_ / "arch.rstrat").string());
     ASSERT_TRUE(lr.ok()) << lr.message;
     table_ = std::make_shared<const rt::StrategyTable>(std::move(lr.table));
     std::string diag;
@@ -86,7 +89,7 @@ class PlanningTest : public ::testing::Test {
     world_.reset();
     scene_.reset();
     table_.reset();
-    fs::remove_all(dir_);
+    if (!dir_.empty()) fs::remove_all(dir_);
   }
 
   static const rt::StrategyTable& t() { return *table_; }
