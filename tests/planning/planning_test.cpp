@@ -408,7 +408,9 @@ TEST_F(PlanningTest, InfeasibleTargetsSayWhy) {
   {  // black out of reach (3 m away): no IK
     rt::ContinuousObs o2 = o;
     o2.objects[static_cast<std::size_t>(black)] = yawed(3.0, -0.45, 0);
-    const PlanResult r = planner_->plan(*d, o2);
+    rt::Decision moved = *d;
+    moved.plan.pose = o2.objects[static_cast<std::size_t>(black)];
+    const PlanResult r = planner_->plan(moved, o2);
     EXPECT_EQ(r.status, PlanStatus::NoIk) << r.reason;
     EXPECT_NE(r.reason.find("no collision-free IK"), std::string::npos) << r.reason;
   }
@@ -450,6 +452,11 @@ TEST_F(PlanningTest, BadRequestsAreRefused) {
   r = planner_->plan(*d, bad);
   EXPECT_EQ(r.status, PlanStatus::BadRequest);
   EXPECT_NE(r.reason.find("hand empty"), std::string::npos) << r.reason;
+  bad = off;  // black moved 5 cm since the decision: a stale request
+  bad.objects[static_cast<std::size_t>(object("black"))].xyz[0] += 0.05;
+  r = planner_->plan(*d, bad);
+  EXPECT_EQ(r.status, PlanStatus::BadRequest);
+  EXPECT_NE(r.reason.find("since the decision"), std::string::npos) << r.reason;
   bad = off;
   bad.joints[1] = 40;
   r = planner_->plan_to(t().home, bad);

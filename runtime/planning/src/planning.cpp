@@ -305,8 +305,9 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
     diags.error({scene_path, 0, 0}, std::string("the strategy table is invalid: ") + msg);
     return finish(nullptr);
   }
-  if (options.milestones < 0 || options.max_searches == 0) {
-    diags.error({scene_path, 0, 0}, "bad planner options: milestones must be >= 0 and max_searches > 0");
+  if (options.milestones < 0 || options.max_searches == 0 || !(options.stale_distance >= 0) || !(options.stale_angle >= 0)) {
+    diags.error({scene_path, 0, 0},
+                "bad planner options: milestones and the stale tolerances must be >= 0, max_searches > 0");
     return finish(nullptr);
   }
   auto impl = std::make_unique<Planner::Impl>();
@@ -484,6 +485,16 @@ PlanResult Planner::plan_impl(const rt::Decision& d, const WorldState& observed)
       if (!w.shape_grasp_applies(w.object_shape(i), g))
         return m.bad(name + ": grasp " + t.grasps[a.grasp] + " does not apply to " + t.objects[a.object]);
       const std::string at = motion::object_at(w, obs, i);
+      {
+        const rt::ObjPose& q = d.plan.pose;
+        const Eigen::Isometry3d asked = iso(q.xyz, q.quat), &seen = obs.frame[static_cast<std::size_t>(i)];
+        const double moved = (asked.translation() - seen.translation()).norm();
+        const double turned = Eigen::AngleAxisd(asked.rotation().transpose() * seen.rotation()).angle();
+        if (!(moved <= m.opt.stale_distance && turned <= m.opt.stale_angle))
+          return m.bad(name + ": " + t.objects[a.object] + " has moved " + fmt(moved) + " m / turned " + fmt(turned) +
+                       " rad since the decision (stale_distance " + fmt(m.opt.stale_distance) +
+                       "): observe and decide again");
+      }
       std::vector<double> target;
       if (!d.plan.target.empty()) {  // the table's canonical pre-grasp: check the primitive where the object is
         target.assign(d.plan.target.begin(), d.plan.target.end());

@@ -42,13 +42,19 @@ struct PlannerOptions {
   std::uint64_t seed = 1;
   /// A* searches of one lazy query at most (then: no path).
   std::size_t max_searches = 400;
+  /// A Target request is stale when the observed object is farther than this (m) from the
+  /// request's `plan.pose`, or turned by more than `stale_angle` (rad): the object moved
+  /// since the decision; observe and decide again (status BadRequest).
+  double stale_distance = 0.02;
+  double stale_angle = 0.2;
 };
 
 /// The outcome of one planning request.
 enum class PlanStatus : std::uint8_t {
   Ok = 0,
   /// The request or the observation does not fit the table: no NeedsPlanning decision, a
-  /// wrong size, a non-finite value, a non-unit quaternion, a held object without a grasp.
+  /// wrong size, a non-finite value, a non-unit quaternion, a held object without a grasp,
+  /// a Target request whose object has moved since the decision.
   BadRequest = 1,
   /// No collision-free inverse-kinematics solution for the pre-grasp at the object's pose.
   NoIk = 2,
