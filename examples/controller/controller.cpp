@@ -10,7 +10,8 @@
 // decision (its joints end at the last waypoint), grab attaches the object to the hand, drop
 // puts it at the location. A NeedsPlanning decision of kind Connect is served with a direct
 // connecting motion (this world has no obstacles; a real controller plans it, e.g. with the
-// planner of `rsc simulate`). Exit 0 when the task is done, 1 otherwise.
+// planning library rsc/planning.hpp: see controller_planning.cpp). Exit 0 when the task is
+// done, 1 otherwise.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
