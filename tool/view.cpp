@@ -21,6 +21,7 @@
 #include "compiler/emit/output.hpp"
 #include "compiler/emit/render.hpp"
 #include "compiler/game/game_emit.hpp"
+#include "compiler/world/world.hpp"
 #include "tool/progress.hpp"
 
 #ifndef RSC_VIEWER_TEMPLATE
@@ -89,25 +90,6 @@ std::string base64(const std::string& in) {
     out += '=';
   }
   return out;
-}
-
-/// Same resolution as the world model's (compiler/world/world.cpp).
-std::string resolve_mesh(const std::string& filename, const std::string& urdf_dir) {
-  std::string f = filename;
-  if (f.rfind("file://", 0) == 0) return f.substr(7);
-  if (f.rfind("package://", 0) == 0) {
-    std::string rest = f.substr(10);
-    auto slash = rest.find('/');
-    rest = slash == std::string::npos ? rest : rest.substr(slash + 1);
-    std::filesystem::path dir(urdf_dir);
-    for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path()) {
-      if (std::filesystem::exists(dir / rest)) return (dir / rest).string();
-      if (dir == dir.parent_path()) break;
-    }
-    return (std::filesystem::path(urdf_dir) / rest).string();
-  }
-  if (!f.empty() && f[0] == '/') return f;
-  return (std::filesystem::path(urdf_dir) / f).lexically_normal().string();
 }
 
 std::string lower_ext(const std::string& path) {
@@ -223,7 +205,7 @@ class ViewBuilder {
       const std::smatch& m = *it;
       const std::string file = m[2].matched ? m[2].str() : m[3].str();
       std::string key;
-      if (!meshes_.add(resolve_mesh(file, urdf_dir), key, error)) return std::nullopt;
+      if (!meshes_.add(resolve_urdf_mesh(file, urdf_dir), key, error)) return std::nullopt;
       rewritten.append(urdf, last, static_cast<std::size_t>(m.position(0)) - last);
       rewritten += "filename=\"" + key + "\"";
       last = static_cast<std::size_t>(m.position(0) + m.length(0));

@@ -243,4 +243,9 @@ class CollisionChecker {
 /// collision parts per link (meshes with file and triangle count), static obstacles.
 [[nodiscard]] std::string describe_world(const World& world);
 
+/// The file a URDF mesh reference names: `file://` and absolute paths as they are, a path
+/// relative to the URDF's directory, and `package://<pkg>/<rest>` as <rest> in that
+/// directory or the nearest of its (up to three) ancestors that has it.
+[[nodiscard]] std::string resolve_urdf_mesh(const std::string& filename, const std::string& urdf_dir);
+
 }  // namespace rsc
