@@ -31,15 +31,6 @@ std::string vec(const double* v, std::size_t n) {
   return out + ")";
 }
 
-std::string join(const std::vector<std::string>& v, std::string_view sep = ", ") {
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) out.append(sep);
-    out += v[i];
-  }
-  return out;
-}
-
 bool identity_rotation(const Pose& p) { return p.quat[0] == 0 && p.quat[1] == 0 && p.quat[2] == 0; }
 
 /// Roll, pitch, yaw (REP 103, the inverse of quat_from_rpy) of a unit quaternion.

@@ -49,6 +49,15 @@ std::string dot_escape(std::string_view s) {
 
 std::string dot_quote(std::string_view s) { return "\"" + dot_escape(s) + "\""; }
 
+std::string join(const std::vector<std::string>& parts, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i) out.append(sep);
+    out += parts[i];
+  }
+  return out;
+}
+
 const char* algorithm_name(PlannerSpec::Algorithm a) {
   switch (a) {
     case PlannerSpec::Algorithm::StartGoal: return "start-goal";

@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "lang/scene.hpp"
 
@@ -26,6 +27,9 @@ namespace rsc {
 [[nodiscard]] std::string dot_quote(std::string_view s);
 /// The same without the surrounding quotes (for labels assembled from several parts).
 [[nodiscard]] std::string dot_escape(std::string_view s);
+
+/// The parts with `sep` between them ("a, b, c").
+[[nodiscard]] std::string join(const std::vector<std::string>& parts, std::string_view sep = ", ");
 
 /// "recursive" | "start-goal", as in the scene's `planner.algorithm`.
 [[nodiscard]] const char* algorithm_name(PlannerSpec::Algorithm a);
