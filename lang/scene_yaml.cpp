@@ -10,7 +10,6 @@
 #include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "lang/pose.hpp"
 #include "lang/text.hpp"
@@ -38,22 +37,13 @@ constexpr double kUnitTolerance = 1e-6;
 }  // namespace
 
 /// A number formatted for messages: shortest form that reads back, at most 10 digits.
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_general(v, 10); }
 
 /// "80000000 bytes (76.3 MiB)" for messages about file sizes.
 std::string bytes(std::uintmax_t n) {
   std::string out = std::to_string(n) + " bytes";
   if (n >= (std::uintmax_t{1} << 20)) {
-    std::ostringstream s;
-    s.setf(std::ios::fixed);
-    s.precision(1);
-    s << static_cast<double>(n) / static_cast<double>(std::uintmax_t{1} << 20);
-    std::string m = s.str();
+    std::string m = format_fixed(static_cast<double>(n) / static_cast<double>(std::uintmax_t{1} << 20), 1);
     if (m.size() > 2 && m.compare(m.size() - 2, 2, ".0") == 0) m.resize(m.size() - 2);
     out += " (" + m + " MiB)";
   }

@@ -15,10 +15,7 @@ namespace {
 
 std::string num(double v) {
   if (std::abs(v) < 5e-7) v = 0;  // rounding noise of rpy -> quaternion -> rpy
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  std::string t = s.str();
+  const std::string t = format_general(v, 6);
   return t == "-0" ? "0" : t;
 }
 

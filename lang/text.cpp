@@ -22,11 +22,15 @@ std::string format_value(double v) {
   return s;
 }
 
-std::string json_number(double v, int digits) {
-  if (!std::isfinite(v)) return "null";
+std::string format_general(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
+}
+
+std::string json_number(double v, int digits) {
+  if (!std::isfinite(v)) return "null";
+  return format_general(v, digits);
 }
 
 std::string json_quote(std::string_view s) {
@@ -48,6 +52,21 @@ std::string dot_escape(std::string_view s) {
 }
 
 std::string dot_quote(std::string_view s) { return "\"" + dot_escape(s) + "\""; }
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
 
 std::string join(const std::vector<std::string>& parts, std::string_view sep) {
   std::string out;

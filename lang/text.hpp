@@ -16,6 +16,9 @@ namespace rsc {
 /// A value or cost for people: at most 3 decimals, trailing zeros dropped, "inf".
 [[nodiscard]] std::string format_value(double v);
 
+/// `v` with `digits` significant digits ("%.*g"): "inf", "-inf", "nan" as printf writes them.
+[[nodiscard]] std::string format_general(double v, int digits = 6);
+
 /// `v` with `digits` significant digits ("%.*g"), for JSON: "null" when not finite.
 [[nodiscard]] std::string json_number(double v, int digits);
 
@@ -27,6 +30,9 @@ namespace rsc {
 [[nodiscard]] std::string dot_quote(std::string_view s);
 /// The same without the surrounding quotes (for labels assembled from several parts).
 [[nodiscard]] std::string dot_escape(std::string_view s);
+
+/// `s` for XML/SVG/HTML text and attribute values: `&`, `<`, `>` and `"` as entities.
+[[nodiscard]] std::string xml_escape(std::string_view s);
 
 /// The parts with `sep` between them ("a, b, c").
 [[nodiscard]] std::string join(const std::vector<std::string>& parts, std::string_view sep = ", ");

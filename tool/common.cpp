@@ -1,5 +1,7 @@
 #include "tool/common.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 
 namespace rsc::tool {
@@ -21,6 +23,28 @@ Exit exit_for(CompileResult::Status status) {
     case CompileResult::Status::OutputError: return Exit::Output;
   }
   return Exit::Internal;
+}
+
+void SceneOverrides::apply(CompileOptions& o) const {
+  if (!algorithm.empty()) o.algorithm = algorithm;
+  o.seed = seed;
+  o.milestones = milestones;
+  o.human_moves = k;
+  o.budget = budget;
+  o.threads = threads;
+}
+
+void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& note) {
+  cmd.add_option("--algorithm", o.algorithm, "Override planner.algorithm: recursive | start-goal" + note)
+      ->check(CLI::IsMember({"recursive", "start-goal"}));
+  cmd.add_option("--seed", o.seed, "Override planner.seed" + note);
+  cmd.add_option("--milestones", o.milestones, "Override planner.milestones" + note)
+      ->check(CLI::Range(1, static_cast<int>(limits::kMaxMilestones)));
+  cmd.add_option("-k,--human-moves", o.k, "Override task.human_moves" + note)
+      ->check(CLI::Range(0, static_cast<int>(limits::kMaxHumanMoves)));
+  cmd.add_option("-E,--budget", o.budget, "Override task.budget" + note)->check(CLI::PositiveNumber);
+  cmd.add_option("-j,--threads", o.threads, "Worker threads (0 = all cores; results do not depend on it)")
+      ->check(CLI::Range(0, 256));
 }
 
 std::shared_ptr<const rt::StrategyTable> load_table(const std::string& path, Exit& exit) {

@@ -3,12 +3,18 @@
 // table with the refusal message. Only tool/ prints.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "compiler/driver/pipeline.hpp"
 #include "lang/diag.hpp"
 #include "rsc/strategy_table.hpp"
+
+namespace CLI {
+class App;
+}
 
 namespace rsc::tool {
 
@@ -22,6 +28,7 @@ enum class Exit : int {
   Output = 5,      ///< an output could not be written
   BadTable = 6,    ///< the runtime's loader refused a .rstrat
   Violations = 7,  ///< `rsc simulate` found violations
+  NoViewer = 8,    ///< `rsc view`: the viewer page template is not available
   Internal = 70,   ///< a bug in rsc
 };
 
@@ -34,6 +41,22 @@ void print_diags(Diagnostics& diags, const SourceMap& sources);
 /// The exit code of a compile status: Ok 0, InputError 1, NotWinning 3, ResourceLimit 4,
 /// OutputError 5.
 [[nodiscard]] Exit exit_for(CompileResult::Status status);
+
+/// The flags that override scene keys, taken by `rsc compile` and `rsc view` with the same
+/// names, ranges and limits (lang/scene.hpp `limits`).
+struct SceneOverrides {
+  std::optional<std::uint64_t> seed;  ///< planner.seed
+  std::optional<int> milestones;      ///< planner.milestones
+  std::optional<int> k;               ///< task.human_moves
+  std::optional<double> budget;       ///< task.budget
+  std::string algorithm;              ///< planner.algorithm; empty: the scene's
+  int threads = -1;                   ///< worker threads; -1: planner.threads
+  /// Puts the given overrides into `o`.
+  void apply(CompileOptions& o) const;
+};
+/// Adds --algorithm, --seed, --milestones, -k/--human-moves, -E/--budget and -j/--threads
+/// to `cmd`; `note` is appended to the help of each override.
+void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& note = "");
 
 /// Loads a strategy table with the runtime's loader. On failure prints why and returns
 /// nullptr with `exit` set: Input when the file cannot be read (missing, unreadable),

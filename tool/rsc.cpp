@@ -157,12 +157,7 @@ struct CompileArgs {
   std::string scene;
   std::string out;
   std::string stop_after;
-  std::string algorithm;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> milestones;
-  std::optional<int> k;
-  std::optional<double> budget;
-  int threads = -1;
+  tool::SceneOverrides overrides;
   bool allow_losing = false;
   bool no_svg = false;
   bool no_abstraction_json = false;
@@ -183,12 +178,7 @@ int view_after_compile(const CompileArgs& a, const std::string& out_dir) {
   tool::ViewArgs v;
   v.input = out_dir;
   v.scene = a.scene;
-  v.seed = a.seed;
-  v.milestones = a.milestones;
-  v.k = a.k;
-  v.budget = a.budget;
-  v.algorithm = a.algorithm;
-  v.threads = a.threads;
+  v.overrides = a.overrides;
   v.quiet = a.quiet;
   return tool::cmd_view(v);
 }
@@ -202,12 +192,7 @@ int cmd_compile(const CompileArgs& a) {
     std::fprintf(stderr, "rsc compile: --stop-after takes `costmap`\n");
     return code(Exit::Usage);
   }
-  if (!a.algorithm.empty()) o.algorithm = a.algorithm;
-  o.seed = a.seed;
-  o.milestones = a.milestones;
-  o.human_moves = a.k;
-  o.budget = a.budget;
-  o.threads = a.threads;
+  a.overrides.apply(o);
   o.allow_losing = a.allow_losing;
   o.svg = !a.no_svg;
   o.abstraction_json = !a.no_abstraction_json;
@@ -280,16 +265,7 @@ int main(int argc, char** argv) {
   comp->add_option("scene", ca.scene, "The .rscene file")->required();
   comp->add_option("-o,--output", ca.out, "Output directory (default out/NAME)");
   comp->add_option("--stop-after", ca.stop_after, "Stop after a stage: costmap")->check(CLI::IsMember({"costmap"}));
-  comp->add_option("--algorithm", ca.algorithm, "Override planner.algorithm: recursive | start-goal")
-      ->check(CLI::IsMember({"recursive", "start-goal"}));
-  comp->add_option("--seed", ca.seed, "Override planner.seed");
-  comp->add_option("--milestones", ca.milestones, "Override planner.milestones")
-      ->check(CLI::Range(1, static_cast<int>(limits::kMaxMilestones)));
-  comp->add_option("-k,--human-moves", ca.k, "Override task.human_moves")
-      ->check(CLI::Range(0, static_cast<int>(limits::kMaxHumanMoves)));
-  comp->add_option("-E,--budget", ca.budget, "Override task.budget")->check(CLI::PositiveNumber);
-  comp->add_option("-j,--threads", ca.threads, "Worker threads (0 = all cores; results do not depend on it)")
-      ->check(CLI::Range(0, 256));
+  tool::add_override_options(*comp, ca.overrides);
   comp->add_flag("--allow-losing", ca.allow_losing, "Write the table even when no winning strategy exists (marked)");
   comp->add_flag("--no-svg", ca.no_svg, "Do not render SVGs");
   comp->add_flag("--no-abstraction-json", ca.no_abstraction_json, "Do not write NAME.abstraction.json");

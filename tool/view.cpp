@@ -22,6 +22,7 @@
 #include "compiler/emit/render.hpp"
 #include "compiler/game/game_emit.hpp"
 #include "compiler/world/world.hpp"
+#include "tool/common.hpp"
 #include "tool/progress.hpp"
 
 #ifndef RSC_VIEWER_TEMPLATE
@@ -33,14 +34,6 @@ namespace rsc::tool {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-enum Exit : int { kOk = 0, kInput = 1, kUsage = 2, kNotWinning = 3, kResource = 4, kOutput = 5, kNoViewer = 8 };
-
-void print_diags(Diagnostics& diags, const SourceMap& sources) {
-  diags.sort();
-  std::string text = diags.render(sources);
-  if (!text.empty()) std::fputs(text.c_str(), stderr);
-}
 
 Json num_or_null(double v) {
   if (!std::isfinite(v)) return nullptr;
@@ -648,14 +641,7 @@ void add_view_options(CLI::App& cmd, ViewArgs& a) {
   cmd.add_option("input", a.input, "A compile output directory (with --scene) or a .rscene scene")->required();
   cmd.add_option("--scene", a.scene, "The scene the directory was compiled from");
   cmd.add_option("-o,--output", a.out, "Directory of NAME.html (default: the input directory, or out/NAME)");
-  cmd.add_option("--seed", a.seed, "Override planner.seed (as given to rsc compile)");
-  cmd.add_option("--milestones", a.milestones, "Override planner.milestones (as given to rsc compile)")
-      ->check(CLI::Range(10, 1000000));
-  cmd.add_option("-k,--human-moves", a.k, "Override task.human_moves (as given to rsc compile)")->check(CLI::Range(0, 1000));
-  cmd.add_option("-E,--budget", a.budget, "Override task.budget (as given to rsc compile)")->check(CLI::PositiveNumber);
-  cmd.add_option("--algorithm", a.algorithm, "Override planner.algorithm (as given to rsc compile)")
-      ->check(CLI::IsMember({"recursive", "start-goal"}));
-  cmd.add_option("-j,--threads", a.threads, "Worker threads (results do not depend on it)")->check(CLI::Range(0, 256));
+  add_override_options(cmd, a.overrides, " (as given to rsc compile)");
   cmd.add_flag("-q,--quiet", a.quiet, "No progress");
 }
 
@@ -671,12 +657,12 @@ int cmd_view(const ViewArgs& a) {
                    "rsc view: %s is a compile output directory; give the scene it was compiled from with --scene SCENE\n"
                    "  (or run `rsc view SCENE`, or `rsc compile SCENE --view`)\n",
                    a.input.c_str());
-      return kUsage;
+      return code(Exit::Usage);
     }
   } else {
     if (!a.scene.empty()) {
       std::fprintf(stderr, "rsc view: --scene is only for a directory input\n");
-      return kUsage;
+      return code(Exit::Usage);
     }
     scene_path = a.input;
   }
@@ -684,16 +670,11 @@ int cmd_view(const ViewArgs& a) {
   std::string terr;
   if (!view_page("/*RSC_VIEW_DATA*/null", "", &terr)) {
     std::fprintf(stderr, "rsc view: %s\n", terr.c_str());
-    return kNoViewer;
+    return code(Exit::NoViewer);
   }
 
   CompileOptions o;
-  if (!a.algorithm.empty()) o.algorithm = a.algorithm;
-  o.seed = a.seed;
-  o.milestones = a.milestones;
-  o.human_moves = a.k;
-  o.budget = a.budget;
-  o.threads = a.threads;
+  a.overrides.apply(o);
   Progress progress(!a.quiet);
   o.progress = [&](std::string_view stage, std::size_t done, std::size_t total) { progress.update(stage, done, total); };
   Diagnostics diags;
@@ -702,7 +683,8 @@ int cmd_view(const ViewArgs& a) {
   progress.finish();
   if (!c->solution) {
     print_diags(diags, sources);
-    return c->status == CompileResult::Status::ResourceLimit ? kResource : kInput;
+    // No strategy: the compile failed (a status of Ok here would be a bug).
+    return code(c->status == CompileResult::Status::Ok ? Exit::Internal : exit_for(c->status));
   }
   const std::string stem = safe_stem(c->scene->name);
   if (input_is_dir) {
@@ -713,7 +695,7 @@ int cmd_view(const ViewArgs& a) {
     if (!read_file(sj, on_disk)) {
       std::fprintf(stderr, "rsc view: %s: cannot read the strategy; is %s the output of `rsc compile %s`?\n", sj.c_str(),
                    dir.c_str(), scene_path.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
     if (on_disk != strategy_to_json(*c->solution)) {
       std::fprintf(stderr,
@@ -721,19 +703,19 @@ int cmd_view(const ViewArgs& a) {
                    "  hint: pass rsc view the options the directory was compiled with (--seed, --milestones, -k, -E, "
                    "--algorithm), or recompile it\n",
                    sj.c_str(), scene_path.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
   }
   std::string err;
   const std::string data = view_data_json(*c, &err);
   if (data.empty()) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
-    return kInput;
+    return code(Exit::Input);
   }
   auto page = view_page(data, c->scene->name, &err);
   if (!page) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
-    return kNoViewer;
+    return code(Exit::NoViewer);
   }
   const std::string out_dir = !a.out.empty() ? a.out : input_is_dir ? dir : "out/" + stem;
   OutputSet set(out_dir);
@@ -741,12 +723,12 @@ int cmd_view(const ViewArgs& a) {
   Diagnostics wd;
   if (!set.commit(wd)) {
     print_diags(wd, sources);
-    return kOutput;
+    return code(Exit::Output);
   }
   if (!a.quiet) {
     for (const std::string& p : set.paths()) std::printf("  wrote %s\n", p.c_str());
   }
-  return c->solution->winning ? kOk : kNotWinning;
+  return c->solution->winning ? code(Exit::Ok) : code(Exit::NotWinning);
 }
 
 }  // namespace rsc::tool

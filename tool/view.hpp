@@ -4,13 +4,10 @@
 // with values, the witness motions, the DFA and the cost map.
 #pragma once
 
-#include <cstdint>
 #include <optional>
 #include <string>
 
-namespace CLI {
-class App;
-}
+#include "tool/common.hpp"
 
 namespace rsc {
 struct Compiled;
@@ -22,12 +19,7 @@ struct ViewArgs {
   std::string input;  ///< a compile output directory (then --scene) or a .rscene
   std::string scene;  ///< the scene a directory was compiled from
   std::string out;    ///< output directory (default: the input directory, or out/NAME)
-  std::optional<std::uint64_t> seed;
-  std::optional<int> milestones;
-  std::optional<int> k;
-  std::optional<double> budget;
-  std::string algorithm;
-  int threads = -1;
+  SceneOverrides overrides;  ///< as given to `rsc compile`
   bool quiet = false;
 };
 void add_view_options(CLI::App& cmd, ViewArgs& args);

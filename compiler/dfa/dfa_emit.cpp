@@ -9,44 +9,10 @@
 #include <optional>
 #include <set>
 
+#include "lang/text.hpp"
+
 namespace rsc {
 namespace {
-
-void json_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  out += '"';
-}
-
-void dot_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (ch == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += ch;
-  }
-  out += '"';
-}
 
 std::string trim(std::string_view s) {
   std::string out;
@@ -257,20 +223,6 @@ std::string wrap(const std::string& text, std::size_t width) {
   return out;
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<Cube> minimise_guard(const std::vector<Cube>& cubes) {
@@ -300,7 +252,7 @@ std::string dfa_to_json(const Dfa& dfa) {
   std::string out = "{\"format\":\"rsc-dfa/1\",\"atoms\":[";
   for (std::size_t i = 0; i < dfa.atoms.size(); ++i) {
     if (i > 0) out += ',';
-    json_string(out, dfa.atoms[i]);
+    out += json_quote(dfa.atoms[i]);
   }
   out += "],\"initial\":" + std::to_string(dfa.initial) + ",\"accepting\":[";
   bool first = true;
@@ -315,7 +267,7 @@ std::string dfa_to_json(const Dfa& dfa) {
     const DfaEdge& e = dfa.edges[i];
     out += i > 0 ? ",\n" : "\n";
     out += "{\"src\":" + std::to_string(e.src) + ",\"dst\":" + std::to_string(e.dst) + ",\"guard\":";
-    json_string(out, e.guard);
+    out += json_quote(e.guard);
     out += '}';
   }
   out += dfa.edges.empty() ? "]}\n" : "\n]}\n";
@@ -351,9 +303,9 @@ std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
     }
   }
   std::string out = "digraph ";
-  dot_string(out, title.empty() ? std::string("dfa") : title);
+  out += dot_quote(title.empty() ? std::string("dfa") : title);
   out += " {\n  rankdir=TB;\n  labelloc=t;\n  label=";
-  dot_string(out, title);
+  out += dot_quote(title);
   out += ";\n  node [shape=circle, fontname=\"Helvetica\"];\n  edge [fontname=\"Helvetica\", fontsize=10];\n";
   out += "  __start [shape=point, width=0.1, label=\"\"];\n";
   const int sink = dfa.sink();
@@ -367,7 +319,7 @@ std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
   for (std::size_t i = 0; i < dfa.edges.size(); ++i) {
     const DfaEdge& e = dfa.edges[i];
     out += "  " + std::to_string(e.src) + " -> " + std::to_string(e.dst) + " [label=";
-    dot_string(out, label[i]);
+    out += dot_quote(label[i]);
     if (static_cast<int>(e.dst) == sink) out += ", color=grey50, fontcolor=grey40";
     out += "];\n";
   }
@@ -376,7 +328,7 @@ std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
            "<TR><TD><B>edge</B></TD><TD><B>from → to</B></TD><TD ALIGN=\"LEFT\"><B>guard</B></TD></TR>";
     for (std::size_t k = 0; k < tabled.size(); ++k) {
       const DfaEdge& e = dfa.edges[tabled[k]];
-      std::string g = html_escape(wrap(text[tabled[k]], 70));
+      std::string g = xml_escape(wrap(text[tabled[k]], 70));
       std::string cell;
       for (char c : g) cell += c == '\n' ? std::string("<BR ALIGN=\"LEFT\"/>") : std::string(1, c);
       out += "<TR><TD>e" + std::to_string(k + 1) + "</TD><TD>" + std::to_string(e.src) + " → " + std::to_string(e.dst) +

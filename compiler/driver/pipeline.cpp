@@ -74,9 +74,7 @@ bool spoil_traps_free_hand_in_else(const GameSolution& sol) {
 
 /// "(0.312, -0.447)": the x, y of a pose, for messages.
 std::string xy_text(const Eigen::Isometry3d& pose) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%.3f, %.3f)", pose.translation().x(), pose.translation().y());
-  return buf;
+  return "(" + format_fixed(pose.translation().x(), 3) + ", " + format_fixed(pose.translation().y(), 3) + ")";
 }
 
 
@@ -130,9 +128,8 @@ CompileResult::Status failure_status(const Diagnostics& diags) {
 std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs) {
   std::string s;
   for (const auto& x : xs) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s%.17g,%.17g,%.17g", s.empty() ? "" : ";", x[0], x[1], x[2]);
-    s += buf;
+    s += (s.empty() ? "" : ";") + format_general(x[0], 17) + "," + format_general(x[1], 17) + "," +
+         format_general(x[2], 17);
   }
   return s;
 }

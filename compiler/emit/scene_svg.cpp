@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "compiler/world/world_impl.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
@@ -16,25 +16,7 @@ namespace {
 
 using P2 = std::array<double, 2>;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", std::abs(v) < 0.05 ? 0.0 : v);
-  return buf;
-}
-
-std::string esc(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string num(double v) { return format_fixed(std::abs(v) < 0.05 ? 0.0 : v, 1); }
 
 // Convex hull (Andrew's monotone chain), counter-clockwise.
 std::vector<P2> hull(std::vector<P2> pts) {
@@ -154,9 +136,9 @@ std::string scene_to_svg(const World& world, const SceneSvgMotion* motion) {
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
     << "\" viewBox=\"0 0 " << num(width) << " " << num(height) << "\" font-family=\"Helvetica, sans-serif\" font-size=\"11\">\n";
   s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"20\" y=\"22\" font-size=\"15\">" << esc(sc.name) << ": top view (x →, y ↑) and side view (x →, z ↑, seen along +y)"
+  s << "<text x=\"20\" y=\"22\" font-size=\"15\">" << xml_escape(sc.name) << ": top view (x →, y ↑) and side view (x →, z ↑, seen along +y)"
     << "</text>\n";
-  if (motion != nullptr) s << "<text x=\"20\" y=\"40\">swept volume of " << esc(motion->caption) << "</text>\n";
+  if (motion != nullptr) s << "<text x=\"20\" y=\"40\">swept volume of " << xml_escape(motion->caption) << "</text>\n";
   for (const View* v : {&top, &side}) {
     const bool is_top = v == &top;
     const double pw = (hi.x() - lo.x()) * scale;
@@ -249,7 +231,7 @@ std::string scene_to_svg(const World& world, const SceneSvgMotion* motion) {
       }
       const std::string name = is_else ? "else " + std::to_string(p - w.num_locations + 1) : sc.locations[p].name;
       if (is_top) {
-        s << "<text x=\"" << num(c[0] + 6) << "\" y=\"" << num(c[1] + 12) << "\" fill=\"" << colour << "\">" << esc(name)
+        s << "<text x=\"" << num(c[0] + 6) << "\" y=\"" << num(c[1] + 12) << "\" fill=\"" << colour << "\">" << xml_escape(name)
           << "</text>\n";
       }
       for (std::size_t g = 0; g < sc.grasps.size(); ++g) {

@@ -2,7 +2,6 @@
 #include "compiler/game/missing.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "compiler/game/game.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
@@ -20,11 +20,7 @@ namespace {
 
 constexpr std::size_t kMaxPairs = 2'000'000;
 
-std::string cost_text(double c) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", c);
-  return buf;
-}
+std::string cost_text(double c) { return format_fixed(c, 3); }
 
 }  // namespace
 

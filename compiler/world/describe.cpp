@@ -1,18 +1,14 @@
 // describe_world: the world summary `rsc check` prints.
-#include <cstdio>
 #include <sstream>
 
 #include "compiler/world/world_impl.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_general(v, 6); }
 
 const char* type_name(JointInfo::Type t) {
   switch (t) {

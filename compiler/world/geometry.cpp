@@ -4,13 +4,12 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <mutex>
-#include <sstream>
 
 #include "compiler/world/world_impl.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
@@ -50,11 +49,7 @@ void collect(const aiScene* sc, const aiNode* node, const aiMatrix4x4& parent, c
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(sc, node->mChildren[c], m, scale, verts, tris, depth + 1, cap);
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_general(v, 6); }
 
 }  // namespace
 

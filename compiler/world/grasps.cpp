@@ -4,9 +4,9 @@
 // why a location cannot be used.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "compiler/world/build_steps.hpp"
+#include "lang/text.hpp"
 
 namespace rsc {
 
@@ -51,8 +51,8 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
     target.translation() = (1 - t) * a.translation() + t * b.translation();
     target.linear() = qa.slerp(t, qb).toRotationMatrix();
     Config next = q;
-    char at[96];
-    std::snprintf(at, sizeof at, "at step %d of %d of the approach (%.1f cm from the pre-grasp)", k, n, 100 * t * len);
+    const std::string at = "at step " + std::to_string(k) + " of " + std::to_string(n) + " of the approach (" +
+                           format_fixed(100 * t * len, 1) + " cm from the pre-grasp)";
     if (!w.solve(target, next, w.opts.sweep_iterations)) {
       if (why != nullptr) *why = std::string("no IK solution ") + at;
       return false;
@@ -65,13 +65,13 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
       }
     checker.clear_attached();
     if (!checker.valid(next)) {
-      if (why != nullptr) *why = "the free hand collides " + std::string(at) + ": " + checker.describe_collision(next.data());
+      if (why != nullptr) *why = "the free hand collides " + at + ": " + checker.describe_collision(next.data());
       return false;
     }
     checker.set_attached(s, g);
     checker.set_attached_offset(lift);
     const bool ok = checker.valid(next);
-    if (!ok && why != nullptr) *why = "holding it, " + std::string(at) + ": " + checker.describe_collision(next.data());
+    if (!ok && why != nullptr) *why = "holding it, " + at + ": " + checker.describe_collision(next.data());
     checker.set_attached_offset(Eigen::Isometry3d::Identity());
     checker.clear_attached();
     if (!ok) return false;
