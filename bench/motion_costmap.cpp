@@ -16,6 +16,7 @@
 #include "compiler/world/world.hpp"
 #include "lang/ltlf.hpp"
 #include "lang/scene.hpp"
+#include "lang/text.hpp"
 
 int main(int argc, char** argv) {
   int threads = 0;
@@ -76,15 +77,14 @@ int main(int argc, char** argv) {
       std::size_t checks = 0;
       for (const auto& r : cm->roadmaps) checks += r.collision_checks;
       std::printf("== %s  %s  milestones=%d neighbors=%d resolution=%g threads=%d\n", scene->name.c_str(),
-                  alg == rsc::PlannerSpec::Algorithm::StartGoal ? "start-goal" : "recursive", scene->planner.milestones,
+                  rsc::algorithm_name(alg), scene->planner.milestones,
                   scene->planner.neighbors, scene->planner.resolution, threads);
       std::printf("%s", rsc::costmap_report(*cm, *scene, &stats).c_str());
       std::printf("  total: %zu collision checks in %.3f s wall (%.3f s CPU) = %.0f checks/s wall, %.0f per CPU second\n",
                   checks, stats.seconds, cpu, stats.seconds > 0 ? static_cast<double>(checks) / stats.seconds : 0.0,
                   cpu > 0 ? static_cast<double>(checks) / cpu : 0.0);
       if (!dump.empty()) {
-        const std::string base = dump + "/" + scene->name + "." +
-                                 (alg == rsc::PlannerSpec::Algorithm::StartGoal ? "start-goal" : "recursive");
+        const std::string base = dump + "/" + scene->name + "." + rsc::algorithm_name(alg);
         std::ofstream(base + ".costmap.json") << rsc::costmap_to_json(*cm, *scene);
         std::ofstream(base + ".costmap.dot") << rsc::costmap_to_dot(*cm, *scene);
       }

@@ -16,25 +16,7 @@
 
 #include "rsc/executive.hpp"
 #include "rsc_runtime.h"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-// GCC pairs the replaced operator new with free() inlined into delete and warns; the pair is
-// this file's own malloc/free.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/alloc_counter.hpp"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -108,7 +90,7 @@ int main(int argc, char** argv) {
       (void)ex.observe_continuous(obs[0]);
       (void)ex.next();
       int bad = 0;
-      const long a0 = g_allocs.load();
+      const long a0 = rsc::support::heap_allocations.load();
       for (int i = 0; i < cycles; ++i) {
         const auto c0 = Clock::now();
         const rsc::rt::ObserveResult& r = ex.observe_continuous(obs[static_cast<std::size_t>(i) % obs.size()]);
@@ -116,7 +98,7 @@ int main(int argc, char** argv) {
         ns[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::nano>(Clock::now() - c0).count();
         bad += (!r.ok || r.human_moves > 0 || d.row < 0) ? 1 : 0;
       }
-      Figures f = summarise(ns, g_allocs.load() - a0, cycles);
+      Figures f = summarise(ns, rsc::support::heap_allocations.load() - a0, cycles);
       std::printf("%-12s %-5s %10.0f %10.0f %10.0f %12.2f%s\n", t.scene.c_str(), "C++", f.p50, f.p99, f.max,
                   f.allocs_per_cycle, bad ? "  (some cycles were not steady)" : "");
     }
@@ -138,7 +120,7 @@ int main(int argc, char** argv) {
       rsc_decision d;
       rsc_exec_observe_continuous(ce, poses.data(), n, t.home.data(), t.dof, -1, -1, nullptr);
       rsc_exec_next(ce, &d);
-      const long a0 = g_allocs.load();
+      const long a0 = rsc::support::heap_allocations.load();
       for (int i = 0; i < cycles; ++i) {
         const auto c0 = Clock::now();
         rsc_exec_observe_continuous(ce, &poses[7 * n * (static_cast<std::size_t>(i) % obs.size())], n, t.home.data(),
@@ -146,7 +128,7 @@ int main(int argc, char** argv) {
         rsc_exec_next(ce, &d);
         ns[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::nano>(Clock::now() - c0).count();
       }
-      Figures f = summarise(ns, g_allocs.load() - a0, cycles);
+      Figures f = summarise(ns, rsc::support::heap_allocations.load() - a0, cycles);
       std::printf("%-12s %-5s %10.0f %10.0f %10.0f %12.2f\n", t.scene.c_str(), "C", f.p50, f.p99, f.max,
                   f.allocs_per_cycle);
       rsc_exec_free(ce);
@@ -155,13 +137,13 @@ int main(int argc, char** argv) {
     {  // a nominal play: symbolic, next + action_done until done (state changes every call)
       rsc::rt::Executive ex(t);
       int calls = 0;
-      const long a0 = g_allocs.load();
+      const long a0 = rsc::support::heap_allocations.load();
       for (; calls < 1000; ++calls) {
         if (ex.next().status == rsc::rt::DecisionStatus::Done) break;
         ex.action_done();
       }
       std::printf("%-12s %-5s nominal play: %d actions, %.1f allocations per next+action_done (state changes)\n",
-                  t.scene.c_str(), "C++", calls, calls ? static_cast<double>(g_allocs.load() - a0) / calls : 0.0);
+                  t.scene.c_str(), "C++", calls, calls ? static_cast<double>(rsc::support::heap_allocations.load() - a0) / calls : 0.0);
     }
   }
   return 0;

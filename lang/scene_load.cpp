@@ -4,12 +4,10 @@
 // shape, so aliases, cycles and deep nesting cannot make it recurse without bound; the raw
 // text is pre-scanned for nesting depth (lang/yaml_depth.hpp) before yaml-cpp, which
 // recurses once per level, sees it.
-#include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,6 +18,7 @@
 #include "lang/scene.hpp"
 #include "lang/scene_yaml.hpp"
 #include "lang/text.hpp"
+#include "lang/urdf_read.hpp"
 #include "lang/yaml_depth.hpp"
 
 namespace rsc {
@@ -36,15 +35,6 @@ std::unordered_map<std::string, int> index_of(const std::vector<std::string>& na
   for (std::size_t i = 0; i < names.size(); ++i) m.emplace(names[i], static_cast<int>(i));
   return m;
 }
-
-/// Collects console_bridge messages (urdfdom's logging) instead of printing them.
-class CaptureLog : public console_bridge::OutputHandler {
- public:
-  std::vector<std::string> errors;
-  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/, int /*line*/) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
-  }
-};
 
 /// A hint for yaml-cpp's terse parser messages.
 std::string yaml_hint(const std::string& msg, std::string_view text, int line) {
@@ -208,19 +198,10 @@ void Loader::robot(const Entry& e, Scene& s) {
 void Loader::check_urdf(Scene& s, const SrcLoc& urdf_loc, const std::vector<SrcLoc>& joint_locs,
                         const std::vector<SrcLoc>& home_locs, const SrcLoc& ee_loc,
                         const std::vector<std::pair<SrcLoc, SrcLoc>>& collision_locs) {
-  CaptureLog capture;
-  console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
-  console_bridge::useOutputHandler(&capture);
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDFFile(s.robot.urdf);
-  } catch (const std::exception& ex) {
-    capture.errors.emplace_back(ex.what());
-    model.reset();
-  }
-  console_bridge::useOutputHandler(previous);
+  std::string urdf_error;
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_quietly(s.robot.urdf, urdf_error);
   if (!model) {
-    std::string why = capture.errors.empty() ? "" : ": " + capture.errors.front();
+    std::string why = urdf_error.empty() ? "" : ": " + urdf_error;
     error(urdf_loc, "cannot load the URDF" + why, "check that the file is a valid URDF robot description");
     return;
   }
@@ -317,13 +298,7 @@ void Loader::world(const Entry& e, Scene& s) {
     if (const Entry* n = f->find("name")) {
       auto v = string(n->value, loc(n->key_node), "`name`");
       if (v) {
-        if (auto prev = seen.find(*v); prev != seen.end()) {
-          error(vloc(n->value, il), "duplicate obstacle name " + quote(*v),
-                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
-          ok = false;
-        } else {
-          seen.emplace(*v, vloc(n->value, il));
-        }
+        if (!unique_name(*v, n->value, il, "obstacle", seen)) ok = false;
         o.name = *v;
       } else {
         ok = false;
@@ -364,11 +339,7 @@ void Loader::locations(const Entry& e, Scene& s) {
     bool named = false;
     if (const Entry* n = f->find("name")) {
       if (auto v = name(n->value, loc(n->key_node), "location name")) {
-        if (auto prev = seen.find(*v); prev != seen.end()) {
-          error(vloc(n->value, il), "duplicate location name " + quote(*v),
-                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
-        } else {
-          seen.emplace(*v, vloc(n->value, il));
+        if (unique_name(*v, n->value, il, "location", seen)) {
           l.name = *v;
           named = true;
         }
@@ -476,11 +447,7 @@ void Loader::objects(const Entry& e, Scene& s) {
     bool named = false;
     if (const Entry* n = f->find("name")) {
       if (auto v = name(n->value, loc(n->key_node), "object name")) {
-        if (auto prev = seen.find(*v); prev != seen.end()) {
-          error(vloc(n->value, il), "duplicate object name " + quote(*v),
-                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
-        } else {
-          seen.emplace(*v, vloc(n->value, il));
+        if (unique_name(*v, n->value, il, "object", seen)) {
           o.name = *v;
           named = true;
         }
@@ -606,11 +573,7 @@ void Loader::grasps(const Entry& e, Scene& s) {
     bool named = false;
     if (const Entry* n = f->find("name")) {
       if (auto v = name(n->value, loc(n->key_node), "grasp name")) {
-        if (auto prev = seen.find(*v); prev != seen.end()) {
-          error(vloc(n->value, il), "duplicate grasp name " + quote(*v),
-                "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
-        } else {
-          seen.emplace(*v, vloc(n->value, il));
+        if (unique_name(*v, n->value, il, "grasp", seen)) {
           g.name = *v;
           named = true;
         }

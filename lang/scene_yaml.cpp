@@ -498,6 +498,18 @@ std::optional<Shape> Reader::shape(const YAML::Node& n, const SrcLoc& ctx, std::
   return s;
 }
 
+bool Reader::unique_name(const std::string& name, const YAML::Node& node, const SrcLoc& ctx, std::string_view kind,
+                         std::map<std::string, SrcLoc>& seen) {
+  const SrcLoc at = vloc(node, ctx);
+  if (auto prev = seen.find(name); prev != seen.end()) {
+    error(at, "duplicate " + std::string(kind) + " name " + quote(name),
+          "the first is on line " + std::to_string(prev->second.line) + "; names are unique per kind");
+    return false;
+  }
+  seen.emplace(name, at);
+  return true;
+}
+
 std::vector<std::string> Reader::name_list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
                                            std::vector<SrcLoc>* locs) {
   std::vector<std::string> out;

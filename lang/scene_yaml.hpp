@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -113,6 +114,10 @@ class Reader {
   std::optional<std::string> file_path(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
                                        std::string_view kind, std::uintmax_t max_bytes = 0,
                                        const std::string& too_large_hint = {});
+  /// Records `name`, the value of `node`, in `seen`; false, with an error at the node, when
+  /// a `kind` ("location") of that name came before: names are unique per kind.
+  bool unique_name(const std::string& name, const YAML::Node& node, const SrcLoc& ctx, std::string_view kind,
+                   std::map<std::string, SrcLoc>& seen);
   /// The names of a list; invalid entries are reported and skipped.
   std::vector<std::string> name_list(const YAML::Node& n, const SrcLoc& ctx, std::string_view what,
                                      std::vector<SrcLoc>* locs = nullptr);

@@ -1,14 +1,12 @@
 // The robot model of World::build: the URDF (urdfdom) as links, joints and FCL collision
 // parts, the planning joints and the kinematic chain, and the link pairs checked for
 // self-collision; warnings about the robot at home.
-#include <console_bridge/console.h>
-#include <urdf_parser/urdf_parser.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <functional>
 
 #include "compiler/world/build_steps.hpp"
+#include "lang/urdf_read.hpp"
 
 namespace rsc {
 
@@ -23,15 +21,6 @@ Eigen::Isometry3d from_urdf(const urdf::Pose& p) {
   return t;
 }
 
-
-/// Collects console_bridge messages (urdfdom's logging) instead of printing them.
-class CaptureLog : public console_bridge::OutputHandler {
- public:
-  std::vector<std::string> errors;
-  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/, int /*line*/) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
-  }
-};
 int link_index(const World::Impl& w, const std::string& name) {
   for (std::size_t l = 0; l < w.links.size(); ++l)
     if (w.links[l].name == name) return static_cast<int>(l);
@@ -77,22 +66,11 @@ bool read_urdf(World::Impl& w, Diagnostics& diags, const MeshLimits& mesh_limits
       return false;
     }
   }
-  urdf::ModelInterfaceSharedPtr model;
-  {
-    CaptureLog capture;
-    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
-    console_bridge::useOutputHandler(&capture);
-    try {
-      model = urdf::parseURDFFile(scene.robot.urdf);
-    } catch (const std::exception& e) {
-      capture.errors.emplace_back(e.what());
-      model.reset();
-    }
-    console_bridge::useOutputHandler(previous);
-    if (!model || !model->getRoot()) {
-      diags.error(rloc, "cannot load URDF `" + scene.robot.urdf + "`" + (capture.errors.empty() ? "" : ": " + capture.errors.front()));
-      return false;
-    }
+  std::string urdf_error;
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_quietly(scene.robot.urdf, urdf_error);
+  if (!model || !model->getRoot()) {
+    diags.error(rloc, "cannot load URDF `" + scene.robot.urdf + "`" + (urdf_error.empty() ? "" : ": " + urdf_error));
+    return false;
   }
   const std::string urdf_dir = std::filesystem::path(scene.robot.urdf).parent_path().string();
 

@@ -34,6 +34,17 @@ void set_error(rsc_error** err, int code, std::string msg) noexcept {
   }
 }
 
+/// set_error, then `code`: the return of a failed C API call.
+int fail(rsc_error** err, int code, std::string msg) noexcept {
+  set_error(err, code, std::move(msg));
+  return code;
+}
+
+/// RSC_OK, or RSC_ERR_BAD_OBSERVATION with the executive's reason.
+int observed(const rsc::rt::ObserveResult& r, rsc_error** err) {
+  return r.ok ? RSC_OK : fail(err, RSC_ERR_BAD_OBSERVATION, r.error);
+}
+
 rsc_table* load(rsc::rt::LoadResult&& r, rsc_error** err) noexcept {
   try {
     if (!r.ok()) {
@@ -192,30 +203,22 @@ void rsc_exec_reset(rsc_exec* e) {
 int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const rsc_ee* ee, rsc_error** err) {
   if (err) *err = nullptr;
   if (!e || !ee || (!locs && n > 0)) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
   }
   if (ee->kind < 0 || ee->kind > 3) {
-    set_error(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
-    return RSC_ERR_BAD_OBSERVATION;
+    return fail(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
   }
   if (n != e->ex.table().objects.size()) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(e->ex.table().objects.size()) +
-                                                 " object locations, got " + std::to_string(n));
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(e->ex.table().objects.size()) +
+                                                   " object locations, got " + std::to_string(n));
   }
   try {
     std::vector<int> v(locs, locs + n);
     rsc::rt::EeObs o{static_cast<rsc::rt::EeKind>(ee->kind), ee->object, ee->grasp, ee->location};
     const rsc::rt::ObserveResult& r = e->ex.observe_symbolic(v, o);
-    if (!r.ok) {
-      set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
-      return RSC_ERR_BAD_OBSERVATION;
-    }
-    return RSC_OK;
+    return observed(r, err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return RSC_ERR_INTERNAL;
+    return fail(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -223,15 +226,13 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
                                 int32_t held_object, int32_t held_grasp, rsc_error** err) {
   if (err) *err = nullptr;
   if (!e || (!poses && n > 0) || (!joints && dof > 0)) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
   }
   const rsc::rt::StrategyTable& tab = e->ex.table();
   if (n != tab.objects.size() || dof != tab.dof) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(tab.objects.size()) + " poses and " +
-                                                 std::to_string(tab.dof) + " joints, got " + std::to_string(n) +
-                                                 " and " + std::to_string(dof));
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(tab.objects.size()) + " poses and " +
+                                                   std::to_string(tab.dof) + " joints, got " + std::to_string(n) +
+                                                   " and " + std::to_string(dof));
   }
   try {
     rsc::rt::ContinuousObs& obs = e->obs;
@@ -244,14 +245,9 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
     obs.held_object = held_object;
     obs.held_grasp = held_grasp;
     const rsc::rt::ObserveResult& r = e->ex.observe_continuous(obs);
-    if (!r.ok) {
-      set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
-      return RSC_ERR_BAD_OBSERVATION;
-    }
-    return RSC_OK;
+    return observed(r, err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return RSC_ERR_INTERNAL;
+    return fail(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 

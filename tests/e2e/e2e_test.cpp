@@ -264,6 +264,17 @@ TEST(Compile, UnsatisfiableTaskStopsBeforeTheCostmap) {
   EXPECT_EQ(r.out.find("costmap "), std::string::npos) << "no motion planning expected:\n" << r.out;
 }
 
+// `rsc view` maps a failed compile to the exit code `rsc compile` gives (tool::exit_for):
+// an unsatisfiable task is 3 for both, not an input error.
+TEST(View, FailedCompileExitsAsCompileDoes) {
+  SceneVariant v("hop", "F(at(a, l3))", "F(at(a, l3)) & G(!at(a, l3))");
+  CmdResult r = run_rsc("view " + v.path.string() + " -q -o " + temp_dir("unsat_view").string());
+  if (r.code == 8) GTEST_SKIP() << "the viewer is not built: " << r.out;
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("unsatisfiable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 error"), std::string::npos) << "the shared print_diags counts errors:\n" << r.out;
+}
+
 // E_p = inf even with k = 0 because of geometry: the missing motion is named, with its
 // roadmap and ends, instead of a spoiling play.
 TEST(Compile, ImpossibleWithoutHumanNamesTheMissingMotion) {
@@ -366,12 +377,15 @@ TEST(Compile, QuietListsNoFiles) {
 }
 
 // An override beyond a scene key's limit is refused at the flag, with the limit's range.
+// `rsc view` takes the same override flags with the same ranges (tool::SceneOverrides).
 TEST(Compile, FlagOverTheLimitNamesTheFlag) {
-  CmdResult r = run_rsc("compile " + kTiny + " -q --milestones 100001 -o " + temp_dir("flag").string());
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--milestones"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("100000"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("planner:"), std::string::npos) << r.out;
+  for (const char* cmd : {"compile", "view"}) {
+    CmdResult r = run_rsc(std::string(cmd) + " " + kTiny + " -q --milestones 100001 -o " + temp_dir("flag").string());
+    EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("--milestones"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("100000"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("planner:"), std::string::npos) << r.out;
+  }
 }
 
 TEST(Explain, FromTable) {

@@ -128,18 +128,7 @@ TEST(Abstraction, LabelsWithClassesAndHolding) {
 TEST(Abstraction, GetCostPicksLeastSatisfiedRuleAndMaxOverPairs) {
   // Two objects; l0, l1; two Else samples e0 (pos 2), e1 (pos 3); one grasp.
   Scene sc = test::make_scene(2, 2, 1, {0, -1});
-  Costmap cm;
-  cm.num_locations = 2;
-  cm.num_positions = 4;
-  cm.num_grasps = 1;
-  cm.shapes = {Shape{}};
-  cm.object_shape = {0, 0};
-  cm.roadmaps = {RoadmapInfo{"free"}, RoadmapInfo{"hold:0:0", 0, 0}};
-  cm.holding_roadmap = {1};
-  cm.allocate(2);
-  for (auto& p : cm.pregrasp) p = Config{0};
-  for (auto& f : cm.grasp_ok) f = 1;
-  for (auto& f : cm.place_ok) f = 1;
+  Costmap cm = test::one_grasp_costmap(2, 2, 4);
   cm.paths.resize(10, {Config{0}});
   // home -> o0 at l0 (endpoint 1): 3 if l1 free (path 1), else 8 (path 2).
   cm.at(0, 0, 1) = {{{1}, 3, 1}, {{}, 8, 2}};

@@ -121,6 +121,26 @@ struct SynthPos {
   bool may_block = true;
 };
 
+/// A hand-written costmap's frame: `objects` objects of one shape, one grasp, `locations`
+/// locations of `positions` positions, the roadmaps `free` and `hold:0:0`; every pre-grasp
+/// exists and every GRASP and PLACE is possible. No motion rule yet: a test adds its own
+/// with cm.at(roadmap, a, b).
+inline Costmap one_grasp_costmap(int objects, int locations, int positions) {
+  Costmap cm;
+  cm.num_locations = static_cast<std::uint32_t>(locations);
+  cm.num_positions = static_cast<std::uint32_t>(positions);
+  cm.num_grasps = 1;
+  cm.shapes = {Shape{}};
+  cm.object_shape.assign(static_cast<std::size_t>(objects), 0);
+  cm.roadmaps = {RoadmapInfo{"free"}, RoadmapInfo{"hold:0:0", 0, 0}};
+  cm.holding_roadmap = {1};
+  cm.allocate(objects);
+  for (auto& p : cm.pregrasp) p = Config{0};
+  for (auto& f : cm.grasp_ok) f = 1;
+  for (auto& f : cm.place_ok) f = 1;
+  return cm;
+}
+
 /// A costmap with one shape, the free roadmap and one holding roadmap per grasp; costs are
 /// distances (home at `home`), scaled per roadmap; with probability `p_cond` a pair also
 /// gets a cheaper conditional rule (blocked by one random other position).

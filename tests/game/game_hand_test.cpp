@@ -153,18 +153,7 @@ TEST(GameHand, BlockerIsMovedWhenCheaper) {
   Scene scene = test::make_scene(2, 4, 1, {0, 2});
   test::add_prop(scene, false, "o0", 1);
   Dfa dfa = test::eventually_dfa("at(o0,l1)");
-  Costmap cm;
-  cm.num_locations = 4;
-  cm.num_positions = 4;
-  cm.num_grasps = 1;
-  cm.shapes = {Shape{}};
-  cm.object_shape = {0, 0};
-  cm.roadmaps = {RoadmapInfo{"free"}, RoadmapInfo{"hold:0:0", 0, 0}};
-  cm.holding_roadmap = {1};
-  cm.allocate(2);
-  for (auto& p : cm.pregrasp) p = Config{0};
-  for (auto& f : cm.grasp_ok) f = 1;
-  for (auto& f : cm.place_ok) f = 1;
+  Costmap cm = test::one_grasp_costmap(2, 4, 4);
   // Every move costs 1 except the holding transfer between l0 and l1.
   for (std::size_t r = 0; r < 2; ++r) {
     for (std::uint32_t a = 0; a < 5; ++a) {

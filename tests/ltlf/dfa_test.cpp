@@ -17,14 +17,8 @@
 namespace rsc {
 namespace {
 
-using Trace = std::vector<std::vector<std::string>>;
-
-Formula parse_ok(FormulaManager& fm, std::string_view text) {
-  Diagnostics d;
-  ParseResult r = parse_ltlf(text, fm, d);
-  EXPECT_FALSE(r.formula.is_null()) << text;
-  return r.formula;
-}
+using test::parse_ok;
+using test::Trace;
 
 Dfa dfa_of(FormulaManager& fm, Formula f) {
   Diagnostics d;

@@ -11,15 +11,8 @@
 namespace rsc {
 namespace {
 
-using Trace = std::vector<std::vector<std::string>>;
-
-Formula parse_ok(FormulaManager& fm, std::string_view text) {
-  Diagnostics d;
-  ParseResult r = parse_ltlf(text, fm, d);
-  EXPECT_FALSE(r.formula.is_null()) << text << "\n" << (d.empty() ? "" : d.items()[0].message);
-  EXPECT_FALSE(d.has_errors()) << text;
-  return r.formula;
-}
+using test::parse_ok;
+using test::Trace;
 
 Diagnostic parse_err(std::string_view text, const SrcLoc& origin = {"<formula>", 1, 1}) {
   FormulaManager fm;

@@ -1,15 +1,30 @@
 // Helpers shared by the LTLf tests: the cases file, random formulas and traces.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lang/ltlf.hpp"
 
 namespace rsc::test {
+
+/// A finite trace: the atoms true at each step.
+using Trace = std::vector<std::vector<std::string>>;
+
+/// `text` parsed with `fm`; a parse error fails the calling test (and names the formula).
+inline Formula parse_ok(FormulaManager& fm, std::string_view text) {
+  Diagnostics d;
+  ParseResult r = parse_ltlf(text, fm, d);
+  EXPECT_FALSE(r.formula.is_null()) << text << "\n" << (d.empty() ? "" : d.items()[0].message);
+  EXPECT_FALSE(d.has_errors()) << text;
+  return r.formula;
+}
 
 struct CaseRow {
   int states = 0;

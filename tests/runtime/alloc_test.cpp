@@ -10,26 +10,7 @@
 #include "rsc/executive.hpp"
 #include "rsc_runtime.h"
 #include "sample_game.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-// GCC pairs the replaced operator new with free() inlined into delete and warns; the pair is
-// this file's own malloc/free.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/alloc_counter.hpp"
 
 namespace rsc::rt {
 namespace {
@@ -51,14 +32,14 @@ TEST(Allocations, SteadyStateObserveAndNextAllocateNothing) {
   ExecutiveOptions o = ex.options();
   o.max_repeats = 1u << 30;  // the loop repeats one decision on purpose
   ASSERT_TRUE(ex.set_options(o));
-  const long before = g_allocs.load();
+  const long before = rsc::support::heap_allocations.load();
   for (int i = 0; i < 1000; ++i) {
     const ObserveResult& r = ex.observe_continuous(i % 2 ? a : b);
     const Decision& d = ex.next();
     ASSERT_TRUE(r.ok);
     ASSERT_EQ(d.status, DecisionStatus::Ok);
   }
-  EXPECT_EQ(g_allocs.load() - before, 0) << "allocations in 1000 steady-state cycles";
+  EXPECT_EQ(rsc::support::heap_allocations.load() - before, 0) << "allocations in 1000 steady-state cycles";
 }
 
 TEST(Allocations, SteadyStateThroughTheCApi) {
@@ -75,14 +56,14 @@ TEST(Allocations, SteadyStateThroughTheCApi) {
   rsc_decision d;
   ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, q, 2, -1, -1, nullptr), RSC_OK);
   ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
-  const long before = g_allocs.load();
+  const long before = rsc::support::heap_allocations.load();
   for (int i = 0; i < 1000; ++i) {
     poses[0] = 0.5 + (i % 2 ? 0.003 : -0.004);
     ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, q, 2, -1, -1, nullptr), RSC_OK);
     ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
     ASSERT_EQ(d.status, RSC_STATUS_OK);
   }
-  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_EQ(rsc::support::heap_allocations.load() - before, 0);
   rsc_exec_free(e);
   rsc_table_free(t);
 }

@@ -191,20 +191,9 @@ TEST(Checker, StaticObstacleAndLimits) {
 Scene location_at_home_tcp(const World& w) {
   Scene s = test::ur5_scene();
   const Eigen::Vector3d p = w.fk(w.home()).translation();
-  Location l;
-  l.name = "here";
-  l.pose = test::pose(p.x(), p.y(), p.z() - 0.05);  // a 0.1 tall block centred on the TCP
-  s.locations.push_back(l);
-  Location far;
-  far.name = "far";
-  far.pose = test::pose(-0.5, -0.5, 0);
-  s.locations.push_back(far);
-  Object o;
-  o.name = "b";
-  o.shape = test::box(0.05, 0.05, 0.10);
-  o.shape_pose = test::pose(0, 0, 0.05);
-  o.initial = 1;
-  s.objects.push_back(o);
+  s.locations.push_back(test::location("here", test::pose(p.x(), p.y(), p.z() - 0.05)));  // a 0.1 tall block centred on the TCP
+  s.locations.push_back(test::location("far", test::pose(-0.5, -0.5, 0)));
+  s.objects.push_back(test::box_object("b", 0.05, 0.05, 0.10, 1));
   Grasp g;
   g.name = "top";
   g.frame = test::pose(0, 0, 0.02, kPi, 0, 0);
@@ -263,16 +252,8 @@ TEST(Checker, MotionThroughAnObstacle) {
   mid[0] = 0.5;
   const Eigen::Vector3d p = w0->fk(mid).translation();
   Scene s = test::ur5_scene();
-  Location l;
-  l.name = "post";
-  l.pose = test::pose(p.x(), p.y(), p.z() - 0.05);
-  s.locations.push_back(l);
-  Object o;
-  o.name = "b";
-  o.shape = test::box(0.03, 0.03, 0.10);
-  o.shape_pose = test::pose(0, 0, 0.05);
-  o.initial = 0;
-  s.objects.push_back(o);
+  s.locations.push_back(test::location("post", test::pose(p.x(), p.y(), p.z() - 0.05)));
+  s.objects.push_back(test::box_object("b", 0.03, 0.03, 0.10, 0));
   auto w = build(s);
   ASSERT_TRUE(w);
   auto c = w->make_checker();

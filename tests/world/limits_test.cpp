@@ -227,12 +227,7 @@ TEST(IkBudget, ExhaustedBudgetStopsTheBuildAndNamesTheQuery) {
   l.pose = test::pose(0.5, 0.1, 0.0);
   l.loc = {"scene.rscene", 12, 5};
   s.locations.push_back(l);
-  Object ob;
-  ob.name = "b1";
-  ob.shape = test::box(0.04, 0.04, 0.08);
-  ob.shape_pose = test::pose(0, 0, 0.04);
-  ob.initial = 0;
-  s.objects.push_back(ob);
+  s.objects.push_back(test::box_object("b1", 0.04, 0.04, 0.08, 0));
   for (const char* n : {"top", "top2"}) {
     Grasp g;
     g.name = n;

@@ -15,6 +15,10 @@ struct Loaded {
   FormulaManager fm;
   SourceMap sources;
   std::optional<Scene> scene;
+  // With_grasps() only: the world and the grasp geometry the motion stage copies from it.
+  std::unique_ptr<World> world;
+  Costmap cm;
+  Diagnostics grasp_diags;
 };
 
 std::unique_ptr<Loaded> load(const std::string& name) {
@@ -22,6 +26,18 @@ std::unique_ptr<Loaded> load(const std::string& name) {
   Diagnostics d;
   l->scene = load_scene(std::string(RSC_EXAMPLES_DIR) + "/" + name, l->fm, d, l->sources);
   EXPECT_TRUE(l->scene) << d.render(l->sources);
+  return l;
+}
+
+/// The example scene `name`, its world, and compute_grasps into l->cm (l->world is null if
+/// the scene or the world failed).
+std::unique_ptr<Loaded> with_grasps(const std::string& name) {
+  auto l = load(name);
+  if (!l->scene) return l;
+  Diagnostics d;
+  l->world = World::build(*l->scene, d);
+  EXPECT_TRUE(l->world) << d.render(l->sources);
+  if (l->world) compute_grasps(*l->world, l->cm, l->grasp_diags);
   return l;
 }
 
@@ -110,14 +126,10 @@ TEST_P(ExampleScene, ElseSamplesDeterministicAndSeparated) {
 }
 
 TEST_P(ExampleScene, CostmapFields) {
-  auto l = load(GetParam());
-  ASSERT_TRUE(l->scene);
-  Diagnostics d;
-  auto w = World::build(*l->scene, d);
-  ASSERT_TRUE(w);
-  Costmap cm;
-  Diagnostics gd;
-  compute_grasps(*w, cm, gd);
+  auto l = with_grasps(GetParam());
+  ASSERT_TRUE(l->world);
+  const World* w = l->world.get();
+  const Costmap& cm = l->cm;
   EXPECT_EQ(cm.num_locations, l->scene->locations.size());
   EXPECT_EQ(cm.num_positions, w->num_positions());
   EXPECT_EQ(cm.num_grasps, l->scene->grasps.size());
@@ -167,14 +179,9 @@ TEST(Arch, BlackBlockOnTheSupportsIsGraspedFromAbove) {
 }
 
 TEST(Line, UnreachableGraspReportedByName) {
-  auto l = load("line.rscene");
-  ASSERT_TRUE(l->scene);
-  Diagnostics d;
-  auto w = World::build(*l->scene, d);
-  ASSERT_TRUE(w);
-  Costmap cm;
-  Diagnostics gd;
-  compute_grasps(*w, cm, gd);
+  auto l = with_grasps("line.rscene");
+  ASSERT_TRUE(l->world);
+  const Diagnostics& gd = l->grasp_diags;
   bool found = false;
   for (const Diagnostic& x : gd.items())
     found = found || (x.severity == Severity::Warning && x.message.find("location `l3` is unreachable with grasp `side`") != std::string::npos);

@@ -36,4 +36,22 @@ inline Shape box(double x, double y, double z) {
   return s;
 }
 
+inline Location location(const std::string& name, const Pose& pose) {
+  Location l;
+  l.name = name;
+  l.pose = pose;
+  return l;
+}
+
+/// A box object `x` by `y` by `z` standing on its frame (the shape centre z/2 above it),
+/// initially at position `initial`.
+inline Object box_object(const std::string& name, double x, double y, double z, int initial) {
+  Object o;
+  o.name = name;
+  o.shape = box(x, y, z);
+  o.shape_pose = pose(0, 0, z / 2);
+  o.initial = initial;
+  return o;
+}
+
 }  // namespace rsc::test
