@@ -1,6 +1,7 @@
 // The C API (rsc_runtime.h) over the C++ loader and executive. No exception crosses it.
 #include "rsc_runtime.h"
 
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <new>
@@ -40,6 +41,12 @@ int fail(rsc_error** err, int code, std::string msg) noexcept {
   return code;
 }
 
+/// set_error, then nullptr: the return of a failed C API call that returns a pointer.
+std::nullptr_t no_result(rsc_error** err, int code, std::string msg) noexcept {
+  set_error(err, code, std::move(msg));
+  return nullptr;
+}
+
 /// RSC_OK, or RSC_ERR_BAD_OBSERVATION with the executive's reason.
 int observed(const rsc::rt::ObserveResult& r, rsc_error** err) {
   return r.ok ? RSC_OK : fail(err, RSC_ERR_BAD_OBSERVATION, r.error);
@@ -48,14 +55,12 @@ int observed(const rsc::rt::ObserveResult& r, rsc_error** err) {
 rsc_table* load(rsc::rt::LoadResult&& r, rsc_error** err) noexcept {
   try {
     if (!r.ok()) {
-      set_error(err, static_cast<int>(r.error), r.message);
-      return nullptr;
+      return no_result(err, static_cast<int>(r.error), r.message);
     }
     auto* t = new rsc_table{std::make_shared<const rsc::rt::StrategyTable>(std::move(r.table))};
     return t;
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -88,28 +93,24 @@ const char* rsc_status_string(int status) {
 rsc_table* rsc_table_load(const char* path, rsc_error** err) {
   if (err) *err = nullptr;
   if (!path) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "path is NULL");
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, "path is NULL");
   }
   try {
     return load(rsc::rt::load_table_file(path), err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
 rsc_table* rsc_table_load_bytes(const void* data, size_t size, rsc_error** err) {
   if (err) *err = nullptr;
   if (!data && size > 0) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "data is NULL");
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, "data is NULL");
   }
   try {
     return load(rsc::rt::load_table(std::string_view(static_cast<const char*>(data), data ? size : 0)), err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -181,17 +182,14 @@ const double* rsc_table_path_waypoint(const rsc_table* t, int32_t path, size_t w
 rsc_exec* rsc_exec_create(const rsc_table* t, rsc_error** err) {
   if (err) *err = nullptr;
   if (!t) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "table is NULL");
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, "table is NULL");
   }
   try {
     return new rsc_exec{rsc_table{t->t}, rsc::rt::Executive(t->t), {}, {}};
   } catch (const std::invalid_argument& e) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, e.what());
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, e.what());
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
