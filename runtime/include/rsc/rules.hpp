@@ -1,6 +1,6 @@
-// The table-level rules of the game, from the table alone (DESIGN.md "Human actions", "The
-// game"): the human moves over abstract states, the row lookup, and the values of ROBOT and
-// HUMAN nodes recomputed from the rows. One copy, used by the executive, `rsc explain` on a
+// The table-level rules of the game, from the table alone (docs/semantics.md "Human
+// actions", "The game"): the human moves over abstract states, the row lookup, and the values
+// of ROBOT and HUMAN nodes recomputed from the rows. One copy, used by the executive, `rsc explain` on a
 // .rstrat, and controllers that reason about what a human may do. C++ standard library only.
 #pragma once
 
@@ -38,7 +38,7 @@ struct HumanMove {
 /// The row of (state index s, q, h) exactly, or nullptr.
 [[nodiscard]] const Row* find_row(const StrategyTable& t, std::uint32_t s, std::uint32_t q, std::uint32_t h);
 
-/// Node values recomputed from the rows (DESIGN.md "The game"):
+/// Node values recomputed from the rows (docs/semantics.md "The game"):
 ///   ROBOT(v, q, h) = 0 if q is accepting, else the row's value (+inf without a row);
 ///   HUMAN(v, q, h) = max(ROBOT(v, q, h), max over human moves m of HUMAN(m.to, δ(q, ρ(m.to)), h − 1)),
 /// where moves into a state the table has no row for (and not accepting) are not counted:

@@ -173,9 +173,9 @@ struct Frame {
   friend bool operator==(const Frame&, const Frame&) = default;
 };
 
-/// How a grasp is executed (DESIGN.md "Robot actions": GRASP and PLACE primitives): the TCP
-/// pose relative to the object's shape centre when grasped, the approach direction in the
-/// TCP frame, and the distance. Pre-grasp = grasp pose moved back by `distance` along
+/// How a grasp is executed (docs/semantics.md "Robot actions": GRASP and PLACE primitives):
+/// the TCP pose relative to the object's shape centre when grasped, the approach direction in
+/// the TCP frame, and the distance. Pre-grasp = grasp pose moved back by `distance` along
 /// −approach; grab = approach from the pre-grasp, close, retreat the same way; drop =
 /// approach from the pre-place, open, retreat.
 struct GraspFrame {
