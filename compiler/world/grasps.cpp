@@ -60,7 +60,7 @@ bool sweep(const World& world, const World::Impl& w, CollisionChecker& checker, 
     for (std::size_t j = 0; j < w.dof; ++j)
       if (std::abs(next[j] - q[j]) > w.opts.max_joint_step) {
         if (why != nullptr) *why = "joint `" + w.scene.robot.joints[j] + "` jumps by more than " +
-                                   std::to_string(w.opts.max_joint_step).substr(0, 4) + " rad " + at + " (a singularity)";
+                                   format_fixed(w.opts.max_joint_step, 2) + " rad " + at + " (a singularity)";
         return false;
       }
     checker.clear_attached();

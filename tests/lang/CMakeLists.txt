@@ -1,7 +1,7 @@
 # Tests of the scene language (lang/): unit tests and golden-file tests.
 set(RSC_GOLDEN_LANG_DIR ${PROJECT_SOURCE_DIR}/tests/golden/lang)
 
-add_executable(rsc_lang_tests scene_test.cpp yaml_depth_test.cpp limits_test.cpp)
+add_executable(rsc_lang_tests scene_test.cpp yaml_depth_test.cpp limits_test.cpp text_test.cpp)
 target_link_libraries(rsc_lang_tests PRIVATE rsc_lang GTest::gtest_main)
 target_compile_definitions(rsc_lang_tests PRIVATE RSC_GOLDEN_LANG_DIR="${RSC_GOLDEN_LANG_DIR}"
                                                   RSC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
