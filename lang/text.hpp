@@ -1,5 +1,5 @@
-// Text that several stages write the same way: numbers, names of scene enums, JSON strings
-// and DOT strings. One definition each, so that outputs spell a value one way.
+// Text that several stages write the same way: numbers, names of scene enums, JSON strings,
+// DOT strings and XML text. One definition each, so that outputs spell a value one way.
 #pragma once
 
 #include <string>

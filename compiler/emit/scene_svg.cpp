@@ -18,28 +18,6 @@ using P2 = std::array<double, 2>;
 
 std::string num(double v) { return format_fixed(std::abs(v) < 0.05 ? 0.0 : v, 1); }
 
-// Convex hull (Andrew's monotone chain), counter-clockwise.
-std::vector<P2> hull(std::vector<P2> pts) {
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  auto cross = [](const P2& o, const P2& a, const P2& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
-  std::vector<P2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (const P2& p : pts) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
 // The 8 world corners of a geometry's local bounding box at `pose`.
 std::array<Eigen::Vector3d, 8> corners(const Geometry& g, const Eigen::Isometry3d& pose) {
   g->computeLocalAABB();
@@ -69,12 +47,34 @@ std::string polygon(const View& v, const std::array<Eigen::Vector3d, 8>& c, cons
   std::vector<P2> pts;
   for (const auto& w : c) pts.push_back(v.px(w));
   std::string out = "<polygon points=\"";
-  for (const P2& p : hull(pts)) out += num(p[0]) + "," + num(p[1]) + " ";
+  for (const P2& p : convex_hull(pts)) out += num(p[0]) + "," + num(p[1]) + " ";
   out += "\" " + style + "/>\n";
   return out;
 }
 
 }  // namespace
+
+std::vector<std::array<double, 2>> convex_hull(std::vector<std::array<double, 2>> pts) {
+  using P2 = std::array<double, 2>;
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const P2& o, const P2& a, const P2& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  std::vector<P2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const P2& p : pts) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
 
 std::string scene_to_svg(const World& world, const SceneSvgMotion* motion) {
   const World::Impl& w = world.impl();

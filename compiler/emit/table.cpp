@@ -55,6 +55,32 @@ rt::PlaceGeom geom(const Pose& p, double tol, double angle_tol) {
 
 }  // namespace
 
+rt::AbstractState to_runtime_state(const AbsState& s) {
+  rt::AbstractState v;
+  for (int loc : s.loc) v.loc.push_back(static_cast<std::uint32_t>(loc));
+  v.ee = to_rt(s.ee);
+  return v;
+}
+
+AbsState from_runtime_state(const rt::AbstractState& v) {
+  AbsState a;
+  for (std::uint32_t l : v.loc) a.loc.push_back(static_cast<int>(l));
+  switch (v.ee.kind) {
+    case rt::EeKind::Home: a.ee.kind = EndEffector::Kind::Home; break;
+    case rt::EeKind::Else: a.ee.kind = EndEffector::Kind::Else; break;
+    case rt::EeKind::Location:
+      a.ee.kind = EndEffector::Kind::Location;
+      a.ee.location = static_cast<int>(v.ee.location);
+      break;
+    case rt::EeKind::At:
+      a.ee.kind = EndEffector::Kind::At;
+      a.ee.object = static_cast<int>(v.ee.object);
+      a.ee.grasp = static_cast<int>(v.ee.grasp);
+      break;
+  }
+  return a;
+}
+
 std::optional<rt::StrategyTable> make_strategy_table(
     const Scene& scene, const Costmap& costmap, const Dfa& dfa, const GameSolution& sol,
     const std::vector<std::pair<std::string, std::string>>& parameters, Diagnostics& diags, const World* world) {
@@ -111,11 +137,7 @@ std::optional<rt::StrategyTable> make_strategy_table(
   std::uint32_t next = 0;
   for (auto& [id, idx] : state_index) {
     idx = next++;
-    AbsState s = abs.decode(id);
-    rt::AbstractState rs;
-    for (int loc : s.loc) rs.loc.push_back(static_cast<std::uint32_t>(loc));
-    rs.ee = to_rt(s.ee);
-    t.states.push_back(std::move(rs));
+    t.states.push_back(to_runtime_state(abs.decode(id)));
   }
   t.initial_state = state_index.at(sol.start_state);
 
@@ -189,6 +211,35 @@ std::optional<rt::StrategyTable> make_strategy_table(
     std::sort(sb.begin(), sb.end());
     sb.erase(std::unique(sb.begin(), sb.end()), sb.end());
     t.supported_by.push_back(std::move(sb));
+  }
+
+  // Where the robot is in the way of a human move (Abstraction::robot_place / in_the_way,
+  // docs/semantics.md "Human moves"), so that the table's rules (rsc/rules.hpp) give the
+  // game's human moves exactly.
+  if (abs.has_robot_blocks()) {
+    const auto L = static_cast<std::uint32_t>(scene.locations.size());
+    const auto G = static_cast<std::uint32_t>(scene.grasps.size());
+    auto add = [&](rt::RobotBlock b, std::size_t roadmap, std::uint32_t endpoint) {
+      for (std::uint32_t l = 0; l < L; ++l) {
+        b.target = l;
+        b.objects = costmap.end_hit(roadmap, endpoint, l);
+        if (b.objects != 0) t.robot_blocks.push_back(b);
+      }
+    };
+    add(rt::RobotBlock{}, 0, Costmap::home_endpoint());
+    for (std::uint32_t l = 0; l < L; ++l)
+      for (std::uint32_t g = 0; g < G; ++g)
+        add(rt::RobotBlock{rt::RobotBlock::Place::PreGrasp, l, g, 0, 0, 0}, 0, costmap.endpoint(l, g));
+    for (std::uint32_t l = 0; l < L; ++l)
+      for (std::uint32_t g = 0; g < G; ++g)
+        for (std::uint32_t j = 0; j < scene.objects.size(); ++j) {
+          const std::size_t hr = static_cast<std::size_t>(costmap.object_shape[j]) * G + g;
+          const int r = hr < costmap.holding_roadmap.size() ? costmap.holding_roadmap[hr] : -1;
+          if (r >= 0)
+            add(rt::RobotBlock{rt::RobotBlock::Place::PrePlace, l, g, j, 0, 0}, static_cast<std::size_t>(r),
+                costmap.endpoint(l, g));
+        }
+    std::sort(t.robot_blocks.begin(), t.robot_blocks.end());
   }
 
   auto [err, msg] = rt::validate_table(t);
