@@ -15,10 +15,7 @@ namespace {
 
 std::string num(double v) {
   if (std::abs(v) < 5e-7) v = 0;  // rounding noise of rpy -> quaternion -> rpy
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  std::string t = s.str();
+  const std::string t = format_general(v, 6);
   return t == "-0" ? "0" : t;
 }
 
@@ -29,15 +26,6 @@ std::string vec(const double* v, std::size_t n) {
     out += num(v[i]);
   }
   return out + ")";
-}
-
-std::string join(const std::vector<std::string>& v, std::string_view sep = ", ") {
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) out.append(sep);
-    out += v[i];
-  }
-  return out;
 }
 
 bool identity_rotation(const Pose& p) { return p.quat[0] == 0 && p.quat[1] == 0 && p.quat[2] == 0; }

@@ -22,11 +22,15 @@ std::string format_value(double v) {
   return s;
 }
 
-std::string json_number(double v, int digits) {
-  if (!std::isfinite(v)) return "null";
+std::string format_general(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
+}
+
+std::string json_number(double v, int digits) {
+  if (!std::isfinite(v)) return "null";
+  return format_general(v, digits);
 }
 
 std::string json_quote(std::string_view s) {
@@ -60,6 +64,15 @@ std::string xml_escape(std::string_view s) {
       case '"': out += "&quot;"; break;
       default: out += c;
     }
+  }
+  return out;
+}
+
+std::string join(const std::vector<std::string>& parts, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i) out.append(sep);
+    out += parts[i];
   }
   return out;
 }

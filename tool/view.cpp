@@ -21,6 +21,8 @@
 #include "compiler/emit/output.hpp"
 #include "compiler/emit/render.hpp"
 #include "compiler/game/game_emit.hpp"
+#include "compiler/world/world.hpp"
+#include "tool/common.hpp"
 #include "tool/progress.hpp"
 
 #ifndef RSC_VIEWER_TEMPLATE
@@ -32,14 +34,6 @@ namespace rsc::tool {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-enum Exit : int { kOk = 0, kInput = 1, kUsage = 2, kNotWinning = 3, kResource = 4, kOutput = 5, kNoViewer = 8 };
-
-void print_diags(Diagnostics& diags, const SourceMap& sources) {
-  diags.sort();
-  std::string text = diags.render(sources);
-  if (!text.empty()) std::fputs(text.c_str(), stderr);
-}
 
 Json num_or_null(double v) {
   if (!std::isfinite(v)) return nullptr;
@@ -82,25 +76,6 @@ std::string base64(const std::string& in) {
     out += '=';
   }
   return out;
-}
-
-/// Same resolution as the world model's (compiler/world/world.cpp).
-std::string resolve_mesh(const std::string& filename, const std::string& urdf_dir) {
-  std::string f = filename;
-  if (f.rfind("file://", 0) == 0) return f.substr(7);
-  if (f.rfind("package://", 0) == 0) {
-    std::string rest = f.substr(10);
-    auto slash = rest.find('/');
-    rest = slash == std::string::npos ? rest : rest.substr(slash + 1);
-    std::filesystem::path dir(urdf_dir);
-    for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path()) {
-      if (std::filesystem::exists(dir / rest)) return (dir / rest).string();
-      if (dir == dir.parent_path()) break;
-    }
-    return (std::filesystem::path(urdf_dir) / rest).string();
-  }
-  if (!f.empty() && f[0] == '/') return f;
-  return (std::filesystem::path(urdf_dir) / f).lexically_normal().string();
 }
 
 std::string lower_ext(const std::string& path) {
@@ -216,7 +191,7 @@ class ViewBuilder {
       const std::smatch& m = *it;
       const std::string file = m[2].matched ? m[2].str() : m[3].str();
       std::string key;
-      if (!meshes_.add(resolve_mesh(file, urdf_dir), key, error)) return std::nullopt;
+      if (!meshes_.add(resolve_urdf_mesh(file, urdf_dir), key, error)) return std::nullopt;
       rewritten.append(urdf, last, static_cast<std::size_t>(m.position(0)) - last);
       rewritten += "filename=\"" + key + "\"";
       last = static_cast<std::size_t>(m.position(0) + m.length(0));
@@ -716,14 +691,7 @@ void add_view_options(CLI::App& cmd, ViewArgs& a) {
   cmd.add_option("--runs", a.runs,
                  "A run record of `rsc simulate` (NAME.runs.json) to replay in the page (default: OUT/sim/NAME.runs.json "
                  "when it exists)");
-  cmd.add_option("--seed", a.seed, "Override planner.seed (as given to rsc compile)");
-  cmd.add_option("--milestones", a.milestones, "Override planner.milestones (as given to rsc compile)")
-      ->check(CLI::Range(10, 1000000));
-  cmd.add_option("-k,--human-moves", a.k, "Override task.human_moves (as given to rsc compile)")->check(CLI::Range(0, 1000));
-  cmd.add_option("-E,--budget", a.budget, "Override task.budget (as given to rsc compile)")->check(CLI::PositiveNumber);
-  cmd.add_option("--algorithm", a.algorithm, "Override planner.algorithm (as given to rsc compile)")
-      ->check(CLI::IsMember({"recursive", "start-goal"}));
-  cmd.add_option("-j,--threads", a.threads, "Worker threads (results do not depend on it)")->check(CLI::Range(0, 256));
+  add_override_options(cmd, a.overrides, " (as given to rsc compile)");
   cmd.add_flag("-q,--quiet", a.quiet, "No progress");
 }
 
@@ -739,12 +707,12 @@ int cmd_view(const ViewArgs& a) {
                    "rsc view: %s is a compile output directory; give the scene it was compiled from with --scene SCENE\n"
                    "  (or run `rsc view SCENE`, or `rsc compile SCENE --view`)\n",
                    a.input.c_str());
-      return kUsage;
+      return code(Exit::Usage);
     }
   } else {
     if (!a.scene.empty()) {
       std::fprintf(stderr, "rsc view: --scene is only for a directory input\n");
-      return kUsage;
+      return code(Exit::Usage);
     }
     scene_path = a.input;
   }
@@ -752,16 +720,11 @@ int cmd_view(const ViewArgs& a) {
   std::string terr;
   if (!view_page("/*RSC_VIEW_DATA*/null", "", &terr)) {
     std::fprintf(stderr, "rsc view: %s\n", terr.c_str());
-    return kNoViewer;
+    return code(Exit::NoViewer);
   }
 
   CompileOptions o;
-  if (!a.algorithm.empty()) o.algorithm = a.algorithm;
-  o.seed = a.seed;
-  o.milestones = a.milestones;
-  o.human_moves = a.k;
-  o.budget = a.budget;
-  o.threads = a.threads;
+  a.overrides.apply(o);
   Progress progress(!a.quiet);
   o.progress = [&](std::string_view stage, std::size_t done, std::size_t total) { progress.update(stage, done, total); };
   Diagnostics diags;
@@ -770,7 +733,8 @@ int cmd_view(const ViewArgs& a) {
   progress.finish();
   if (!c->solution) {
     print_diags(diags, sources);
-    return c->status == CompileResult::Status::ResourceLimit ? kResource : kInput;
+    // No strategy: the compile failed (a status of Ok here would be a bug).
+    return code(c->status == CompileResult::Status::Ok ? Exit::Internal : exit_for(c->status));
   }
   const std::string stem = safe_stem(c->scene->name);
   if (input_is_dir) {
@@ -781,7 +745,7 @@ int cmd_view(const ViewArgs& a) {
     if (!read_file(sj, on_disk)) {
       std::fprintf(stderr, "rsc view: %s: cannot read the strategy; is %s the output of `rsc compile %s`?\n", sj.c_str(),
                    dir.c_str(), scene_path.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
     if (on_disk != strategy_to_json(*c->solution)) {
       std::fprintf(stderr,
@@ -789,7 +753,7 @@ int cmd_view(const ViewArgs& a) {
                    "  hint: pass rsc view the options the directory was compiled with (--seed, --milestones, -k, -E, "
                    "--algorithm), or recompile it\n",
                    sj.c_str(), scene_path.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
   }
   const std::string out_dir = !a.out.empty() ? a.out : input_is_dir ? dir : "out/" + stem;
@@ -802,37 +766,37 @@ int cmd_view(const ViewArgs& a) {
   if (!runs_path.empty()) {
     if (!read_file(runs_path, runs_text)) {
       std::fprintf(stderr, "rsc view: %s: cannot read the run record\n", runs_path.c_str());
-      return kInput;
+      return code(Exit::Input);
     }
     // (Not in the source map: a record is one long line, a caret under it helps nobody.)
     Diagnostics rd;
     const bool ok = check_runs(*c, runs_path, runs_text, rd);
     print_diags(rd, SourceMap{});
-    if (!ok) return kInput;
+    if (!ok) return code(Exit::Input);
     if (!a.quiet) std::printf("  runs from %s\n", runs_path.c_str());
   }
   std::string err;
   const std::string data = view_data_json(*c, &err, runs_text);
   if (data.empty()) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
-    return kInput;
+    return code(Exit::Input);
   }
   auto page = view_page(data, c->scene->name, &err);
   if (!page) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
-    return kNoViewer;
+    return code(Exit::NoViewer);
   }
   OutputSet set(out_dir);
   set.add(stem + ".html", std::move(*page));
   Diagnostics wd;
   if (!set.commit(wd)) {
     print_diags(wd, sources);
-    return kOutput;
+    return code(Exit::Output);
   }
   if (!a.quiet) {
     for (const std::string& p : set.paths()) std::printf("  wrote %s\n", p.c_str());
   }
-  return c->solution->winning ? kOk : kNotWinning;
+  return c->solution->winning ? code(Exit::Ok) : code(Exit::NotWinning);
 }
 
 }  // namespace rsc::tool

@@ -4,13 +4,10 @@
 // with values, the witness motions, the DFA and the cost map.
 #pragma once
 
-#include <cstdint>
 #include <optional>
 #include <string>
 
-namespace CLI {
-class App;
-}
+#include "tool/common.hpp"
 
 namespace rsc {
 struct Compiled;
@@ -26,12 +23,7 @@ struct ViewArgs {
   /// A run record of `rsc simulate` (NAME.runs.json) to embed; empty: OUT/sim/NAME.runs.json
   /// when it exists.
   std::string runs;
-  std::optional<std::uint64_t> seed;
-  std::optional<int> milestones;
-  std::optional<int> k;
-  std::optional<double> budget;
-  std::string algorithm;
-  int threads = -1;
+  SceneOverrides overrides;  ///< as given to `rsc compile`
   bool quiet = false;
 };
 void add_view_options(CLI::App& cmd, ViewArgs& args);

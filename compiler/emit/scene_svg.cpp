@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -17,11 +16,7 @@ namespace {
 
 using P2 = std::array<double, 2>;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", std::abs(v) < 0.05 ? 0.0 : v);
-  return buf;
-}
+std::string num(double v) { return format_fixed(std::abs(v) < 0.05 ? 0.0 : v, 1); }
 
 // The 8 world corners of a geometry's local bounding box at `pose`.
 std::array<Eigen::Vector3d, 8> corners(const Geometry& g, const Eigen::Isometry3d& pose) {

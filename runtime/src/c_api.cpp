@@ -1,6 +1,7 @@
 // The C API (rsc_runtime.h) over the C++ loader and executive. No exception crosses it.
 #include "rsc_runtime.h"
 
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <new>
@@ -34,17 +35,32 @@ void set_error(rsc_error** err, int code, std::string msg) noexcept {
   }
 }
 
+/// set_error, then `code`: the return of a failed C API call.
+int fail(rsc_error** err, int code, std::string msg) noexcept {
+  set_error(err, code, std::move(msg));
+  return code;
+}
+
+/// set_error, then nullptr: the return of a failed C API call that returns a pointer.
+std::nullptr_t no_result(rsc_error** err, int code, std::string msg) noexcept {
+  set_error(err, code, std::move(msg));
+  return nullptr;
+}
+
+/// RSC_OK, or RSC_ERR_BAD_OBSERVATION with the executive's reason.
+int observed(const rsc::rt::ObserveResult& r, rsc_error** err) {
+  return r.ok ? RSC_OK : fail(err, RSC_ERR_BAD_OBSERVATION, r.error);
+}
+
 rsc_table* load(rsc::rt::LoadResult&& r, rsc_error** err) noexcept {
   try {
     if (!r.ok()) {
-      set_error(err, static_cast<int>(r.error), r.message);
-      return nullptr;
+      return no_result(err, static_cast<int>(r.error), r.message);
     }
     auto* t = new rsc_table{std::make_shared<const rsc::rt::StrategyTable>(std::move(r.table))};
     return t;
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -77,28 +93,24 @@ const char* rsc_status_string(int status) {
 rsc_table* rsc_table_load(const char* path, rsc_error** err) {
   if (err) *err = nullptr;
   if (!path) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "path is NULL");
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, "path is NULL");
   }
   try {
     return load(rsc::rt::load_table_file(path), err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
 rsc_table* rsc_table_load_bytes(const void* data, size_t size, rsc_error** err) {
   if (err) *err = nullptr;
   if (!data && size > 0) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "data is NULL");
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, "data is NULL");
   }
   try {
     return load(rsc::rt::load_table(std::string_view(static_cast<const char*>(data), data ? size : 0)), err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -170,17 +182,14 @@ const double* rsc_table_path_waypoint(const rsc_table* t, int32_t path, size_t w
 rsc_exec* rsc_exec_create(const rsc_table* t, rsc_error** err) {
   if (err) *err = nullptr;
   if (!t) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "table is NULL");
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, "table is NULL");
   }
   try {
     return new rsc_exec{rsc_table{t->t}, rsc::rt::Executive(t->t), {}, {}};
   } catch (const std::invalid_argument& e) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, e.what());
-    return nullptr;
+    return no_result(err, RSC_ERR_INVALID_ARGUMENT, e.what());
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return nullptr;
+    return no_result(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -192,30 +201,22 @@ void rsc_exec_reset(rsc_exec* e) {
 int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const rsc_ee* ee, rsc_error** err) {
   if (err) *err = nullptr;
   if (!e || !ee || (!locs && n > 0)) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
   }
   if (ee->kind < 0 || ee->kind > 3) {
-    set_error(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
-    return RSC_ERR_BAD_OBSERVATION;
+    return fail(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
   }
   if (n != e->ex.table().objects.size()) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(e->ex.table().objects.size()) +
-                                                 " object locations, got " + std::to_string(n));
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(e->ex.table().objects.size()) +
+                                                   " object locations, got " + std::to_string(n));
   }
   try {
     std::vector<int> v(locs, locs + n);
     rsc::rt::EeObs o{static_cast<rsc::rt::EeKind>(ee->kind), ee->object, ee->grasp, ee->location};
     const rsc::rt::ObserveResult& r = e->ex.observe_symbolic(v, o);
-    if (!r.ok) {
-      set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
-      return RSC_ERR_BAD_OBSERVATION;
-    }
-    return RSC_OK;
+    return observed(r, err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return RSC_ERR_INTERNAL;
+    return fail(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
@@ -223,15 +224,13 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
                                 int32_t held_object, int32_t held_grasp, rsc_error** err) {
   if (err) *err = nullptr;
   if (!e || (!poses && n > 0) || (!joints && dof > 0)) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
   }
   const rsc::rt::StrategyTable& tab = e->ex.table();
   if (n != tab.objects.size() || dof != tab.dof) {
-    set_error(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(tab.objects.size()) + " poses and " +
-                                                 std::to_string(tab.dof) + " joints, got " + std::to_string(n) +
-                                                 " and " + std::to_string(dof));
-    return RSC_ERR_INVALID_ARGUMENT;
+    return fail(err, RSC_ERR_INVALID_ARGUMENT, "expected " + std::to_string(tab.objects.size()) + " poses and " +
+                                                   std::to_string(tab.dof) + " joints, got " + std::to_string(n) +
+                                                   " and " + std::to_string(dof));
   }
   try {
     rsc::rt::ContinuousObs& obs = e->obs;
@@ -244,14 +243,9 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
     obs.held_object = held_object;
     obs.held_grasp = held_grasp;
     const rsc::rt::ObserveResult& r = e->ex.observe_continuous(obs);
-    if (!r.ok) {
-      set_error(err, RSC_ERR_BAD_OBSERVATION, r.error);
-      return RSC_ERR_BAD_OBSERVATION;
-    }
-    return RSC_OK;
+    return observed(r, err);
   } catch (...) {
-    set_error(err, RSC_ERR_INTERNAL, "out of memory");
-    return RSC_ERR_INTERNAL;
+    return fail(err, RSC_ERR_INTERNAL, "out of memory");
   }
 }
 
