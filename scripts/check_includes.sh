@@ -2,7 +2,8 @@
 # Fails when a source file includes a header of a stage that comes later in the pipeline
 # (an include that runs back up): lang -> world -> motion -> {dfa} -> game -> emit -> sim ->
 # driver -> tool, with the runtime standing alone (standard library only) and its optional
-# planning library (runtime/planning) on top of the world and motion stages. Each area lists
+# planning library (runtime/planning) on top of the world and motion stages, whose static
+# core the simulator links. Each area lists
 # the areas it may include besides itself; the per-stage include paths of CMakeLists.txt
 # (rsc_stage_library) enforce the same at build time. Prints every offending include with
 # its file and line. Run from scripts/test.sh; one pass of grep and awk.
@@ -17,11 +18,11 @@ compiler/motion: lang compiler/world
 compiler/dfa: lang
 compiler/game: lang compiler/world compiler/motion compiler/dfa
 compiler/emit: lang compiler/world compiler/motion compiler/dfa compiler/game runtime
-compiler/sim: lang compiler/world compiler/motion compiler/dfa compiler/game compiler/emit runtime
-compiler/driver: lang compiler/world compiler/motion compiler/dfa compiler/game compiler/emit compiler/sim runtime
+compiler/sim: lang compiler/world compiler/motion compiler/dfa compiler/game compiler/emit runtime runtime/planning
+compiler/driver: lang compiler/world compiler/motion compiler/dfa compiler/game compiler/emit compiler/sim runtime runtime/planning
 runtime:
 runtime/planning: lang compiler/world compiler/motion runtime
-tool: lang compiler/world compiler/motion compiler/dfa compiler/game compiler/emit compiler/sim compiler/driver runtime
+tool: lang compiler/world compiler/motion compiler/dfa compiler/game compiler/emit compiler/sim compiler/driver runtime runtime/planning
 '
 
 files=$(find lang compiler runtime tool \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) | sort)
@@ -30,7 +31,7 @@ grep -H -n '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' $files /dev/null | a
   function area(p,   a) {
     if (p ~ /^lang\//) return "lang"
     if (p ~ /^compiler\/[^\/]+\//) { split(p, a, "/"); return a[1] "/" a[2] }
-    if (p ~ /^runtime\/planning\// || p == "rsc/planning.hpp") return "runtime/planning"
+    if (p ~ /^runtime\/planning\// || p == "rsc/planning.hpp" || p == "rsc/planning_core.hpp") return "runtime/planning"
     if (p ~ /^runtime\// || p ~ /^rsc\// || p == "rsc_runtime.h") return "runtime"
     if (p ~ /^tool\//) return "tool"
     return ""

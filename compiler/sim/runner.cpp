@@ -47,7 +47,8 @@ std::string xy_text(const Eigen::Isometry3d& t) {
 Runner::Runner(const Scene& scene, const World& world, std::shared_ptr<const rt::StrategyTable> table,
                const GameSolution* sol, const SimOptions& opts)
     : scene_(scene), world_(world), t_(*table), ex_(table), oracle_(ex_, sol), opts_(opts),
-      checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)), rec_(scene, world) {
+      checker_(world.make_checker()), metric_(motion::CostMetric::from(scene.costs)),
+      planner_(make_planner(scene, world, table, opts)), rec_(scene, world) {
   L_ = world.num_locations();
   P_ = world.num_positions();
   n_ = static_cast<int>(scene.objects.size());
@@ -60,25 +61,6 @@ bool Runner::observe(const std::string& after) {
     return false;
   }
   return true;
-}
-
-std::string Runner::culprit(const double* a, const double* b) {
-  const double res = scene_.planner.resolution;
-  std::string who;
-  checker_->set_objects({});
-  if (!checker_->motion_valid(a, b, res)) {
-    who = "a static obstacle or the robot itself";
-  } else {
-    for (int j = 0; j < n_; ++j) {
-      if (j == w_.held) continue;
-      checker_->set_objects({{world_.object_shape(j), world_.object_shape_pose(j, w_.frame[static_cast<std::size_t>(j)])}});
-      if (!checker_->motion_valid(a, b, res))
-        who += (who.empty() ? "" : ", ") + scene_.objects[static_cast<std::size_t>(j)].name + " at " + where(j);
-    }
-    if (who.empty()) who = "the objects together";
-  }
-  set_world_objects(-1);
-  return who;
 }
 
 bool Runner::follow(const std::vector<std::vector<double>>& path, const std::string& what) {
@@ -136,90 +118,82 @@ bool Runner::execute(const rt::Decision& d) {
   switch (a.kind) {
     case rt::ActionKind::Transit:
     case rt::ActionKind::Transfer: {
-      // The target configuration: the canonical pre-grasp of the object's actual position
-      // (transit) or the pre-place of the location (transfer); for an object at an Else pose
-      // that is no sample, its pre-grasp there, computed now (paper Sec. V-B).
-      int p = -1;
-      Config target;
-      bool runtime_target = false;
-      if (a.kind == rt::ActionKind::Transit) {
-        p = position_of(w_.frame[a.object]);
-        if (p < 0) {
-          std::string why;
-          std::optional<Config> pre = runtime_pregrasp(i, static_cast<int>(a.grasp), why);
-          if (!pre) {
-            issue(SimIssue::UnreachableElse, d.name + ": " + name + " is at " + where(i) + ", an Else pose that is not a sample, where " +
-                                                 scene_.grasps[a.grasp].name + " is infeasible: " + why);
-            return false;
-          }
-          target = std::move(*pre);
-          runtime_target = true;
-        }
-      } else {
-        p = static_cast<int>(a.location);
-      }
-      if (!runtime_target) {
-        const std::vector<double>* cfg = grasp_config(static_cast<std::uint32_t>(p), a.grasp, a.object);
-        if (!cfg) {
-          issue(SimIssue::NoWitness, d.name + ": no canonical pre-grasp configuration for " + world_.position_name(static_cast<std::uint32_t>(p)));
+      // As a controller: an Ok decision's motion is the executive's witness (chosen by both
+      // ends, docs/runtime.md "Motions"); NeedsPlanning asks the planning library for
+      // exactly what `d.plan` says (rsc/planning.hpp) and follows its path.
+      if (d.status == rt::DecisionStatus::NeedsPlanning) {
+        if (!planner_) {
+          issue(SimIssue::PlanFailed, d.name + ": " + d.reason + "; the planning library refused the table");
           return false;
         }
-        target = *cfg;
-      }
-      auto arrived = [&](bool ok) {
-        w_.q_runtime = runtime_target;
-        if (runtime_target) rt_target_ = RuntimeTarget{i, static_cast<int>(a.grasp), w_.frame[a.object], target};
+        // A request the world does not explain means the table lacks a witness: a Target
+        // with the table's own target configuration (no witness of the row ends there), or a
+        // Connect from joints exactly at a configuration of the table (none starts there).
+        bool at_table_config = max_norm(w_.q, t_.home) <= kExact;
+        for (const rt::GraspConfig& c : t_.grasp_configs) at_table_config = at_table_config || max_norm(w_.q, c.q) <= kExact;
+        if ((d.plan.kind == rt::PlanKind::Target && !d.plan.target.empty()) ||
+            (d.plan.kind == rt::PlanKind::Connect && at_table_config)) {
+          issue(SimIssue::NoWitness, d.name + ": the table has no witness motion for it (executive: " + d.reason + ")");
+          return false;
+        }
+        const planning::PlanResult r = planner_->plan(d, observation());
+        if (!r.ok()) return plan_failed(d, r);
+        // Target without a table configuration: the pre-grasp at the object's observed pose
+        // (the hand stands there after the transit: observe_world extends γ by it).
+        const bool runtime_target = d.plan.kind == rt::PlanKind::Target && d.plan.target.empty();
+        std::string reason = d.reason.substr(0, d.reason.find("; "));
+        if (runtime_target && position_of(w_.frame[a.object]) < 0)
+          reason = name + " is at an off-sample Else pose " + xy_text(w_.frame[a.object]);
+        if (!follow_planned(r, d.name, reason, runtime_target ? i : -1, runtime_target ? static_cast<int>(a.grasp) : -1))
+          return false;
+        if (runtime_target) rt_target_ = RuntimeTarget{i, static_cast<int>(a.grasp), w_.frame[a.object], r.target};
         else rt_target_.reset();
-        return ok;
-      };
-      if (max_norm(w_.q, target) <= kExact) return arrived(follow({w_.q}, d.name));  // already there
-      std::string reason;
-      if (runtime_target) {
-        reason = name + " is at an off-sample Else pose " + xy_text(w_.frame[a.object]);
-      } else {
-        // The decision's motion if it fits, else another witness of the row from here to there.
-        std::vector<const std::vector<std::vector<double>>*> cands;
-        if (d.path >= 0) cands.push_back(&t_.paths[static_cast<std::size_t>(d.path)].waypoints);
-        if (d.row >= 0)
-          for (std::uint32_t pi : t_.rows[static_cast<std::size_t>(d.row)].paths) cands.push_back(&t_.paths[pi].waypoints);
-        const std::vector<std::vector<double>>* fit = nullptr;
-        for (const auto* c : cands)
-          if (!c->empty() && max_norm(c->front(), w_.q) <= kExact && max_norm(c->back(), target) <= kExact) {
-            fit = c;
-            break;
-          }
-        if (fit) {
-          // A witness assumes the objects in Else stand at the samples; one that only objects
-          // at other Else poses block is replaced by a run-time plan (a collision with anything
-          // else is executed and reported).
-          const std::string blockers = any_off_sample() ? blocked_off_sample(*fit) : std::string();
-          if (blockers.empty()) return arrived(follow(*fit, d.name));
-          reason = "the witness is blocked by " + blockers;
-        } else if (w_.q_runtime) {
-          reason = "no witness starts at the joints a run-time motion ended at";
-        } else {
-          issue(SimIssue::NoWitness, d.name + ": no witness motion of the row goes from the current joints to " +
-                                         world_.position_name(static_cast<std::uint32_t>(p)) +
-                                         (d.motion.empty() ? " (the decision has no motion)" : ""));
-          return false;
-        }
+        return true;
       }
-      if (!plan_and_follow(target, d.name, reason, runtime_target ? i : -1, runtime_target ? static_cast<int>(a.grasp) : -1))
+      rt_target_.reset();
+      if (d.motion.empty()) {
+        issue(SimIssue::NoWitness, d.name + ": the decision (status " + rt::to_string(d.status) + ") has no motion");
         return false;
-      return arrived(true);
+      }
+      // The executive accepts a witness starting within joint_tolerance of the joints: the
+      // arm goes there first (a segment checked like the others).
+      std::vector<std::vector<double>> path(d.motion.begin(), d.motion.end());
+      if (max_norm(path.front(), w_.q) > kExact) path.insert(path.begin(), w_.q);
+      // A witness assumes the objects in Else stand at the samples; one that only objects at
+      // other Else poses block (Planner::check) is replaced by a run-time plan to its end (a
+      // collision with anything else is executed and reported).
+      const std::string blockers = blocked_off_sample(path);
+      if (blockers.empty()) return follow(path, d.name);
+      const planning::PlanResult r = planner_->plan_to(path.back(), observation());
+      if (!r.ok()) {
+        issue(SimIssue::PlanFailed, d.name + ": the witness is blocked by " + blockers + "; run-time planning failed (" +
+                                        planning::to_string(r.status) + "): " + r.reason);
+        return false;
+      }
+      return follow_planned(r, d.name, "the witness is blocked by " + blockers, -1, -1);
     }
     case rt::ActionKind::Grab: {
       const int p = position_of(w_.frame[a.object]);
       if (p < 0) {
-        // At an off-sample Else pose: the hand must be at the run-time pre-grasp of it, and
-        // the primitive still feasible (another object may have been put next to it).
-        if (!rt_target_ || rt_target_->object != i || rt_target_->grasp != static_cast<int>(a.grasp) ||
-            !same_pose(rt_target_->frame, w_.frame[a.object]) || max_norm(rt_target_->q, w_.q) > kExact) {
+        // At an off-sample Else pose: the hand must be at the run-time pre-grasp of it (or at
+        // the canonical pre-grasp of the Else sample it stands near, within the executive's
+        // grasp_position_tolerance), and the primitive feasible from there at the object's
+        // actual pose (another object may have been put next to it).
+        const bool at_runtime = rt_target_ && rt_target_->object == i && rt_target_->grasp == static_cast<int>(a.grasp) &&
+                                same_pose(rt_target_->frame, w_.frame[a.object]) && max_norm(rt_target_->q, w_.q) <= kExact;
+        bool at_sample = false;
+        for (std::uint32_t pp = L_; pp < P_ && !at_runtime && !at_sample; ++pp) {
+          const std::vector<double>* cfg = grasp_config(pp, a.grasp, a.object);
+          at_sample = cfg && max_norm(*cfg, w_.q) <= kExact &&
+                      (world_.position_pose(pp).translation() - w_.frame[a.object].translation()).norm() <=
+                          ex_.options().grasp_position_tolerance;
+        }
+        if (!at_runtime && !at_sample) {
           issue(SimIssue::NoWitness, d.name + ": the hand is not at the pre-grasp of " + name + " at " + where(i));
           return false;
         }
         std::string why;
-        if (!approach_ok(i, static_cast<int>(a.grasp), w_.q, why)) {
+        if (!grasp_primitive_ok(i, static_cast<int>(a.grasp), why)) {
           issue(SimIssue::UnreachableElse, d.name + ": " + name + " at " + where(i) + ": " + why);
           return false;
         }

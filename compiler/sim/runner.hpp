@@ -1,6 +1,7 @@
 // Internals of the closed-loop simulation shared by the files of compiler/sim (not a public
 // header; the API is compiler/sim/sim.hpp). One Runner per worker thread plays runs: the
-// closed loop (runner.cpp), the human models (human.cpp) and run-time planning (online.cpp).
+// closed loop (runner.cpp), the human models (human.cpp) and run-time planning through the
+// planning library, as a controller plans (online.cpp).
 #pragma once
 
 #include <array>
@@ -8,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,10 +17,12 @@
 #include <Eigen/Geometry>
 
 #include "compiler/motion/motion.hpp"
+#include "compiler/motion/online_world.hpp"
 #include "compiler/sim/record.hpp"
 #include "compiler/sim/sim.hpp"
 #include "lang/rng.hpp"
 #include "rsc/executive.hpp"
+#include "rsc/planning.hpp"
 #include "rsc/rules.hpp"
 
 namespace rsc::sim {
@@ -81,8 +85,6 @@ class Runner {
     std::vector<Eigen::Isometry3d> frame;  // object frames (the held one follows the TCP)
     Config q;
     int held = -1, grasp = -1;
-    /// The joints were reached by a run-time planned motion (no witness starts there).
-    bool q_runtime = false;
   };
   /// The hand stands at the run-time pre-grasp of `object` (at `frame`, an off-sample Else
   /// pose) with `grasp`, reached by a run-time planned transit.
@@ -201,26 +203,27 @@ class Runner {
   bool execute(const rt::Decision& d);
   bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
   std::string culprit(const double* a, const double* b);
-  // --- run-time motion planning (paper Sec. V-B)
+  // --- run-time motion planning (paper Sec. V-B), through the planning library (online.cpp)
+  static std::unique_ptr<planning::Planner> make_planner(const Scene& scene, const World& world,
+                                                         std::shared_ptr<const rt::StrategyTable> table,
+                                                         const SimOptions& opts);
   // The observation of the world, through γ extended by the run-time pre-grasp the hand
   // stands at (the executive's table only knows the canonical ones).
   rt::ObserveResult observe_world();
-  [[nodiscard]] Eigen::Isometry3d pregrasp_tcp_at(const Eigen::Isometry3d& frame, int g) const;
-  [[nodiscard]] Eigen::Isometry3d grasp_tcp_at(int i, const Eigen::Isometry3d& frame, int g) const;
-  // The pre-grasp configuration of object i standing at its actual (off-sample) pose with
-  // grasp g, and the GRASP primitive's feasibility there; nullopt with `why` otherwise.
-  std::optional<Config> runtime_pregrasp(int i, int g, std::string& why);
-  bool approach_ok(int i, int g, const Config& pre, std::string& why);
+  [[nodiscard]] motion::ObservedObjects observed_objects() const;
+  // The GRASP primitive of object i with grasp g from the joints, at the object's actual
+  // pose against the other objects (motion::approach_ok); false with `why`.
+  bool grasp_primitive_ok(int i, int g, std::string& why);
   // Some object not in the hand lies at no position of L+.
   [[nodiscard]] bool any_off_sample() const;
-  // The witness collides with objects at off-sample Else poses only (and would be free
-  // without them): their names, else empty.
-  std::string blocked_off_sample(const std::vector<std::vector<double>>& path);
-  const motion::Roadmap& online_roadmap();
-  // Plans from the current joints to `target` and follows the path; false (PlanFailed) if
-  // there is none.
-  bool plan_and_follow(const Config& target, const std::string& what, const std::string& reason, int target_object,
-                       int target_grasp);
+  // The witness collides (Planner::check) with objects at off-sample Else poses only: their
+  // names, else empty (free, or something else is hit: executed and reported).
+  std::string blocked_off_sample(std::span<const std::vector<double>> path);
+  // Records the library's planned motion and follows it.
+  bool follow_planned(const planning::PlanResult& r, const std::string& what, const std::string& reason,
+                      int target_object, int target_grasp);
+  // Reports a failed planning request (UnreachableElse or PlanFailed); returns false.
+  bool plan_failed(const rt::Decision& d, const planning::PlanResult& r);
 
   const Scene& scene_;
   const World& world_;
@@ -234,7 +237,9 @@ class Runner {
   int n_ = 0;
   WorldState w_;
   std::optional<RuntimeTarget> rt_target_;
-  std::map<std::pair<int, int>, motion::Roadmap> roadmaps_;  // (held shape, grasp) or (-1, -1)
+  // The planning library (its roadmaps: one per attachment, built on first use, seeded from
+  // the simulation seed; the same in every worker). Null only if it refused the table.
+  std::unique_ptr<planning::Planner> planner_;
   SimRun run_;
   Rng rng_;
   bool keep_trace_ = false;

@@ -6,7 +6,25 @@
 # the runtime and the stages never clashes with the consumer's rsc_runtime.
 # Installed as component `rsc_planning`: find_package(rsc COMPONENTS planning), target
 # rsc::planning. Not built with RSC_RUNTIME_ONLY (the runtime alone stays std-only).
-add_library(rsc_planning SHARED src/planning.cpp)
+#
+# The code is compiled once (object library rsc_planning_objs) into two libraries: the
+# shared rsc_planning for controllers, and the static core rsc_planning_core that
+# `rsc simulate` (compiler/sim) links, so that the simulator plans through the very same
+# code a controller does (docs/simulate.md). The core adds rsc/planning_core.hpp (a Planner
+# over an already built scene and World; internal, not installed).
+add_library(rsc_planning_objs OBJECT src/planning.cpp)
+target_include_directories(rsc_planning_objs PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core>)
+target_link_libraries(rsc_planning_objs PUBLIC rsc_runtime rsc_motion)
+target_compile_features(rsc_planning_objs PUBLIC cxx_std_20)
+rsc_warnings(rsc_planning_objs)
+
+add_library(rsc_planning_core STATIC $<TARGET_OBJECTS:rsc_planning_objs>)
+target_include_directories(rsc_planning_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(rsc_planning_core PUBLIC rsc_runtime rsc_motion)
+
+add_library(rsc_planning SHARED $<TARGET_OBJECTS:rsc_planning_objs>)
 add_library(rsc::planning ALIAS rsc_planning)
 target_include_directories(rsc_planning PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -306,6 +306,23 @@ const ObserveResult& Executive::observe_continuous(const ContinuousObs& obs) {
   return observe(scratch_);
 }
 
+const ObserveResult& Executive::observe_continuous(const ContinuousObs& obs, EeObs ee) {
+  ObserveResult& r = obs_result_;
+  r.ok = false;
+  r.robot_action_confirmed = r.unexplained = false;
+  r.human_moves = 0;
+  if (!classify_into(obs, scratch_, &r.error)) return r;
+  scratch_.ee = ee;
+  std::string why;
+  if (!detail_state_valid(*t_, scratch_, &why)) {
+    r.error = "invalid abstract state with the given end-effector: " + why;
+    return r;
+  }
+  joints_ = obs.joints;
+  poses_ = obs.objects;
+  return observe(scratch_);
+}
+
 // The state after `b` by the human moves that explain the object changes towards `v`, the
 // moved objects, and how many differences remain unexplained (docs/semantics.md "Human actions":
 // objects move only between L and ELSE, never in or out of the hand).

@@ -219,7 +219,10 @@ TEST_F(SimTest, AWitnessBlockedOffTheSamplesIsNotExecuted) {
   if (play.find("transit(o1,side)") == std::string::npos) GTEST_SKIP() << "the strategy fetched o2 first: " << play;
   EXPECT_EQ(count(r, SimIssue::Collision), 0) << play;
   EXPECT_EQ(count(r, SimIssue::PlanFailed), 1) << play;
-  EXPECT_NE(play.find("the target configuration itself collides with o2"), std::string::npos) << play;
+  // The planning library's verdict (Planner::plan_to): the target itself collides with o2.
+  EXPECT_NE(play.find("the witness is blocked by o2"), std::string::npos) << play;
+  EXPECT_NE(play.find("run-time planning failed (target collides)"), std::string::npos) << play;
+  EXPECT_NE(play.find("collides in the observed world (with o2 at"), std::string::npos) << play;
   EXPECT_EQ(r.plan_failed, 1);
   EXPECT_EQ(r.violations, 0);
 }

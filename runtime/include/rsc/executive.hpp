@@ -174,6 +174,13 @@ class Executive {
   /// Continuous observation, mapped by γ (see `classify`). In the steady state (nothing
   /// changed) it allocates nothing.
   const ObserveResult& observe_continuous(const ContinuousObs& obs);
+  /// The same with the end-effector value given by the caller instead of γ's: for a hand
+  /// at a pre-grasp planned at run time (rsc/planning.hpp, a Target request), which no
+  /// configuration of the table describes, pass `Ee::at(object, grasp)`. The objects are
+  /// mapped by γ and the joints and poses kept for choosing motions, as observe_continuous
+  /// does (observe_state forgets them). Refused like observe_continuous, and when the
+  /// resulting state is invalid.
+  const ObserveResult& observe_continuous(const ContinuousObs& obs, EeObs ee);
 
   /// γ: the abstract state of a continuous observation, without changing the executive.
   /// An object within a location's tolerance (and angle tolerance) is there (the nearest if

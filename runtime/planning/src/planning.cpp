@@ -1,5 +1,6 @@
 // The run-time planning library (rsc/planning.hpp; docs/runtime.md "The planning library").
 #include "rsc/planning.hpp"
+#include "rsc/planning_core.hpp"
 
 #include <algorithm>
 #include <array>
@@ -113,6 +114,7 @@ const char* to_string(PlanStatus s) {
     case PlanStatus::TargetCollides: return "target collides";
     case PlanStatus::NoPath: return "no path";
     case PlanStatus::Internal: return "internal error";
+    case PlanStatus::PathCollides: return "path collides";
   }
   return "?";
 }
@@ -121,8 +123,10 @@ struct Planner::Impl {
   std::shared_ptr<const rt::StrategyTable> table;
   PlannerOptions opt;
   FormulaManager fm;
-  std::optional<Scene> scene;
-  std::unique_ptr<World> world;
+  std::optional<Scene> own_scene;     // loaded by Planner::load (planning_core::Access::over: none)
+  std::unique_ptr<World> own_world;
+  const Scene* scene = nullptr;       // own_scene's, or the caller's
+  const World* world = nullptr;
   std::unique_ptr<CollisionChecker> checker;
   motion::CostMetric metric;
   std::map<std::pair<int, int>, motion::Roadmap> roadmaps;  // (held shape, grasp) or (-1, -1)
@@ -287,6 +291,20 @@ const PlannerOptions& Planner::options() const { return impl_->opt; }
 std::size_t Planner::roadmaps_built() const { return impl_->roadmaps.size(); }
 
 namespace {
+bool options_ok(const PlannerOptions& o) {
+  return o.milestones >= 0 && o.max_searches > 0 && o.stale_distance >= 0 && o.stale_angle >= 0;
+}
+
+// What a loaded or given scene and World need before planning: the checker, the metric,
+// the resolution and the roadmap size.
+void finish_impl(Planner::Impl& m) {
+  const Scene& s = *m.scene;
+  m.checker = m.world->make_checker();
+  m.metric = motion::CostMetric::from(s.costs);
+  m.resolution = s.planner.resolution > 0 ? s.planner.resolution : 0.01;
+  m.milestones = static_cast<std::size_t>(m.opt.milestones > 0 ? m.opt.milestones : std::min(s.planner.milestones, 1000));
+}
+
 std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_ptr<const rt::StrategyTable> table,
                                    std::string* diag_out, const PlannerOptions& options,
                                    const std::function<std::unique_ptr<Planner>(std::unique_ptr<Planner::Impl>)>& make) {
@@ -305,7 +323,7 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
     diags.error({scene_path, 0, 0}, std::string("the strategy table is invalid: ") + msg);
     return finish(nullptr);
   }
-  if (options.milestones < 0 || options.max_searches == 0 || !(options.stale_distance >= 0) || !(options.stale_angle >= 0)) {
+  if (!options_ok(options)) {
     diags.error({scene_path, 0, 0},
                 "bad planner options: milestones and the stale tolerances must be >= 0, max_searches > 0");
     return finish(nullptr);
@@ -313,8 +331,9 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
   auto impl = std::make_unique<Planner::Impl>();
   impl->table = table;
   impl->opt = options;
-  impl->scene = load_scene(scene_path, impl->fm, diags, sources);
-  if (!impl->scene) return finish(nullptr);
+  impl->own_scene = load_scene(scene_path, impl->fm, diags, sources);
+  if (!impl->own_scene) return finish(nullptr);
+  impl->scene = &*impl->own_scene;
   const Scene& s = *impl->scene;
   const rt::StrategyTable& t = *table;
   const SrcLoc top{scene_path, 1, 1};
@@ -368,8 +387,9 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
     }
     wopts.else_excluded = std::move(*xs);
   }
-  impl->world = World::build(s, diags, wopts);
-  if (!impl->world) return finish(nullptr);
+  impl->own_world = World::build(s, diags, wopts);
+  if (!impl->own_world) return finish(nullptr);
+  impl->world = impl->own_world.get();
   const World& w = *impl->world;
   if (w.dof() != t.dof || max_norm(w.home(), t.home) > kSame)
     diags.error(s.robot.loc, "the robot's home configuration is not the table's", recompile);
@@ -400,13 +420,11 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
     }
   }
   if (diags.has_errors()) return finish(nullptr);
-  impl->checker = w.make_checker();
-  impl->metric = motion::CostMetric::from(s.costs);
-  impl->resolution = s.planner.resolution > 0 ? s.planner.resolution : 0.01;
-  impl->milestones = static_cast<std::size_t>(options.milestones > 0 ? options.milestones : std::min(s.planner.milestones, 1000));
+  finish_impl(*impl);
   return finish(make(std::move(impl)));
 }
 }  // namespace
+
 
 // No exception crosses the API: a failure of a library underneath (out of memory, say)
 // becomes a diagnostic or the status Internal.
@@ -442,6 +460,79 @@ PlanResult Planner::plan_to(const std::vector<double>& target, const WorldState&
 
 PlanResult Planner::plan(const rt::Decision& d, const WorldState& observed) {
   return guarded([&] { return plan_impl(d, observed); });
+}
+
+MotionCheck Planner::check(std::span<const std::vector<double>> motion, const WorldState& observed) {
+  try {
+    return check_impl(motion, observed);
+  } catch (const std::exception& e) {
+    MotionCheck r;
+    r.status = PlanStatus::Internal;
+    r.reason = std::string("internal error: ") + e.what();
+    return r;
+  }
+}
+
+MotionCheck Planner::check_impl(std::span<const std::vector<double>> motion, const WorldState& observed) {
+  Impl& m = *impl_;
+  MotionCheck r;
+  motion::ObservedObjects obs;
+  if (!m.observed(observed, -1, obs, r.reason)) return r;
+  if (motion.empty()) {
+    r.reason = "the motion has no waypoints";
+    return r;
+  }
+  for (std::size_t k = 0; k < motion.size(); ++k)
+    if (motion[k].size() != m.dof() || !finite(motion[k])) {
+      r.reason = "waypoint " + std::to_string(k + 1) + " has " + std::to_string(motion[k].size()) + " values (dof " +
+                 std::to_string(m.dof()) + ") or a non-finite one";
+      return r;
+    }
+  CollisionChecker& c = *m.checker;
+  const World& w = *m.world;
+  const std::size_t segments = motion.size() == 1 ? 1 : motion.size() - 1;
+  auto seg_valid = [&](std::size_t k) {
+    const double* a = motion[k].data();
+    const double* b = motion[motion.size() == 1 ? k : k + 1].data();
+    return c.motion_valid(a, b, m.resolution);
+  };
+  motion::set_observed_objects(w, c, obs);
+  std::vector<std::size_t> hit;
+  for (std::size_t k = 0; k < segments; ++k)
+    if (!seg_valid(k)) hit.push_back(k);
+  if (hit.empty()) {
+    r.status = PlanStatus::Ok;
+    r.reason = "the motion (" + std::to_string(motion.size()) + " waypoints) is free in the observed world";
+    return r;
+  }
+  // With what: the static world (objects removed, the held one still attached), then each
+  // object alone, over every colliding segment.
+  r.status = PlanStatus::PathCollides;
+  r.segment = motion.size() == 1 ? 0 : hit.front() + 1;
+  std::vector<bool> by(obs.frame.size(), false);
+  for (std::size_t k : hit) {
+    c.set_objects({});
+    if (!seg_valid(k)) r.static_world = true;
+    for (std::size_t j = 0; j < obs.frame.size(); ++j) {
+      const int jj = static_cast<int>(j);
+      if (jj == obs.held || by[j]) continue;
+      c.set_objects({{w.object_shape(jj), w.object_shape_pose(jj, obs.frame[j])}});
+      if (!seg_valid(k)) by[j] = true;
+    }
+  }
+  motion::set_observed_objects(w, c, obs);
+  for (std::size_t j = 0; j < by.size(); ++j)
+    if (by[j]) {
+      r.objects.push_back(static_cast<std::uint32_t>(j));
+      r.blocked_by += (r.blocked_by.empty() ? "" : ", ") + motion::object_at(w, obs, static_cast<int>(j));
+    }
+  if (r.static_world) r.blocked_by += std::string(r.blocked_by.empty() ? "" : ", ") + "a static obstacle or the robot itself";
+  if (r.blocked_by.empty()) r.blocked_by = "the objects together";
+  r.reason = (motion.size() == 1 ? std::string("the configuration") : "segment " + std::to_string(r.segment) + " of " +
+                                                                          std::to_string(segments)) +
+             " collides in the observed world (" + std::to_string(hit.size()) + " colliding segment(s)), with " +
+             r.blocked_by;
+  return r;
 }
 
 PlanResult Planner::plan_to_impl(const std::vector<double>& target, const WorldState& observed) {
@@ -582,3 +673,20 @@ std::optional<Pose> Planner::tcp(const std::vector<double>& q) const {
 }
 
 }  // namespace rsc::planning
+
+namespace rsc::planning_core {
+
+std::unique_ptr<planning::Planner> Access::over(const Scene& scene, const World& world,
+                                                     std::shared_ptr<const rt::StrategyTable> table,
+                                                     const planning::PlannerOptions& options) {
+  if (!table || rt::validate_table(*table).first != rt::LoadError::Ok || !planning::options_ok(options)) return nullptr;
+  auto impl = std::make_unique<planning::Planner::Impl>();
+  impl->table = std::move(table);
+  impl->opt = options;
+  impl->scene = &scene;
+  impl->world = &world;
+  planning::finish_impl(*impl);
+  return std::unique_ptr<planning::Planner>(new planning::Planner(std::move(impl)));
+}
+
+}  // namespace rsc::planning_core

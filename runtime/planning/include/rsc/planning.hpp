@@ -20,11 +20,16 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "rsc/executive.hpp"
 #include "rsc/strategy_table.hpp"
+
+namespace rsc::planning_core {
+struct Access;  // the static core's constructor for `rsc simulate` (internal, not installed)
+}  // namespace rsc::planning_core
 
 namespace rsc::planning {
 
@@ -70,10 +75,12 @@ enum class PlanStatus : std::uint8_t {
   NoPath = 6,
   /// A library underneath failed (e.g. out of memory): `reason` has its message.
   Internal = 7,
+  /// Planner::check: a segment of the motion collides in the observed world.
+  PathCollides = 8,
 };
 
 /// "ok", "bad request", "no IK", "approach collides", "start collides", "target collides",
-/// "no path", "internal error".
+/// "no path", "internal error", "path collides".
 const char* to_string(PlanStatus s);
 
 /// A planned motion.
@@ -95,6 +102,25 @@ struct PlanResult {
   std::string blocked_by;      ///< what a failed check hit ("black at (0.52, -0.40)", "a static obstacle or the robot")
   std::size_t roadmap_milestones = 0;  ///< of the roadmap used
   std::size_t searches = 0;            ///< A* searches of the lazy query
+  [[nodiscard]] bool ok() const { return status == PlanStatus::Ok; }
+};
+
+/// The verdict of Planner::check on a motion (e.g. the witness of an Ok decision).
+struct MotionCheck {
+  /// Ok: every segment is collision-free in the observed world; PathCollides: some is not
+  /// (the fields below say where and with what); BadRequest: the motion or the observation
+  /// does not fit (wrong size, non-finite value, ...: `reason`); Internal.
+  PlanStatus status = PlanStatus::BadRequest;
+  /// The first colliding segment, 1-based (0 when the motion is one configuration or free).
+  std::size_t segment = 0;
+  /// The objects that, alone, make some segment of the motion collide (ascending). Empty
+  /// with `static_world` false on a collision: only the objects together collide.
+  std::vector<std::uint32_t> objects;
+  /// Some segment collides with a static obstacle or the robot itself (the held object
+  /// included).
+  bool static_world = false;
+  std::string blocked_by;  ///< readable: "black at (0.52, -0.40), a static obstacle or the robot itself"
+  std::string reason;      ///< what was found (empty never)
   [[nodiscard]] bool ok() const { return status == PlanStatus::Ok; }
 };
 
@@ -131,6 +157,15 @@ class Planner {
   /// objects at their observed poses and the held one attached.
   PlanResult plan_to(const std::vector<double>& target, const WorldState& observed);
 
+  /// Checks a motion (joint waypoints, e.g. the `motion` of an Ok decision) against the
+  /// world `observed`: every straight segment at the scene's planner.resolution, with the
+  /// objects at their observed poses and the held one attached (give `held_grasp`). A
+  /// witness of the table assumes the objects in ELSE stand on the Else samples; an object
+  /// the human left at another Else pose can block it, which the table cannot know: when
+  /// the check names only such objects, plan around them (plan_to the motion's last
+  /// waypoint) instead of executing it. Cheap when the motion is free (one pass).
+  MotionCheck check(std::span<const std::vector<double>> motion, const WorldState& observed);
+
   /// The TCP pose wanted at the pre-grasp of `object` standing at `pose` with `grasp`
   /// (the table's pre-grasp frame moved with the object). nullopt if out of range.
   [[nodiscard]] std::optional<Pose> pregrasp_tcp(std::uint32_t object, std::uint32_t grasp, const rt::ObjPose& pose) const;
@@ -145,9 +180,11 @@ class Planner {
   struct Impl;
 
  private:
+  friend struct rsc::planning_core::Access;
   explicit Planner(std::unique_ptr<Impl> impl);
   PlanResult plan_impl(const rt::Decision& decision, const WorldState& observed);
   PlanResult plan_to_impl(const std::vector<double>& target, const WorldState& observed);
+  MotionCheck check_impl(std::span<const std::vector<double>> motion, const WorldState& observed);
   std::unique_ptr<Impl> impl_;
 };
 
