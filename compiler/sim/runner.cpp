@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "lang/text.hpp"
+#include "rsc/planning_core.hpp"
 
 namespace rsc::sim {
 
@@ -18,15 +19,7 @@ std::string fmt(double v, int prec) {
   return s;
 }
 
-rt::ObjPose obj_pose(const Eigen::Isometry3d& t) {
-  rt::ObjPose p;
-  for (int k = 0; k < 3; ++k) p.xyz[static_cast<std::size_t>(k)] = t.translation()[k];
-  Eigen::Quaterniond q(t.rotation());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() *= -1;
-  p.quat = {q.x(), q.y(), q.z(), q.w()};
-  return p;
-}
+rt::ObjPose obj_pose(const Eigen::Isometry3d& t) { return planning_core::pose_of(t); }
 
 bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   if ((a.translation() - b.translation()).norm() > kExact) return false;

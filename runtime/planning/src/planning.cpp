@@ -85,15 +85,7 @@ Eigen::Isometry3d iso(const std::array<double, 3>& xyz, const std::array<double,
   return t;
 }
 
-Pose pose_of(const Eigen::Isometry3d& t) {
-  Pose p;
-  for (int k = 0; k < 3; ++k) p.xyz[static_cast<std::size_t>(k)] = t.translation()[k];
-  Eigen::Quaterniond q(t.rotation());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() *= -1;
-  p.quat = {q.x(), q.y(), q.z(), q.w()};
-  return p;
-}
+Pose pose_of(const Eigen::Isometry3d& t) { return planning_core::pose_of(t); }
 
 bool read_bytes(const std::string& path, std::string& out) {
   std::ifstream in(path, std::ios::binary);
@@ -675,6 +667,16 @@ std::optional<Pose> Planner::tcp(const std::vector<double>& q) const {
 }  // namespace rsc::planning
 
 namespace rsc::planning_core {
+
+rt::ObjPose pose_of(const Eigen::Isometry3d& t) {
+  rt::ObjPose p;
+  for (int k = 0; k < 3; ++k) p.xyz[static_cast<std::size_t>(k)] = t.translation()[k];
+  Eigen::Quaterniond q(t.rotation());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;
+  p.quat = {q.x(), q.y(), q.z(), q.w()};
+  return p;
+}
 
 std::unique_ptr<planning::Planner> Access::over(const Scene& scene, const World& world,
                                                      std::shared_ptr<const rt::StrategyTable> table,

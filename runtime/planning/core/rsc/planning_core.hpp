@@ -6,11 +6,16 @@
 
 #include <memory>
 
+#include <Eigen/Geometry>
+
 #include "compiler/world/world.hpp"
 #include "lang/scene.hpp"
 #include "rsc/planning.hpp"
 
 namespace rsc::planning_core {
+
+/// The runtime's pose of a frame: translation, unit quaternion [x, y, z, w] with w >= 0.
+[[nodiscard]] rt::ObjPose pose_of(const Eigen::Isometry3d& t);
 
 struct Access {
   /// A Planner over a scene and World already built for `table` (as `rsc simulate` has
