@@ -125,35 +125,6 @@ CompileResult::Status failure_status(const Diagnostics& diags) {
   return has_resource_limit_error(diags) ? CompileResult::Status::ResourceLimit : CompileResult::Status::InputError;
 }
 
-std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs) {
-  std::string s;
-  for (const auto& x : xs) {
-    s += (s.empty() ? "" : ";") + format_general(x[0], 17) + "," + format_general(x[1], 17) + "," +
-         format_general(x[2], 17);
-  }
-  return s;
-}
-
-std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text) {
-  std::vector<std::array<double, 3>> out;
-  if (!text.empty() && text.back() == ';') return std::nullopt;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    std::size_t end = text.find(';', at);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(at, end - at);
-    std::array<double, 3> x{};
-    int used = 0;
-    if (std::sscanf(item.c_str(), "%lf,%lf,%lf%n", &x[0], &x[1], &x[2], &used) != 3 ||
-        static_cast<std::size_t>(used) != item.size() || !std::isfinite(x[0]) || !std::isfinite(x[1]) ||
-        !std::isfinite(x[2]))
-      return std::nullopt;
-    out.push_back(x);
-    at = end + 1;
-  }
-  return out;
-}
-
 namespace {
 
 /// One run of the stages, with the Else sample draws `else_excluded` skipped.

@@ -93,14 +93,6 @@ struct Compiled {
 /// one of them is a resource limit (DiagCode::ResourceLimit), InputError otherwise.
 [[nodiscard]] CompileResult::Status failure_status(const Diagnostics& diags);
 
-/// The Else sample draws a table was compiled without (parameter `else_excluded` of the
-/// table header, compile_in_memory): "x,y,z;x,y,z" with round-trip precision. `decode`
-/// returns nullopt on malformed text.
-[[nodiscard]] std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs);
-[[nodiscard]] std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text);
-/// Name of the table parameter that holds them.
-inline constexpr std::string_view kElseExcludedParameter = "else_excluded";
-
 /// Runs the stages up to opts.stop_after without writing anything.
 std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const CompileOptions& opts,
                                             Diagnostics& diags, SourceMap& sources);

@@ -3,9 +3,14 @@
 // earlier sample, clear of static obstacles for every object, every object can be grasped and
 // placed there with some grasp, and it is in the way of no other position.
 #include <array>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
 #include <random>
 
 #include "compiler/world/build_steps.hpp"
+#include "lang/text.hpp"
 
 namespace rsc::world_build {
 
@@ -138,3 +143,36 @@ bool sample_else(const World& world, World::Impl& w, Diagnostics& diags) {
 }
 
 }  // namespace rsc::world_build
+
+namespace rsc {
+
+std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs) {
+  std::string s;
+  for (const auto& x : xs) {
+    s += (s.empty() ? "" : ";") + format_general(x[0], 17) + "," + format_general(x[1], 17) + "," +
+         format_general(x[2], 17);
+  }
+  return s;
+}
+
+std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text) {
+  std::vector<std::array<double, 3>> out;
+  if (!text.empty() && text.back() == ';') return std::nullopt;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(';', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(at, end - at);
+    std::array<double, 3> x{};
+    int used = 0;
+    if (std::sscanf(item.c_str(), "%lf,%lf,%lf%n", &x[0], &x[1], &x[2], &used) != 3 ||
+        static_cast<std::size_t>(used) != item.size() || !std::isfinite(x[0]) || !std::isfinite(x[1]) ||
+        !std::isfinite(x[2]))
+      return std::nullopt;
+    out.push_back(x);
+    at = end + 1;
+  }
+  return out;
+}
+
+}  // namespace rsc

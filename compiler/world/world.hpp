@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -62,6 +63,14 @@ struct WorldOptions {
 };
 
 class CollisionChecker;
+
+/// The Else sample draws a table was compiled without (WorldOptions::else_excluded, kept in
+/// the table parameter kElseExcludedParameter by compile_in_memory): "x,y,z;x,y,z" with
+/// round-trip precision. `decode` returns nullopt on malformed text.
+[[nodiscard]] std::string encode_else_excluded(const std::vector<std::array<double, 3>>& xs);
+[[nodiscard]] std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text);
+/// Name of the table parameter that holds them.
+inline constexpr std::string_view kElseExcludedParameter = "else_excluded";
 
 /// The robot, the static world and the positions L+. Immutable after build().
 class World {

@@ -30,30 +30,6 @@ namespace {
 constexpr double kSame = 1e-6;            // m / rad: scene and table geometry agree
 constexpr double kQuatNormTolerance = 1e-3;  // as the executive's default
 
-// The table parameter holding the Else sample draws the compiler skipped; the format of
-// compiler/driver/pipeline.hpp encode_else_excluded ("x,y,z;x,y,z", %.17g), decoded here
-// so that the library does not link the whole pipeline.
-constexpr const char* kElseExcluded = "else_excluded";
-std::optional<std::vector<std::array<double, 3>>> decode_else_excluded(const std::string& text) {
-  std::vector<std::array<double, 3>> out;
-  if (!text.empty() && text.back() == ';') return std::nullopt;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    std::size_t end = text.find(';', at);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(at, end - at);
-    std::array<double, 3> x{};
-    int used = 0;
-    if (std::sscanf(item.c_str(), "%lf,%lf,%lf%n", &x[0], &x[1], &x[2], &used) != 3 ||
-        static_cast<std::size_t>(used) != item.size() || !std::isfinite(x[0]) || !std::isfinite(x[1]) ||
-        !std::isfinite(x[2]))
-      return std::nullopt;
-    out.push_back(x);
-    at = end + 1;
-  }
-  return out;
-}
-
 std::string fmt(double v, int prec = 3) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", prec, v);
@@ -370,10 +346,10 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
   // The world, as the compiler built it for this table.
   WorldOptions wopts;
   for (const auto& [k, v] : t.parameters) {
-    if (k != kElseExcluded) continue;
+    if (k != kElseExcludedParameter) continue;
     auto xs = decode_else_excluded(v);
     if (!xs) {
-      diags.error(top, std::string("the table parameter `") + kElseExcluded + "` is malformed: `" + v + "`",
+      diags.error(top, std::string("the table parameter `") + std::string(kElseExcludedParameter) + "` is malformed: `" + v + "`",
                   "recompile the table with rsc compile");
       return finish(nullptr);
     }
