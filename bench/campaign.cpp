@@ -67,7 +67,7 @@ std::string fmt(double v, int prec = 1) {
 
 void simulate_one(SceneResult& r, rsc::Compiled& c, rsc::HumanModel::Kind kind, int runs, std::uint64_t seed) {
   rsc::Diagnostics diags;
-  auto t = rsc::make_strategy_table(*c.scene, *c.costmap, c.dfa, *c.solution, {}, diags);
+  auto t = rsc::make_strategy_table(*c.scene, *c.costmap, *c.dfa, *c.solution, {}, diags);
   if (!t) {
     r.error = true;
     r.status = "error: no strategy table";

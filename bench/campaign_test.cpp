@@ -165,7 +165,7 @@ TEST(Adversary, PicksTheWorstElseSample) {
   co.svg = false;
   auto c = compile_in_memory(path, co, diags, sources);
   ASSERT_EQ(c->status, CompileResult::Status::Ok) << diags.render(sources);
-  auto t = make_strategy_table(*c->scene, *c->costmap, c->dfa, *c->solution, {}, diags);
+  auto t = make_strategy_table(*c->scene, *c->costmap, *c->dfa, *c->solution, {}, diags);
   ASSERT_TRUE(t);
   auto table = std::make_shared<const rt::StrategyTable>(std::move(*t));
   auto sim = [&](const SimOptions& o) {

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
         failed = true;
         break;
       }
-      dfa = rsc::build_dfa(p.formula, fm, diags);
+      dfa = rsc::build_dfa(p.formula, fm, diags).value_or(rsc::Dfa{});  // empty: num_states 0, not ok
       const double ms = ms_since(t0);
       if (k == 0) total_first += ms;
       best = std::min(best, ms);

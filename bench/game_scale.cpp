@@ -128,7 +128,13 @@ int run(const BenchConfig& c) {
     }
   }
   Diagnostics diags;
-  Abstraction abs(sc, cm, dfa, diags);
+  const std::optional<Abstraction> built = Abstraction::build(sc, cm, dfa, diags);
+  if (!built) {
+    std::printf("n=%d m=%d G=%d k=%d samples=%d: refused: %s\n", c.n, c.m, c.G, c.k, c.samples,
+                diags.items().empty() ? "?" : diags.items()[0].message.c_str());
+    return 1;
+  }
+  const Abstraction& abs = *built;
   GameOptions opts;
   opts.human_moves = c.k;
   opts.budget = 1e9;

@@ -44,7 +44,7 @@ int cmd_check(const std::string& path) {
   }
   WorldOptions wopts;
   wopts.compute_grasps = false;
-  std::unique_ptr<World> world = World::build(*scene, diags, wopts);
+  std::optional<World> world = World::build(*scene, diags, wopts);
   print_diags(diags, sources);
   if (!world) return code(exit_for(failure_status(diags)));
   std::cout << describe_scene(*scene) << describe_world(*world);
@@ -99,9 +99,10 @@ int cmd_dfa(const DfaArgs& a) {
     }
     f = pr.formula;
   }
-  Dfa dfa = build_dfa(f, fm, diags);
+  const std::optional<Dfa> built = build_dfa(f, fm, diags);
   print_diags(diags, sources);
-  if (dfa.num_states == 0) return code(exit_for(failure_status(diags)));
+  if (!built) return code(exit_for(failure_status(diags)));
+  const Dfa& dfa = *built;
 
   if (a.accepts_given) {
     std::string err;

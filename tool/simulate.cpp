@@ -68,7 +68,7 @@ int cmd_simulate(const SimulateArgs& args) {
   std::unique_ptr<Compiled> compiled;
   std::optional<Scene> scene_holder;
   FormulaManager fm;
-  std::unique_ptr<World> world_holder;
+  std::optional<World> world_holder;
   std::shared_ptr<const rt::StrategyTable> table;
   const Scene* scene = nullptr;
   const World* world = nullptr;
@@ -106,7 +106,7 @@ int cmd_simulate(const SimulateArgs& args) {
       return code(exit_for(failure_status(diags)));
     }
     scene = &*scene_holder;
-    world = world_holder.get();
+    world = &*world_holder;
     if (table->scene != scene->name)
       diags.warning({args.scene, 0, 0}, "the table was compiled from scene `" + table->scene + "`, not `" + scene->name + "`");
   } else {
@@ -123,9 +123,9 @@ int cmd_simulate(const SimulateArgs& args) {
       return code(exit_for(compiled->status));
     }
     scene = &*compiled->scene;
-    world = compiled->world.get();
+    world = &*compiled->world;
     solution = &*compiled->solution;
-    auto t = make_strategy_table(*scene, *compiled->costmap, compiled->dfa, *solution, {}, diags);
+    auto t = make_strategy_table(*scene, *compiled->costmap, *compiled->dfa, *solution, {}, diags);
     if (!t) {
       print_diags(diags, sources);
       return code(Exit::Input);

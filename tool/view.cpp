@@ -250,7 +250,7 @@ class ViewBuilder {
   }
 
   Json dfa_json() {
-    const Dfa& d = c_.dfa;
+    const Dfa& d = *c_.dfa;
     Json j;
     j["atoms"] = d.atoms;
     j["initial"] = d.initial;

@@ -284,17 +284,17 @@ std::string guard_to_string(const std::vector<Cube>& cubes, const std::vector<st
   return out;
 }
 
-Dfa build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOptions& opts) {
+std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOptions& opts) {
   (void)fm;
   Dfa out;
   if (f.is_null()) {
     diags.error({}, "no formula to translate");
-    return out;
+    return std::nullopt;
   }
   std::vector<std::string> atoms = atoms_of(f);
   if (atoms.size() > 64) {
     diags.error({}, "the formula has " + std::to_string(atoms.size()) + " atoms; the DFA supports at most 64");
-    return out;
+    return std::nullopt;
   }
   Progression P;
   P.num_atoms = static_cast<std::uint32_t>(atoms.size());
@@ -329,12 +329,12 @@ Dfa build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOption
       if (state_of(n) != kUnset) continue;
       if (delta.size() >= opts.max_states) {
         diags.limit_error({}, "the DFA has more than " + std::to_string(opts.max_states) + " states; giving up");
-        return Dfa{};
+        return std::nullopt;
       }
       if (P.bdd.size() > opts.max_bdd_nodes) {
         diags.limit_error({}, "the DFA construction exceeds " + std::to_string(opts.max_bdd_nodes) +
                             " BDD nodes (after " + std::to_string(delta.size()) + " states); giving up");
-        return Dfa{};
+        return std::nullopt;
       }
       state_of(n) = static_cast<std::uint32_t>(delta.size());
       std::uint32_t d = P.step(n);

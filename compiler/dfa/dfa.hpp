@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,8 +55,8 @@ struct DfaOptions {
   std::size_t max_bdd_nodes = 1u << 22;
 };
 
-/// Builds the minimal DFA of `f`. On failure (too many atoms/states) returns a Dfa with
-/// num_states == 0 and an error in diags.
-Dfa build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOptions& opts = {});
+/// Builds the minimal DFA of `f`. On failure (no formula, too many atoms: DiagCode::Input; too
+/// many states or BDD nodes: DiagCode::ResourceLimit) returns nullopt with an error in diags.
+std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOptions& opts = {});
 
 }  // namespace rsc

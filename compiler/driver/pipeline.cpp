@@ -221,10 +221,10 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   // --- DFA (cheap; first, so a bad task fails before motion planning)
   t0 = Clock::now();
   c->dfa = build_dfa(scene.task.formula, c->fm, diags);
-  if (c->dfa.num_states == 0) return fail();
-  stage("dfa", t0, std::to_string(c->dfa.num_states) + " states, " + std::to_string(c->dfa.accepting_count()) +
-                       " accepting, " + std::to_string(c->dfa.atoms.size()) + " atoms");
-  if (c->dfa.accepting_count() == 0) {
+  if (!c->dfa) return fail();
+  stage("dfa", t0, std::to_string(c->dfa->num_states) + " states, " + std::to_string(c->dfa->accepting_count()) +
+                       " accepting, " + std::to_string(c->dfa->atoms.size()) + " atoms");
+  if (c->dfa->accepting_count() == 0) {
     // No trace satisfies the task: say so before any motion planning.
     diags.error(scene.task.formula_loc, "the task formula is unsatisfiable: its automaton has no accepting state, so no "
                                         "strategy can complete it",
@@ -274,8 +274,8 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
 
   // --- abstraction and game
   t0 = Clock::now();
-  c->abstraction = std::make_unique<Abstraction>(scene, *c->costmap, c->dfa, diags);
-  if (!c->abstraction->ok()) return fail();
+  c->abstraction = Abstraction::build(scene, *c->costmap, *c->dfa, diags);
+  if (!c->abstraction) return fail();
   GameOptions gopts = GameOptions::from_scene(scene);
   gopts.max_game_nodes = opts.max_game_nodes;
   if (opts.progress) opts.progress("game", 0, 1);
@@ -451,8 +451,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     res.summary = outcome + "\n";
     return res;
   }
-  auto table = make_strategy_table(scene, costmap, c->dfa, sol, parameters_of(scene, threads, c->else_excluded), diags,
-                                   c->world.get());
+  auto table = make_strategy_table(scene, costmap, *c->dfa, sol, parameters_of(scene, threads, c->else_excluded), diags,
+                                   &*c->world);
   if (!table) {
     res.status = CompileResult::Status::InputError;
     return res;
@@ -473,8 +473,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
       }
     }
   }
-  out.add(stem + ".dfa.json", dfa_to_json(c->dfa));
-  std::string dfa_dot = dfa_to_dot(c->dfa, scene.name + " task");
+  out.add(stem + ".dfa.json", dfa_to_json(*c->dfa));
+  std::string dfa_dot = dfa_to_dot(*c->dfa, scene.name + " task");
   std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes);
   if (opts.svg) {
     add_svg(out, stem + ".dfa.svg", dfa_dot, diags);

@@ -77,11 +77,11 @@ struct CompileResult {
 struct Compiled {
   FormulaManager fm;
   std::optional<Scene> scene;
-  Dfa dfa;
-  std::unique_ptr<World> world;
+  std::optional<Dfa> dfa;
+  std::optional<World> world;
   std::optional<Costmap> costmap;
   CostmapStats costmap_stats;
-  std::unique_ptr<Abstraction> abstraction;
+  std::optional<Abstraction> abstraction;
   std::optional<GameSolution> solution;
   std::vector<StageFigure> stages;
   /// Else sample draws skipped because they were traps (WorldOptions::else_excluded).

@@ -42,8 +42,17 @@ struct Abstraction::Raw {
   int else_count = 0;
 };
 
-Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa)
-    : Abstraction(scene, costmap, dfa, *std::make_unique<Diagnostics>()) {}
+std::optional<Abstraction> Abstraction::build(const Scene& scene, const Costmap& costmap, const Dfa& dfa,
+                                              Diagnostics& diags) {
+  Abstraction abs(scene, costmap, dfa, diags);
+  if (!abs.ok_) return std::nullopt;
+  return abs;
+}
+
+std::optional<Abstraction> Abstraction::build(const Scene& scene, const Costmap& costmap, const Dfa& dfa) {
+  Diagnostics discarded;
+  return build(scene, costmap, dfa, discarded);
+}
 
 bool Abstraction::supports_hold(const Raw& r, int object, int new_loc) const {
   if (!has_supports_) return true;

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,14 +106,16 @@ struct HumanEdge {
 /// Stores the three inputs by reference: they must outlive the Abstraction.
 class Abstraction {
  public:
-  /// Builds the abstraction. Problems (too many objects for 64-bit codes, a DFA atom that
-  /// is not a proposition of the scene, a costmap of the wrong size) are reported in
-  /// `diags`; check ok() before use.
-  Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa, Diagnostics& diags);
+  /// Builds the abstraction (a compiler stage: docs/architecture.md "How a stage fails").
+  /// Problems (too many objects for 64-bit codes, a DFA atom that is not a proposition of the
+  /// scene, a costmap of the wrong size) give nullopt with an error (DiagCode::Input) in `diags`.
+  [[nodiscard]] static std::optional<Abstraction> build(const Scene& scene, const Costmap& costmap, const Dfa& dfa,
+                                                        Diagnostics& diags);
   /// Same, discarding diagnostics.
-  Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa);
+  [[nodiscard]] static std::optional<Abstraction> build(const Scene& scene, const Costmap& costmap, const Dfa& dfa);
 
-  /// Whether construction succeeded (every other member requires it).
+  /// Whether construction succeeded: always true for an Abstraction that build() returned
+  /// (and for its relaxed() copy).
   [[nodiscard]] bool ok() const { return ok_; }
 
   [[nodiscard]] int num_objects() const { return n_; }
@@ -223,6 +226,8 @@ class Abstraction {
   // Whether every occupied location's `supported_by` locations are occupied after object
   // `object` moves to loc value `new_loc` (a location, ELSE or HAND) in `raw`.
   [[nodiscard]] bool supports_hold(const Raw& raw, int object, int new_loc) const;
+
+  Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa, Diagnostics& diags);
 
   const Scene* scene_ = nullptr;
   const Costmap* costmap_ = nullptr;

@@ -10,6 +10,8 @@ namespace rsc {
 
 World::World() : impl_(std::make_unique<Impl>()) {}
 World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
 
 const Scene& World::scene() const { return impl_->scene; }
 const WorldOptions& World::options() const { return impl_->opts; }
@@ -84,9 +86,9 @@ std::unique_ptr<CollisionChecker> World::make_checker() const { return std::make
 // ------------------------------------------------------------------------------------------
 // build
 
-std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, const WorldOptions& opts) {
+std::optional<World> World::build(const Scene& scene, Diagnostics& diags, const WorldOptions& opts) {
   namespace step = world_build;
-  std::unique_ptr<World> world(new World());
+  std::optional<World> world(World{});
   Impl& w = *world->impl_;
   w.scene = scene;
   w.opts = opts;
@@ -94,20 +96,20 @@ std::unique_ptr<World> World::build(const Scene& scene, Diagnostics& diags, cons
   const MeshLimits mesh_limits = MeshLimits::from(opts);
 
   // The robot.
-  if (!step::read_urdf(w, diags, mesh_limits)) return nullptr;
-  if (!step::planning_joints(w, diags, errors_before)) return nullptr;
+  if (!step::read_urdf(w, diags, mesh_limits)) return std::nullopt;
+  if (!step::planning_joints(w, diags, errors_before)) return std::nullopt;
   step::collision_pairs(w, diags);
   // The scene's obstacles, object shapes and grasps.
   step::scene_geometry(w, diags, mesh_limits);
-  if (diags.error_count() > errors_before) return nullptr;
+  if (diags.error_count() > errors_before) return std::nullopt;
   step::check_home(w, diags);
 
   // Positions: the locations, then the Else samples, with their grasp geometry.
   step::place_locations(w);
   if (!opts.compute_grasps) return world;
-  if (!step::location_grasps(*world, w, diags)) return nullptr;
+  if (!step::location_grasps(*world, w, diags)) return std::nullopt;
   step::explain_unreachable(*world, w);
-  if (!step::sample_else(*world, w, diags)) return nullptr;
+  if (!step::sample_else(*world, w, diags)) return std::nullopt;
   return world;
 }
 

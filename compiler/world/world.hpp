@@ -72,17 +72,21 @@ class World {
   /// pre-grasp configurations, GRASP/PLACE feasibility and samples the Else positions.
   /// Errors (unreadable URDF or mesh, unknown link/joint, home outside limits; a URDF or mesh
   /// over the size limits of `opts`; the IK work budget opts.max_ik_iterations spent) go to
-  /// `diags` and give nullptr; warnings (home in collision, robot base touching an obstacle, unknown
+  /// `diags` and give nullopt; warnings (home in collision, robot base touching an obstacle, unknown
   /// allowed-collision links) go to `diags` too. Never prints.
   /// Else samples (paper Alg. 1 line 4) are drawn uniformly on the Else rectangle from an
   /// engine seeded by planner.seed; a draw is kept when it is at least min_separation from
   /// every location and every kept sample, every object standing there is clear of the static
   /// obstacles, and every object has a grasp whose GRASP/PLACE is feasible there. Drawing
   /// stops at `samples` kept or opts.else_max_draws draws (then a warning).
-  static std::unique_ptr<World> build(const Scene& scene, Diagnostics& diags, const WorldOptions& opts = {});
+  static std::optional<World> build(const Scene& scene, Diagnostics& diags, const WorldOptions& opts = {});
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
+  /// Movable (the model lives behind a pointer, so collision checkers made before a move stay
+  /// valid); a moved-from World may only be destroyed or assigned to.
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
 
   [[nodiscard]] const Scene& scene() const;
   [[nodiscard]] const WorldOptions& options() const;

@@ -58,11 +58,11 @@ TEST(FailureStatus, DfaLimitsAreResourceLimitsOtherFailuresAreNot) {
   Diagnostics d;
   DfaOptions small;
   small.max_states = 2;
-  EXPECT_EQ(build_dfa(pr.formula, fm, d, small).num_states, 0u);
+  EXPECT_FALSE(build_dfa(pr.formula, fm, d, small));
   EXPECT_EQ(failure_status(d), CompileResult::Status::ResourceLimit) << d.render({});
 
   Diagnostics none;
-  EXPECT_EQ(build_dfa(Formula{}, fm, none).num_states, 0u);
+  EXPECT_FALSE(build_dfa(Formula{}, fm, none));
   EXPECT_TRUE(none.has_errors());
   EXPECT_EQ(failure_status(none), CompileResult::Status::InputError) << none.render({});
 }

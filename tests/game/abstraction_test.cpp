@@ -2,6 +2,8 @@
 // with the independent oracle model, labels with classes, GetCost rule choice and witnesses.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <set>
 
 #include "compiler/game/abstraction.hpp"
@@ -22,8 +24,9 @@ TEST(Abstraction, ValidStatesCountAndRoundTrip) {
         for (int l = 0; l < m; ++l) pos.insert(pos.begin(), test::SynthPos{1.0 + l, 0, 10u + l, true});
         Costmap cm = test::synth_costmap(n, m, G, pos, {0, 0}, 1, 0);
         Dfa dfa = test::eventually_dfa("x");
-        Abstraction abs(sc, cm, dfa);
-        ASSERT_TRUE(abs.ok());
+        const std::optional<Abstraction> abs_built = Abstraction::build(sc, cm, dfa);
+        ASSERT_TRUE(abs_built);
+        const Abstraction& abs = *abs_built;
         // Enumerate all tuples of the radices by brute force.
         std::uint64_t valid = 0;
         std::vector<int> loc(n, 0);
@@ -60,7 +63,9 @@ TEST(Abstraction, SuccessorsMatchIndependentModel) {
   std::size_t states_checked = 0;
   for (int seed = 1; seed <= 40; ++seed) {
     test::Instance in = test::random_instance(static_cast<std::uint64_t>(seed), 3);
-    Abstraction abs(in.scene, in.cm, in.dfa);
+    const std::optional<Abstraction> abs_built = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(abs_built);
+    const Abstraction& abs = *abs_built;
     oracle::Model md(in.scene, in.cm, in.dfa);
     ASSERT_EQ(abs.initial(), test::to_code(abs, md.initial()));
     std::set<oracle::OState> seen{md.initial()};
@@ -99,6 +104,26 @@ TEST(Abstraction, SuccessorsMatchIndependentModel) {
   EXPECT_GT(states_checked, 1000u);
 }
 
+// A failed Abstraction::build is empty and leaves an error with a code (docs/architecture.md
+// "How a stage fails"): a costmap that does not match the scene is an input error.
+TEST(Abstraction, BuildFailsWithACodedError) {
+  Scene sc = test::make_scene(3, 3, 1, {0, 1, -1}, {{}, {}, {}});
+  std::vector<test::SynthPos> pos{{1, 0, 1, true}, {2, 0, 2, true}, {3, 0, 3, true}, {9, 9, 4, true}};
+  Costmap cm = test::synth_costmap(3, 3, 1, pos, {0, 0}, 1, 0);
+  Dfa dfa = test::make_dfa({}, 1, {0}, {{0, 0, {Cube{0, 0}}, "true"}});
+  {
+    Diagnostics d;
+    EXPECT_TRUE(Abstraction::build(sc, cm, dfa, d)) << d.render({});
+    EXPECT_FALSE(d.has_errors()) << d.render({});
+  }
+  Scene other = test::make_scene(3, 2, 1, {0, 1, -1}, {{}, {}, {}});  // one location fewer than the costmap
+  Diagnostics d;
+  EXPECT_FALSE(Abstraction::build(other, cm, dfa, d));
+  ASSERT_TRUE(d.has_errors());
+  EXPECT_TRUE(d.has_error(DiagCode::Input)) << d.render({});
+  EXPECT_NE(d.render({}).find("costmap does not match"), std::string::npos) << d.render({});
+}
+
 TEST(Abstraction, LabelsWithClassesAndHolding) {
   // o0 and o2 are "red"; o1 is not.
   Scene sc = test::make_scene(3, 3, 1, {0, 1, -1}, {{"red"}, {}, {"red"}});
@@ -110,8 +135,9 @@ TEST(Abstraction, LabelsWithClassesAndHolding) {
   // Atoms sorted: at(o1,l1), at(red,l1), holding(red), plus one the scene does not define.
   Dfa dfa = test::make_dfa({"at(o1,l1)", "at(red,l1)", "holding(red)", "nope"}, 1, {0}, {{0, 0, {Cube{0, 0}}, "true"}});
   Diagnostics d;
-  Abstraction abs(sc, cm, dfa, d);
-  ASSERT_TRUE(abs.ok());
+  const std::optional<Abstraction> abs_built = Abstraction::build(sc, cm, dfa, d);
+  ASSERT_TRUE(abs_built);
+  const Abstraction& abs = *abs_built;
   ASSERT_EQ(abs.unmatched_atoms(), std::vector<std::string>{"nope"});
   EXPECT_FALSE(d.empty());
   AbsState s{{0, 1, abs.else_value()}, {EndEffector::Kind::Home}};
@@ -136,7 +162,9 @@ TEST(Abstraction, GetCostPicksLeastSatisfiedRuleAndMaxOverPairs) {
   cm.at(0, 0, 3) = {{{}, 4, 3}};
   cm.at(0, 0, 4) = {{{3}, 2, 4}, {{}, 6, 5}};
   Dfa dfa = test::eventually_dfa("x");
-  Abstraction abs(sc, cm, dfa);
+  const std::optional<Abstraction> abs_built = Abstraction::build(sc, cm, dfa);
+  ASSERT_TRUE(abs_built);
+  const Abstraction& abs = *abs_built;
   std::vector<RobotEdge> re;
   AbsState s{{0, abs.else_value()}, {EndEffector::Kind::Home}};
   abs.robot_actions(abs.encode(s), re, true);
@@ -178,7 +206,9 @@ TEST(Abstraction, HumanMoveMisalignsTheHand) {
   std::vector<test::SynthPos> pos{{1, 0, 1, true}, {2, 0, 2, true}, {3, 0, 3, true}};
   Costmap cm = test::synth_costmap(2, 2, 1, pos, {0, 0}, 1, 0);
   Dfa dfa = test::eventually_dfa("x");
-  Abstraction abs(sc, cm, dfa);
+  const std::optional<Abstraction> abs_built = Abstraction::build(sc, cm, dfa);
+  ASSERT_TRUE(abs_built);
+  const Abstraction& abs = *abs_built;
   AbsState s{{0, abs.else_value()}, {EndEffector::Kind::At, 0, 0, -1}};
   std::vector<HumanEdge> he;
   abs.human_actions(abs.encode(s), he);

@@ -1,6 +1,8 @@
 // Hand-worked abstractions and games: values computed by hand in the comments.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "compiler/game/abstraction.hpp"
@@ -47,16 +49,17 @@ struct Line {
     }
   }
   GameSolution solve(int k, double budget = 1000) {
-    abs = std::make_unique<Abstraction>(scene, cm, dfa);
+    abs = Abstraction::build(scene, cm, dfa);
+    EXPECT_TRUE(abs.has_value());
     GameOptions o;
     o.human_moves = k;
     o.budget = budget;
     Diagnostics d;
-    auto sol = solve_game(*abs, o, d);
+    auto sol = solve_game(abs.value(), o, d);  // value(): an empty abs fails the test
     EXPECT_TRUE(sol.has_value());
     return std::move(*sol);
   }
-  std::unique_ptr<Abstraction> abs;
+  std::optional<Abstraction> abs;
 };
 
 TEST(GameHand, LineValuesByHand) {
@@ -167,7 +170,9 @@ TEST(GameHand, BlockerIsMovedWhenCheaper) {
   for (std::uint32_t a = 0; a < 5; ++a) {
     if (a != 2) cm.at(1, a, 2) = {{{2}, 2, 0}, {{}, 20, 0}};
   }
-  Abstraction abs(scene, cm, dfa);
+  const std::optional<Abstraction> abs_built = Abstraction::build(scene, cm, dfa);
+  ASSERT_TRUE(abs_built);
+  const Abstraction& abs = *abs_built;
   GameOptions o;
   o.budget = 100;
   Diagnostics d;
@@ -185,7 +190,9 @@ TEST(GameHand, BlockerIsMovedWhenCheaper) {
 
 TEST(GameHand, RefusesAboveNodeLimit) {
   Line line;
-  Abstraction abs(line.scene, line.cm, line.dfa);
+  const std::optional<Abstraction> abs_built = Abstraction::build(line.scene, line.cm, line.dfa);
+  ASSERT_TRUE(abs_built);
+  const Abstraction& abs = *abs_built;
   GameOptions o;
   o.human_moves = 3;
   o.max_game_nodes = 10;

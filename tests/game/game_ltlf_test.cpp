@@ -4,6 +4,8 @@
 // evaluated directly without any automaton, is true.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <random>
 
 #include "compiler/dfa/dfa.hpp"
@@ -54,10 +56,12 @@ TEST(GameLtlf, RealDfasAgreeWithBruteForceAndPlaysSatisfyTheFormula) {
       Diagnostics d;
       ParseResult pr = parse_ltlf(text, fm, d);
       ASSERT_FALSE(pr.formula.is_null()) << d.render({});
-      Dfa dfa = build_dfa(pr.formula, fm, d);
-      ASSERT_GT(dfa.num_states, 0u);
-      Abstraction abs(in.scene, in.cm, dfa);
-      ASSERT_TRUE(abs.ok());
+      const std::optional<Dfa> built = build_dfa(pr.formula, fm, d);
+      ASSERT_TRUE(built) << d.render({});
+      const Dfa& dfa = *built;
+      const std::optional<Abstraction> abs_built = Abstraction::build(in.scene, in.cm, dfa);
+      ASSERT_TRUE(abs_built);
+      const Abstraction& abs = *abs_built;
       ASSERT_TRUE(abs.unmatched_atoms().empty());
       oracle::Model md(in.scene, in.cm, dfa);
       for (int k = 0; k <= 2; ++k) {

@@ -3,6 +3,8 @@
 // behaviour; monotonicity in k and in an added location that blocks nothing.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <cmath>
 #include <map>
 #include <set>
@@ -36,8 +38,9 @@ TEST(GameRandom, AgreesWithBruteForceOnEveryNode) {
   int finite_values = 0;
   for (int seed = 1; seed <= kInstances; ++seed) {
     test::Instance in = test::random_instance(static_cast<std::uint64_t>(seed));
-    Abstraction abs(in.scene, in.cm, in.dfa);
-    ASSERT_TRUE(abs.ok());
+    const std::optional<Abstraction> abs_built = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(abs_built);
+    const Abstraction& abs = *abs_built;
     oracle::Model md(in.scene, in.cm, in.dfa);
     for (int k = 0; k <= 3; ++k) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " k " + std::to_string(k));
@@ -138,7 +141,9 @@ TEST(GameRandom, EveryRowHoldsAgainstEveryHumanBehaviour) {
   std::size_t rows_checked = 0;
   for (int seed = 1; seed <= kInstances; ++seed) {
     test::Instance in = test::random_instance(static_cast<std::uint64_t>(seed));
-    Abstraction abs(in.scene, in.cm, in.dfa);
+    const std::optional<Abstraction> abs_built = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(abs_built);
+    const Abstraction& abs = *abs_built;
     oracle::Model md(in.scene, in.cm, in.dfa);
     for (int k = 0; k <= 3; ++k) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " k " + std::to_string(k));
@@ -166,7 +171,9 @@ TEST(GameRandom, EveryRowHoldsAgainstEveryHumanBehaviour) {
 TEST(GameRandom, ValueNeverDecreasesWithK) {
   for (int seed = 100; seed < 100 + kInstances; ++seed) {
     test::Instance in = test::random_instance(static_cast<std::uint64_t>(seed));
-    Abstraction abs(in.scene, in.cm, in.dfa);
+    const std::optional<Abstraction> abs_built = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(abs_built);
+    const Abstraction& abs = *abs_built;
     double prev = 0;
     for (int k = 0; k <= 4; ++k) {
       const double v = solve(abs, k).value;
@@ -196,9 +203,12 @@ TEST(GameRandom, AddingAnUnblockingLocationNeverIncreasesTheValue) {
     pos.push_back(copy);
     pos.insert(pos.end(), in.pos.begin() + m, in.pos.end());
     Costmap big_cm = test::synth_costmap(n, m + 1, G, pos, in.home, in.seed, 0.4, 0.1);
-    Abstraction small_abs(in.scene, in.cm, in.dfa);
-    Abstraction big_abs(big, big_cm, in.dfa);
-    ASSERT_TRUE(big_abs.ok());
+    const std::optional<Abstraction> small_abs_built = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(small_abs_built);
+    const Abstraction& small_abs = *small_abs_built;
+    const std::optional<Abstraction> big_abs_built = Abstraction::build(big, big_cm, in.dfa);
+    ASSERT_TRUE(big_abs_built);
+    const Abstraction& big_abs = *big_abs_built;
     for (int k = 0; k <= 2; ++k) {
       const double vs = solve(small_abs, k).value;
       const double vb = solve(big_abs, k).value;

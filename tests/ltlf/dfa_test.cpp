@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -22,10 +23,12 @@ using test::Trace;
 
 Dfa dfa_of(FormulaManager& fm, Formula f) {
   Diagnostics d;
-  Dfa dfa = build_dfa(f, fm, d);
+  std::optional<Dfa> dfa = build_dfa(f, fm, d);
   EXPECT_FALSE(d.has_errors()) << to_string(f);
-  EXPECT_GT(dfa.num_states, 0u) << to_string(f);
-  return dfa;
+  EXPECT_TRUE(dfa) << to_string(f);
+  if (!dfa) return Dfa{};
+  EXPECT_GT(dfa->num_states, 0u) << to_string(f);
+  return std::move(*dfa);
 }
 
 std::vector<std::string> names_of(const Dfa& dfa, std::uint64_t letter) {
@@ -152,7 +155,9 @@ TEST(DfaCases, SizesMatchTheIndependentTranslator) {
     FormulaManager fm;
     Formula f = parse_ok(fm, row.formula);
     Diagnostics d;
-    Dfa dfa = build_dfa(f, fm, d);
+    const std::optional<Dfa> built = build_dfa(f, fm, d);
+    ASSERT_TRUE(built) << "line " << row.line << ": " << row.formula << "\n" << d.render({});
+    const Dfa& dfa = *built;
     EXPECT_EQ(dfa.num_states, static_cast<std::uint32_t>(row.states)) << "line " << row.line << ": " << row.formula;
     EXPECT_EQ(dfa.accepting_count(), static_cast<std::size_t>(row.accepting)) << "line " << row.line;
     EXPECT_EQ(dfa.accepting.size(), dfa.num_states);
@@ -310,17 +315,17 @@ TEST(DfaApi, TooManyAtomsIsAnError) {
     fs.push_back(fm.atom(name));
   }
   Diagnostics d;
-  Dfa dfa = build_dfa(fm.lor(fs), fm, d);
-  EXPECT_EQ(dfa.num_states, 0u);
-  EXPECT_TRUE(d.has_errors());
+  EXPECT_FALSE(build_dfa(fm.lor(fs), fm, d));
+  EXPECT_TRUE(d.has_error(DiagCode::Input)) << d.render({});
   EXPECT_NE(d.items()[0].message.find("64"), std::string::npos);
 
   // Many atoms are fine when the alphabet stays symbolic (2^40 letters).
   fs.resize(40);
   Diagnostics d2;
-  Dfa big = build_dfa(fm.land(fm.eventually(fm.land(fs)), fm.always(fm.lor(fs))), fm, d2);
+  const std::optional<Dfa> big = build_dfa(fm.land(fm.eventually(fm.land(fs)), fm.always(fm.lor(fs))), fm, d2);
   EXPECT_FALSE(d2.has_errors());
-  EXPECT_EQ(big.num_states, 3u);
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->num_states, 3u);
 }
 
 TEST(DfaApi, StateLimitIsAnError) {
@@ -328,9 +333,8 @@ TEST(DfaApi, StateLimitIsAnError) {
   Diagnostics d;
   DfaOptions opts;
   opts.max_states = 10;
-  Dfa dfa = build_dfa(parse_ok(fm, "(((G(p1) & F(p2)) & F(p3)) & F(p4)) & F(p5)"), fm, d, opts);
-  EXPECT_EQ(dfa.num_states, 0u);
-  EXPECT_TRUE(d.has_errors());
+  EXPECT_FALSE(build_dfa(parse_ok(fm, "(((G(p1) & F(p2)) & F(p3)) & F(p4)) & F(p5)"), fm, d, opts));
+  EXPECT_TRUE(d.has_error(DiagCode::ResourceLimit)) << d.render({});
 }
 
 TEST(DfaApi, ExponentialFormulaIsRefusedQuickly) {
@@ -342,9 +346,8 @@ TEST(DfaApi, ExponentialFormulaIsRefusedQuickly) {
   Diagnostics d;
   DfaOptions opts;
   opts.max_bdd_nodes = 200000;
-  Dfa dfa = build_dfa(parse_ok(fm, text), fm, d, opts);
-  EXPECT_EQ(dfa.num_states, 0u);
-  ASSERT_TRUE(d.has_errors());
+  EXPECT_FALSE(build_dfa(parse_ok(fm, text), fm, d, opts));
+  ASSERT_TRUE(d.has_error(DiagCode::ResourceLimit)) << d.render({});
   EXPECT_NE(d.items()[0].message.find("BDD nodes"), std::string::npos) << d.items()[0].message;
 }
 

@@ -25,7 +25,7 @@ struct Fixture {
   FormulaManager fm;
   SourceMap sources;
   std::optional<Scene> scene;
-  std::unique_ptr<World> world;
+  std::optional<World> world;
   std::optional<Costmap> sg, rec;
 };
 

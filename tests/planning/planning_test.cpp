@@ -200,14 +200,14 @@ class PlanningTest : public ::testing::Test {
   static std::unique_ptr<Planner> planner_;
   static FormulaManager fm_;
   static std::optional<Scene> scene_;
-  static std::unique_ptr<World> world_;
+  static std::optional<World> world_;
 };
 fs::path PlanningTest::dir_;
 std::shared_ptr<const rt::StrategyTable> PlanningTest::table_;
 std::unique_ptr<Planner> PlanningTest::planner_;
 FormulaManager PlanningTest::fm_;
 std::optional<Scene> PlanningTest::scene_;
-std::unique_ptr<World> PlanningTest::world_;
+std::optional<World> PlanningTest::world_;
 
 TEST_F(PlanningTest, TargetAtAnElsePoseThatIsNoSample) {
   const int black = object("black");

@@ -39,7 +39,7 @@ SimSetup compile(const std::string& path) {
   o.svg = false;
   s.compiled = compile_in_memory(path, o, diags, sources);
   EXPECT_EQ(s.compiled->status, CompileResult::Status::Ok) << diags.render(sources);
-  auto t = make_strategy_table(*s.compiled->scene, *s.compiled->costmap, s.compiled->dfa, *s.compiled->solution, {}, diags);
+  auto t = make_strategy_table(*s.compiled->scene, *s.compiled->costmap, *s.compiled->dfa, *s.compiled->solution, {}, diags);
   EXPECT_TRUE(t) << diags.render(sources);
   s.table = std::make_shared<const rt::StrategyTable>(std::move(*t));
   return s;

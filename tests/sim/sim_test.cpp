@@ -34,7 +34,7 @@ CompiledScene compile_scene(const std::string& path) {
   c.compiled = compile_in_memory(path, o, diags, sources);
   EXPECT_EQ(c.compiled->status, CompileResult::Status::Ok) << diags.render(sources);
   if (c.compiled->status != CompileResult::Status::Ok) return c;
-  auto t = make_strategy_table(*c.compiled->scene, *c.compiled->costmap, c.compiled->dfa, *c.compiled->solution, {}, diags);
+  auto t = make_strategy_table(*c.compiled->scene, *c.compiled->costmap, *c.compiled->dfa, *c.compiled->solution, {}, diags);
   EXPECT_TRUE(t) << diags.render(sources);
   if (t) c.table = std::make_shared<const rt::StrategyTable>(std::move(*t));
   return c;

@@ -137,7 +137,7 @@ TEST(Shapes, MissingMeshIsAnError) {
 
 // --- the checker ---------------------------------------------------------------------------
 
-std::unique_ptr<World> build(const Scene& s) {
+std::optional<World> build(const Scene& s) {
   Diagnostics d;
   WorldOptions o;
   o.compute_grasps = false;

@@ -30,7 +30,7 @@ Eigen::Isometry3d ur5_dh(const Config& q) {
   return t;
 }
 
-std::unique_ptr<World> flange_world() {
+std::optional<World> flange_world() {
   Diagnostics d;
   WorldOptions o;
   o.compute_grasps = false;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -155,6 +156,43 @@ TEST(MeshLimits, RobotMeshesAndUrdfAreLimitedToo) {
     Diagnostics d;
     EXPECT_FALSE(World::build(s, d, o));
     EXPECT_TRUE(has_resource_limit_error(d)) << d.render({});
+  }
+}
+
+// Every failed World::build leaves an error whose code says why (docs/architecture.md "How a
+// stage fails"): an unreadable mesh is an input error, a mesh over the limits a resource limit.
+TEST(StageFailure, WorldBuildFailuresCarryTheirCode) {
+  {
+    Scene s = scene_with_obstacle(mesh("meshes/no_such_mesh.stl"));
+    WorldOptions o;
+    o.compute_grasps = false;
+    Diagnostics d;
+    EXPECT_FALSE(World::build(s, d, o));
+    EXPECT_TRUE(d.has_error(DiagCode::Input)) << d.render({});
+    EXPECT_FALSE(has_resource_limit_error(d)) << d.render({});
+  }
+  {
+    Scene s = scene_with_obstacle(mesh("meshes/table.stl"));
+    WorldOptions o;
+    o.compute_grasps = false;
+    o.max_mesh_triangles = 40;
+    Diagnostics d;
+    EXPECT_FALSE(World::build(s, d, o));
+    EXPECT_TRUE(d.has_error(DiagCode::ResourceLimit)) << d.render({});
+  }
+  {
+    // And a world that builds is movable: it keeps working after the move.
+    Scene s = scene_with_obstacle(mesh("meshes/table.stl"));
+    WorldOptions o;
+    o.compute_grasps = false;
+    Diagnostics d;
+    std::optional<World> built = World::build(s, d, o);
+    ASSERT_TRUE(built) << d.render({});
+    const Eigen::Isometry3d tcp = built->fk(built->home());
+    World moved = std::move(*built);
+    EXPECT_TRUE(moved.fk(moved.home()).isApprox(tcp, 0));
+    auto checker = moved.make_checker();
+    ASSERT_TRUE(checker);
   }
 }
 

@@ -16,7 +16,7 @@ struct Loaded {
   SourceMap sources;
   std::optional<Scene> scene;
   // With_grasps() only: the world and the grasp geometry the motion stage copies from it.
-  std::unique_ptr<World> world;
+  std::optional<World> world;
   Costmap cm;
   Diagnostics grasp_diags;
 };
@@ -128,7 +128,7 @@ TEST_P(ExampleScene, ElseSamplesDeterministicAndSeparated) {
 TEST_P(ExampleScene, CostmapFields) {
   auto l = with_grasps(GetParam());
   ASSERT_TRUE(l->world);
-  const World* w = l->world.get();
+  const World* w = l->world ? &*l->world : nullptr;
   const Costmap& cm = l->cm;
   EXPECT_EQ(cm.num_locations, l->scene->locations.size());
   EXPECT_EQ(cm.num_positions, w->num_positions());

@@ -116,7 +116,7 @@ struct Planner::Impl {
   PlannerOptions opt;
   FormulaManager fm;
   std::optional<Scene> own_scene;     // loaded by Planner::load (planning_core::Access::over: none)
-  std::unique_ptr<World> own_world;
+  std::optional<World> own_world;
   const Scene* scene = nullptr;       // own_scene's, or the caller's
   const World* world = nullptr;
   std::unique_ptr<CollisionChecker> checker;
@@ -381,7 +381,7 @@ std::unique_ptr<Planner> load_impl(const std::string& scene_path, std::shared_pt
   }
   impl->own_world = World::build(s, diags, wopts);
   if (!impl->own_world) return finish(nullptr);
-  impl->world = impl->own_world.get();
+  impl->world = &*impl->own_world;
   const World& w = *impl->world;
   if (w.dof() != t.dof || max_norm(w.home(), t.home) > kSame)
     diags.error(s.robot.loc, "the robot's home configuration is not the table's", recompile);
