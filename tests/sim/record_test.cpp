@@ -17,6 +17,7 @@
 #include "compiler/emit/table.hpp"
 #include "compiler/sim/record.hpp"
 #include "compiler/sim/sim.hpp"
+#include "tests/sim/compiled_scene.hpp"
 #include "compiler/world/world.hpp"
 #include "rsc/strategy_table.hpp"
 
@@ -25,25 +26,9 @@ namespace {
 
 using Json = nlohmann::json;
 
-struct SimSetup {
-  std::unique_ptr<Compiled> compiled;
-  std::shared_ptr<const rt::StrategyTable> table;
-};
+using SimSetup = test::CompiledScene;
 
-SimSetup compile(const std::string& path) {
-  SimSetup s;
-  Diagnostics diags;
-  SourceMap sources;
-  CompileOptions o;
-  o.threads = 1;
-  o.svg = false;
-  s.compiled = compile_in_memory(path, o, diags, sources);
-  EXPECT_EQ(s.compiled->status, CompileResult::Status::Ok) << diags.render(sources);
-  auto t = make_strategy_table(*s.compiled->scene, *s.compiled->costmap, *s.compiled->dfa, *s.compiled->solution, {}, diags);
-  EXPECT_TRUE(t) << diags.render(sources);
-  s.table = std::make_shared<const rt::StrategyTable>(std::move(*t));
-  return s;
-}
+SimSetup compile(const std::string& path) { return test::compile_scene(path); }
 
 SimOptions scripted(const SimSetup& s, const std::string& text) {
   Diagnostics diags;

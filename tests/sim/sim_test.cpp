@@ -11,6 +11,7 @@
 #include "compiler/driver/pipeline.hpp"
 #include "compiler/emit/table.hpp"
 #include "compiler/sim/runner.hpp"
+#include "tests/sim/compiled_scene.hpp"
 #include "compiler/sim/sim.hpp"
 #include "compiler/world/world.hpp"
 #include "rsc/strategy_table.hpp"
@@ -18,27 +19,8 @@
 namespace rsc {
 namespace {
 
-// A scene compiled in memory and its strategy table, shared by the tests of a fixture.
-struct CompiledScene {
-  std::unique_ptr<Compiled> compiled;
-  std::shared_ptr<const rt::StrategyTable> table;
-};
-
-CompiledScene compile_scene(const std::string& path) {
-  CompiledScene c;
-  Diagnostics diags;
-  SourceMap sources;
-  CompileOptions o;
-  o.threads = 1;
-  o.svg = false;
-  c.compiled = compile_in_memory(path, o, diags, sources);
-  EXPECT_EQ(c.compiled->status, CompileResult::Status::Ok) << diags.render(sources);
-  if (c.compiled->status != CompileResult::Status::Ok) return c;
-  auto t = make_strategy_table(*c.compiled->scene, *c.compiled->costmap, *c.compiled->dfa, *c.compiled->solution, {}, diags);
-  EXPECT_TRUE(t) << diags.render(sources);
-  if (t) c.table = std::make_shared<const rt::StrategyTable>(std::move(*t));
-  return c;
-}
+using test::compile_scene;
+using test::CompiledScene;
 
 // Simulates `c` (with table `t` instead of its own if given; with the game's values unless
 // `with_solution` is false).
