@@ -182,9 +182,7 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
   j["scene"] = scene.name;
   j["E_p"] = std::isfinite(table.value) ? Json(table.value) : Json(nullptr);
   j["k"] = table.human_moves;
-  j["human"] = opts.human.kind == HumanModel::Kind::Random        ? "random"
-               : opts.human.kind == HumanModel::Kind::Adversarial ? "adversarial"
-                                                                  : "scripted";
+  j["human"] = to_string(opts.human.kind);
   j["seed"] = opts.seed;
   j["runs_simulated"] = rep.runs.size();
   j["violations"] = rep.violations;

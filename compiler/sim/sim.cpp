@@ -12,6 +12,15 @@
 
 namespace rsc {
 
+const char* to_string(HumanModel::Kind k) {
+  switch (k) {
+    case HumanModel::Kind::Random: return "random";
+    case HumanModel::Kind::Adversarial: return "adversarial";
+    case HumanModel::Kind::Scripted: return "scripted";
+  }
+  return "scripted";
+}
+
 const char* to_string(SimIssue i) {
   switch (i) {
     case SimIssue::Collision: return "collision";
@@ -110,9 +119,7 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
   rep.text = sim::report_text(scene, t, opts, rep);
   if (opts.record_runs > 0) rep.runs_json = runs_json(scene, world, t, opts, rep);
   rep.scene_svg = sim::scene_svg(scene, world, rep.runs.empty() ? nullptr : &rep.runs.front());
-  const char* human = opts.human.kind == HumanModel::Kind::Random        ? "random"
-                      : opts.human.kind == HumanModel::Kind::Adversarial ? "adversarial"
-                                                                         : "scripted";
+  const char* human = to_string(opts.human.kind);
   rep.cost_svg = sim::cost_svg(rep, scene.name + ": cost per run, " + human + " human, " + std::to_string(opts.runs) +
                                    " runs, seed " + std::to_string(opts.seed));
   return rep;

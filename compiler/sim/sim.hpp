@@ -68,6 +68,9 @@ struct HumanModel {
   std::vector<ScriptedMove> script;  ///< Scripted
 };
 
+/// Name of a human model kind: "random", "adversarial" or "scripted" (as `--human` says it).
+const char* to_string(HumanModel::Kind k);
+
 struct SimOptions {
   HumanModel human;
   int runs = 100;
