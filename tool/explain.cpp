@@ -69,6 +69,9 @@ class TableExplainer {
       case rt::EeKind::At: s += "at(" + at(t.objects, v.ee.object) + "," + at(t.grasps, v.ee.grasp) + ")"; break;
       case rt::EeKind::Else: s += "else"; break;
       case rt::EeKind::Location: s += at(t.locations, v.ee.location); break;
+      case rt::EeKind::Hover:
+        s += "hover(" + (v.ee.location < L ? t.locations[v.ee.location] : std::string("else")) + "," + at(t.grasps, v.ee.grasp) + ")";
+        break;
     }
     return s;
   }

@@ -316,12 +316,16 @@ class ViewBuilder {
     return idx;
   }
 
-  // The endpoint the hand is at in state a, when it is known (-1: ELSE, anywhere).
+  // The endpoint the hand is at in state a, when it is known (-1: not known from the state).
   std::int64_t endpoint_of(const AbsState& a) const {
     const std::vector<int> pos = positions_of(a);
     switch (a.ee.kind) {
       case EndEffector::Kind::Home: return Costmap::home_endpoint();
       case EndEffector::Kind::Else: return -1;
+      case EndEffector::Kind::Hover:  // at an Else sample: the one it was at, which the state does not name
+        return a.ee.location < abs_.num_locations()
+                   ? static_cast<std::int64_t>(cm_.endpoint(static_cast<std::uint32_t>(a.ee.location), static_cast<std::uint32_t>(a.ee.grasp)))
+                   : -1;
       case EndEffector::Kind::At: {
         const int p = pos[static_cast<std::size_t>(a.ee.object)];
         return p < 0 ? -1 : cm_.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(a.ee.grasp));

@@ -60,15 +60,16 @@ std::vector<TrapSample> trap_else_samples(const Costmap& cm, const Scene& scene)
   return out;
 }
 
-/// The spoiling play ends with the robot blocked while its empty hand is at ELSE or aligned
-/// with an object in Else: only then can an Else sample that traps the hand be the reason.
+/// The spoiling play ends with the robot blocked while its empty hand hovers at an Else sample
+/// or is aligned with an object in Else: only then can an Else sample that traps the hand be
+/// the reason.
 bool spoil_traps_free_hand_in_else(const GameSolution& sol) {
   if (sol.spoil.empty() || sol.spoil.back().kind != PlayStep::Kind::Blocked) return false;
   const Abstraction& abs = sol.abstraction();
   const AbsState st = abs.decode(sol.spoil.back().state);
   for (int v : st.loc)
     if (abs.is_hand(v)) return false;  // holding: the free hand is not involved
-  if (st.ee.kind == EndEffector::Kind::Else) return true;
+  if (st.ee.kind == EndEffector::Kind::Hover) return st.ee.location == abs.else_value();
   return st.ee.kind == EndEffector::Kind::At && st.loc[static_cast<std::size_t>(st.ee.object)] == abs.else_value();
 }
 

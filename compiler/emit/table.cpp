@@ -20,6 +20,8 @@ rt::Ee to_rt(const EndEffector& ee) {
     case EndEffector::Kind::Location: return rt::Ee::at_location(static_cast<std::uint32_t>(ee.location));
     case EndEffector::Kind::At:
       return rt::Ee::at(static_cast<std::uint32_t>(ee.object), static_cast<std::uint32_t>(ee.grasp));
+    case EndEffector::Kind::Hover:
+      return rt::Ee::hover(static_cast<std::uint32_t>(ee.location), static_cast<std::uint32_t>(ee.grasp));
   }
   return rt::Ee::home();
 }
@@ -75,6 +77,11 @@ AbsState from_runtime_state(const rt::AbstractState& v) {
     case rt::EeKind::At:
       a.ee.kind = EndEffector::Kind::At;
       a.ee.object = static_cast<int>(v.ee.object);
+      a.ee.grasp = static_cast<int>(v.ee.grasp);
+      break;
+    case rt::EeKind::Hover:
+      a.ee.kind = EndEffector::Kind::Hover;
+      a.ee.location = static_cast<int>(v.ee.location);
       a.ee.grasp = static_cast<int>(v.ee.grasp);
       break;
   }

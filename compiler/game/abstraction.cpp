@@ -93,7 +93,8 @@ Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& 
   }
   if (bad) return;
   loc_radix_ = static_cast<std::uint64_t>(m_ + 1 + g_);
-  ee_radix_ = static_cast<std::uint64_t>(2 + m_ + n_ * g_);
+  hover_base_ = 2 + m_ + n_ * g_;
+  ee_radix_ = static_cast<std::uint64_t>(hover_base_ + (m_ + 1) * g_);
   // The largest code must fit in 64 bits.
   long double span = static_cast<long double>(ee_radix_);
   for (int i = 0; i < n_; ++i) span *= static_cast<long double>(loc_radix_);
@@ -143,26 +144,6 @@ Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& 
     for (std::uint32_t e = 0; e < costmap.endpoints() && !has_robot_blocks_; ++e)
       for (int l = 0; l < m_ && !has_robot_blocks_; ++l)
         has_robot_blocks_ = costmap.end_hit(r, e, static_cast<std::uint32_t>(l)) != 0;
-  // The free hand's ELSE start set: the pre-grasp configurations the empty hand can be left
-  // at, i.e. that a transit reaches (a free-hand rule into it) or a drop leaves it at
-  // (docs/semantics.md, "The free hand at ELSE").
-  const std::uint32_t E = costmap.endpoints();
-  for (int p = 0; p < p_; ++p) {
-    for (int g = 0; g < g_; ++g) {
-      const std::size_t idx = static_cast<std::size_t>(p) * g_ + g;
-      if (!costmap.pregrasp.empty() && !(idx < costmap.pregrasp.size() && costmap.pregrasp[idx].has_value())) continue;
-      const std::uint32_t e = costmap.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
-      bool reached = false;
-      for (std::uint32_t b = 0; b < E && !reached; ++b) reached = b != e && !costmap.at(0, b, e).empty();
-      for (int i = 0; i < n_ && !reached && p < m_; ++i) {
-        const std::size_t hr = static_cast<std::size_t>(costmap.object_shape[i]) * g_ + g;
-        const int r = hr < costmap.holding_roadmap.size() ? costmap.holding_roadmap[hr] : -1;
-        if (r < 0 || !costmap.place_feasible(i, p, g)) continue;
-        for (std::uint32_t b = 0; b < E && !reached; ++b) reached = b != e && !costmap.at(r, b, e).empty();
-      }
-      if (reached) free_else_starts_.push_back(e);
-    }
-  }
   ok_ = true;
 }
 
@@ -210,10 +191,14 @@ AbsState Abstraction::decode(StateId s) const {
   } else if (r.ee < 2 + m_) {
     out.ee.kind = EndEffector::Kind::Location;
     out.ee.location = r.ee - 2;
-  } else {
+  } else if (r.ee < hover_base_) {
     out.ee.kind = EndEffector::Kind::At;
     out.ee.object = (r.ee - 2 - m_) / g_;
     out.ee.grasp = (r.ee - 2 - m_) % g_;
+  } else {
+    out.ee.kind = EndEffector::Kind::Hover;
+    out.ee.location = (r.ee - hover_base_) / g_;
+    out.ee.grasp = (r.ee - hover_base_) % g_;
   }
   return out;
 }
@@ -226,6 +211,7 @@ StateId Abstraction::encode(const AbsState& s) const {
     case EndEffector::Kind::Else: r.ee = 1; break;
     case EndEffector::Kind::Location: r.ee = 2 + s.ee.location; break;
     case EndEffector::Kind::At: r.ee = 2 + m_ + s.ee.object * g_ + s.ee.grasp; break;
+    case EndEffector::Kind::Hover: r.ee = hover_base_ + s.ee.location * g_ + s.ee.grasp; break;
   }
   return encode_raw(r);
 }
@@ -247,10 +233,12 @@ bool Abstraction::valid(const AbsState& s) const {
   }
   switch (s.ee.kind) {
     case EndEffector::Kind::Home: return held == 0;
-    case EndEffector::Kind::Else: return true;
+    case EndEffector::Kind::Else: return held == 1;
     case EndEffector::Kind::Location: return held == 1 && s.ee.location >= 0 && s.ee.location < m_;
     case EndEffector::Kind::At:
       return held == 0 && s.ee.object >= 0 && s.ee.object < n_ && s.ee.grasp >= 0 && s.ee.grasp < g_;
+    case EndEffector::Kind::Hover:
+      return held == 0 && s.ee.location >= 0 && s.ee.location <= m_ && s.ee.grasp >= 0 && s.ee.grasp < g_;
   }
   return false;
 }
@@ -271,7 +259,8 @@ std::uint64_t Abstraction::count_valid_states() const {
     }
     return total;
   };
-  const std::uint64_t empty = sat_mul(placements(n_), static_cast<std::uint64_t>(2 + n_ * g_));
+  // Hand empty: HOME, AT(i, g) or HOVER(p, g); holding: a location's pre-place or ELSE.
+  const std::uint64_t empty = sat_mul(placements(n_), static_cast<std::uint64_t>(1 + n_ * g_ + (m_ + 1) * g_));
   const std::uint64_t holding = n_ > 0 ? sat_mul(sat_mul(static_cast<std::uint64_t>(n_ * g_), placements(n_ - 1)),
                                                  static_cast<std::uint64_t>(m_ + 1))
                                        : 0;
@@ -394,18 +383,10 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
     // transit(i, g): free-hand roadmap 0.
     if (r.ee == 0) {
       starts.assign(1, Costmap::home_endpoint());
-    } else if (r.ee == 1) {
-      // The hand is wherever a human left it: any pre-grasp configuration, except those
-      // that would overlap an object standing at a location in this state.
-      starts.clear();
-      for (std::uint32_t ep : free_else_starts_) {
-        bool possible = true;
-        for (int l = 0; l < m_ && possible; ++l) {
-          const int o = r.occ[l];
-          possible = o < 0 || ((cm.end_hit(0, ep, static_cast<std::uint32_t>(l)) >> o) & 1u) == 0;
-        }
-        if (possible) starts.push_back(ep);
-      }
+    } else if (r.ee >= hover_base_) {
+      // Hovering where a human took the object away: that pre-grasp (every Else sample's for
+      // HOVER(ELSE, g)); an object now standing at that location is checked by end_clear.
+      endpoints_at((r.ee - hover_base_) / g_, (r.ee - hover_base_) % g_, starts);
     } else {
       start_aligned = (r.ee - 2 - m_) / g_;
       const int gj = (r.ee - 2 - m_) % g_;
@@ -429,7 +410,7 @@ void Abstraction::robot_actions(StateId s, std::vector<RobotEdge>& out, bool wit
       }
     }
     // grab: ee = AT(i, g), GRASP feasible at loc_i (every Else sample for ELSE).
-    if (r.ee >= 2 + m_) {
+    if (r.ee >= 2 + m_ && r.ee < hover_base_) {
       const int i = (r.ee - 2 - m_) / g_;
       const int g = (r.ee - 2 - m_) % g_;
       const int li = r.loc[i];
@@ -505,6 +486,12 @@ Abstraction::RobotPlace Abstraction::robot_place(StateId s) const {
   if (ee == 0) {
     out.roadmap = 0;
     out.endpoint = Costmap::home_endpoint();
+  } else if (ee >= hover_base_) {
+    const int p = (ee - hover_base_) / g_;
+    if (p < m_) {
+      out.roadmap = 0;
+      out.endpoint = cm.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>((ee - hover_base_) % g_));
+    }
   } else if (ee >= 2 + m_) {
     const int j = (ee - 2 - m_) / g_;
     const int lj = static_cast<int>((s / loc_pow_[j]) % loc_radix_);
@@ -542,13 +529,13 @@ void Abstraction::human_actions(StateId s, std::vector<HumanEdge>& out, bool rob
   for (int i = 0; i < n_; ++i) {
     const int li = r.loc[i];
     if (li > m_) continue;  // in the hand
-    const bool ee_at_i = r.ee >= 2 + m_ && (r.ee - 2 - m_) / g_ == i;
+    const int ee_after = static_cast<int>(ee_after_move(static_cast<std::uint32_t>(r.ee), i, li));
     for (int t = -1; t < m_; ++t) {
       if (t >= 0 && r.occ[t] != -1) continue;  // occupied (also excludes t == loc_i)
       if (t >= 0 && in_the_way(here, i, t)) continue;  // the robot is in the way
       const int nl = t < 0 ? m_ : t;
       if (!supports_hold(r, i, nl)) continue;  // would leave something resting on nothing
-      out.push_back({i, t, successor(s, r, i, nl, ee_at_i ? 1 : r.ee), label_raw(r, i, nl)});
+      out.push_back({i, t, successor(s, r, i, nl, ee_after), label_raw(r, i, nl)});
     }
   }
 }
@@ -620,6 +607,7 @@ std::string Abstraction::ee_name(const EndEffector& ee) const {
     case EndEffector::Kind::Else: return "else";
     case EndEffector::Kind::Location: return scene_->locations[ee.location].name;
     case EndEffector::Kind::At: return "at:" + scene_->objects[ee.object].name + ":" + scene_->grasps[ee.grasp].name;
+    case EndEffector::Kind::Hover: return "hover:" + loc_name(ee.location) + ":" + scene_->grasps[ee.grasp].name;
   }
   return "?";
 }
@@ -641,6 +629,8 @@ std::string Abstraction::state_name(StateId s) const {
   out += " | ee=";
   if (a.ee.kind == EndEffector::Kind::At) {
     out += "at(" + scene_->objects[a.ee.object].name + "," + scene_->grasps[a.ee.grasp].name + ")";
+  } else if (a.ee.kind == EndEffector::Kind::Hover) {
+    out += "hover(" + loc_name(a.ee.location) + "," + scene_->grasps[a.ee.grasp].name + ")";
   } else {
     out += ee_name(a.ee);
   }

@@ -6,8 +6,9 @@
 // Compact representation: a state is a 64-bit mixed-radix code (StateId); successors are
 // computed on demand, nothing is stored per state. Encoding (documented in docs/game.md):
 //   loc value of object i:  0..m-1 = location l, m = ELSE, m+1+g = HAND(g)   (radix m+1+G)
-//   ee value:               0 = HOME, 1 = ELSE, 2+l = location l (holding), 2+m+i*G+g = AT(i,g)
-//                                                                             (radix 2+m+n*G)
+//   ee value:               0 = HOME, 1 = ELSE (holding), 2+l = location l (holding),
+//                           2+m+i*G+g = AT(i,g), 2+m+n*G+p*G+g = HOVER(p,g) with p = 0..m
+//                           (p = m: an Else sample)                  (radix 2+m+n*G+(m+1)*G)
 //   code = ee + Ree * (loc_0 + Rloc * (loc_1 + Rloc * (... loc_{n-1})))
 // with m = |L|, G = number of scene grasps, n = number of objects.
 #pragma once
@@ -31,14 +32,16 @@ using StateId = std::uint64_t;
 struct EndEffector {
   enum class Kind : std::uint8_t {
     Home,      ///< hand empty, home configuration
-    Else,      ///< hand empty: none of the others; holding: where it picked its object from Else
+    Else,      ///< holding: where it picked its object up from Else (an Else sample's pre-place)
     Location,  ///< holding: pre-image of PLACE at `location`
     At,        ///< hand empty: pre-image of grasp `grasp` for object `object`
+    Hover,     ///< hand empty: the pre-grasp of `grasp` at `location` (0..m-1, or m = an Else
+               ///< sample), where a human moved the object it was aligned with away
   };
   Kind kind = Kind::Home;
   int object = -1;    ///< At
-  int grasp = -1;     ///< At
-  int location = -1;  ///< Location
+  int grasp = -1;     ///< At, Hover
+  int location = -1;  ///< Location; Hover: 0..m-1 or m (Else)
   friend bool operator==(const EndEffector&, const EndEffector&) = default;
 };
 
@@ -124,6 +127,20 @@ class Abstraction {
   [[nodiscard]] int else_value() const { return m_; }
   [[nodiscard]] int hand_value(int grasp) const { return m_ + 1 + grasp; }
   [[nodiscard]] bool is_hand(int loc) const { return loc > m_; }
+  /// Radix of the end-effector digit of a state code (s % ee_radix() is the ee value).
+  [[nodiscard]] std::uint64_t ee_radix() const { return ee_radix_; }
+  /// The loc value of `object` in state s.
+  [[nodiscard]] int loc_of(StateId s, int object) const {
+    return static_cast<int>((s / loc_pow_[static_cast<std::size_t>(object)]) % loc_radix_);
+  }
+  /// The end-effector value after a human moves `object`, which stood at loc value
+  /// `object_loc`, with the hand at ee value `ee`: HOVER(object_loc, g) if the hand was
+  /// aligned with it (AT(object, g)), else unchanged (docs/semantics.md "Human actions").
+  [[nodiscard]] std::uint32_t ee_after_move(std::uint32_t ee, int object, int object_loc) const {
+    const int at = static_cast<int>(ee) - 2 - m_;
+    if (at < 0 || at >= n_ * g_ || at / g_ != object) return ee;
+    return static_cast<std::uint32_t>(2 + m_ + n_ * g_ + object_loc * g_ + at % g_);
+  }
   [[nodiscard]] const Scene& scene() const { return *scene_; }
   [[nodiscard]] const Costmap& costmap() const { return *costmap_; }
   [[nodiscard]] const Dfa& dfa() const { return *dfa_; }
@@ -150,8 +167,9 @@ class Abstraction {
   /// moves once per object placement and filters them per end-effector value).
   void human_actions(StateId s, std::vector<HumanEdge>& out, bool robot_in_the_way = true) const;
 
-  /// Where the robot is in a state, when the state says so: roadmap (-1 = not known: the hand
-  /// at ELSE, or aligned with an object in Else) and endpoint of the configuration.
+  /// Where the robot is in a state, when the state says so: roadmap (-1 = not known: holding
+  /// at ELSE, aligned with an object in Else or hovering at an Else sample) and endpoint of
+  /// the configuration.
   struct RobotPlace {
     int roadmap = -1;
     std::uint32_t endpoint = 0;
@@ -174,7 +192,8 @@ class Abstraction {
   [[nodiscard]] std::string state_name(StateId s) const;
   /// Loc value as in abstraction.json: "table_1", "else", "hand:top".
   [[nodiscard]] std::string loc_name(int loc) const;
-  /// Ee as in abstraction.json: "home", "else", "at:w1:top", "table_1".
+  /// Ee as in abstraction.json: "home", "else", "at:w1:top", "table_1", "hover:table_1:top",
+  /// "hover:else:top".
   [[nodiscard]] std::string ee_name(const EndEffector& ee) const;
   /// "transit(w1,top)", "grab", "transfer(support_1)", "drop".
   [[nodiscard]] std::string action_name(const RobotAction& a) const;
@@ -235,6 +254,7 @@ class Abstraction {
   bool ok_ = false;
   int n_ = 0, m_ = 0, g_ = 0, p_ = 0;
   std::uint64_t loc_radix_ = 0, ee_radix_ = 0;
+  int hover_base_ = 0;                      // ee value of HOVER(0, 0)
   std::vector<std::uint64_t> loc_pow_;      // ee_radix * loc_radix^i
   std::vector<std::uint8_t> applies_;       // [i*G+g]
   bool has_supports_ = false;               // some location has `supported_by`
@@ -242,7 +262,6 @@ class Abstraction {
   bool relaxed_ = false;                    // relaxed()
   std::vector<AtomDef> atoms_;
   std::vector<std::string> unmatched_;
-  std::vector<std::uint32_t> free_else_starts_;  // pre-grasp endpoints the empty hand can be left at
 };
 
 }  // namespace rsc

@@ -273,15 +273,6 @@ class GameBuilder {
   std::vector<std::uint32_t> hb_count_;
   std::vector<HumanTarget> hb_;
   static constexpr std::uint64_t kNotYet = ~std::uint64_t{0};
-  // The object whose grasp pre-image an end-effector value is (AT(i, g)), or -1.
-  [[nodiscard]] int at_object(std::uint32_t ee) const {
-    const int m = abs_.num_locations();
-    return static_cast<int>(ee) >= 2 + m ? (static_cast<int>(ee) - 2 - m) / abs_.num_grasps() : -1;
-  }
-  // End-effector value after moving `object` with the hand at `ee`.
-  [[nodiscard]] std::uint32_t ee_after_move(std::uint32_t ee, std::uint32_t object) const {
-    return at_object(ee) == static_cast<int>(object) ? 1u : ee;
-  }
   std::uint64_t human_edges_ = 0;
 };
 
@@ -360,7 +351,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
   const int k = opts_.human_moves;
   const std::uint64_t per_pair = static_cast<std::uint64_t>(k + 1) * 2;
   step_cache_.assign(dfa_.num_states, {});
-  sol_.ee_radix_ = static_cast<std::uint64_t>(2 + abs_.num_locations() + abs_.num_objects() * abs_.num_grasps());
+  sol_.ee_radix_ = abs_.ee_radix();
   const std::uint64_t R = sol_.ee_radix_;
   const StateId v0 = abs_.initial();
   const std::uint32_t q0 = dfa_step(dfa_, dfa_.initial, abs_.label(v0));
@@ -405,7 +396,8 @@ bool GameBuilder::explore(Diagnostics& diags) {
         for (std::uint32_t j = 0; j < hb_count_[b]; ++j) {
           const HumanTarget t = hb_[hb + j];
           if (robot_blocks && abs_.in_the_way(place, static_cast<int>(t.object), t.target)) continue;
-          pair_in(t.block, ee_after_move(ee, t.object));
+          const auto o = static_cast<int>(t.object);
+          pair_in(t.block, abs_.ee_after_move(ee, o, abs_.loc_of(v, o)));
         }
         human_edges_ += hb_count_[b];
       }
@@ -507,6 +499,7 @@ void GameBuilder::solve() {
         const std::uint32_t lo = block_first_[b];
         const std::uint32_t hi = block_first_[b + 1];
         const std::uint64_t hb = hb_begin_[b];
+        if (lo == hi) continue;
         if (robot_blocks) {
           places.resize(hi - lo);
           for (std::uint32_t x = lo; x < hi; ++x) places[x - lo] = abs_.robot_place(sol_.key_state_[x]);
@@ -515,10 +508,12 @@ void GameBuilder::solve() {
           const HumanTarget t = hb_[hb + j];
           const std::uint32_t* target = &sol_.slots_[static_cast<std::size_t>(t.block) * R];
           const bool check = robot_blocks && t.target >= 0;
+          const auto o = static_cast<int>(t.object);
+          const int from = abs_.loc_of(sol_.key_state_[lo], o);  // the same for the whole block
           for (std::uint32_t x = lo; x < hi; ++x) {
-            if (check && abs_.in_the_way(places[x - lo], static_cast<int>(t.object), t.target)) continue;
+            if (check && abs_.in_the_way(places[x - lo], o, t.target)) continue;
             const auto ee = static_cast<std::uint32_t>(sol_.key_state_[x] % R);
-            const double hy = Hp[target[ee_after_move(ee, t.object)] - 1];
+            const double hy = Hp[target[abs_.ee_after_move(ee, o, from)] - 1];
             if (hy > node[x].m) node[x].m = hy;
           }
         }

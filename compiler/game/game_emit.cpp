@@ -217,6 +217,8 @@ std::string state_change(const Abstraction& abs, StateId from, StateId to) {
       return "at(" + abs.scene().objects[static_cast<std::size_t>(e.object)].name + "," +
              abs.scene().grasps[static_cast<std::size_t>(e.grasp)].name + ")";
     }
+    if (e.kind == EndEffector::Kind::Hover)
+      return "hover(" + abs.loc_name(e.location) + "," + abs.scene().grasps[static_cast<std::size_t>(e.grasp)].name + ")";
     return abs.ee_name(e);
   };
   std::string out;

@@ -29,9 +29,13 @@ rt::ObserveResult Runner::observe_world() {
   if (rt_target_ && w_.held < 0) {
     const RuntimeTarget& rt = *rt_target_;
     std::optional<rt::AbstractState> v = ex_.classify(obs, nullptr);
-    if (v && v->ee.kind == rt::EeKind::Else && v->loc[static_cast<std::size_t>(rt.object)] == L_ &&
-        same_pose(w_.frame[static_cast<std::size_t>(rt.object)], rt.frame) && max_norm(w_.q, rt.q) <= t_.joint_tolerance) {
-      return ex_.observe_continuous(obs, rt::Ee::at(static_cast<std::uint32_t>(rt.object), static_cast<std::uint32_t>(rt.grasp)));
+    if (v && (v->ee.kind == rt::EeKind::Else || v->ee.kind == rt::EeKind::Hover) && max_norm(w_.q, rt.q) <= t_.joint_tolerance) {
+      // The hand is at the run-time pre-grasp of an object at an off-sample Else pose, which γ
+      // cannot know: AT that object while it is still there, else hovering "at an Else sample"
+      // (a human moved it away from under the hand), as the game has it.
+      if (v->loc[static_cast<std::size_t>(rt.object)] == L_ && same_pose(w_.frame[static_cast<std::size_t>(rt.object)], rt.frame))
+        return ex_.observe_continuous(obs, rt::Ee::at(static_cast<std::uint32_t>(rt.object), static_cast<std::uint32_t>(rt.grasp)));
+      return ex_.observe_continuous(obs, rt::Ee::hover(L_, static_cast<std::uint32_t>(rt.grasp)));
     }
   }
   return ex_.observe_continuous(obs);

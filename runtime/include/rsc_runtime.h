@@ -53,9 +53,11 @@ enum { RSC_PLAN_NONE = 0, RSC_PLAN_TARGET = 1, RSC_PLAN_CONNECT = 2 };
 /* Action kinds (same values as rsc::rt::ActionKind). */
 enum { RSC_ACTION_TRANSIT = 0, RSC_ACTION_GRAB = 1, RSC_ACTION_TRANSFER = 2, RSC_ACTION_DROP = 3 };
 /* End-effector kinds (same values as rsc::rt::EeKind). */
-enum { RSC_EE_HOME = 0, RSC_EE_AT = 1, RSC_EE_ELSE = 2, RSC_EE_LOCATION = 3 };
+enum { RSC_EE_HOME = 0, RSC_EE_AT = 1, RSC_EE_ELSE = 2, RSC_EE_LOCATION = 3, RSC_EE_HOVER = 4 };
 
-/* Symbolic end-effector: kind, and object+grasp (AT) or location (LOCATION). */
+/* Symbolic end-effector: kind, and object+grasp (AT), location (LOCATION) or location+grasp
+ * (HOVER: the empty hand at that pre-grasp, aligned with no object; location = the number of
+ * locations for an Else sample). */
 typedef struct rsc_ee {
   int32_t kind;
   uint32_t object;

@@ -40,6 +40,7 @@ const char* ee_name(EeKind k) {
     case EeKind::At: return "at";
     case EeKind::Else: return "else";
     case EeKind::Location: return "location";
+    case EeKind::Hover: return "hover";
   }
   return "?";
 }
@@ -210,7 +211,8 @@ PYBIND11_MODULE(rsc_runtime, m) {
              else if (ee == "at") e = Ee::at(object, grasp);
              else if (ee == "else") e = Ee::elsewhere();
              else if (ee == "location") e = Ee::at_location(location);
-             else throw py::value_error("ee is one of home, at, else, location");
+             else if (ee == "hover") e = Ee::hover(location, grasp);
+             else throw py::value_error("ee is one of home, at, else, location, hover");
              return observe_dict(ex, ex.observe_symbolic(locs, e));
            },
            py::arg("locations"), py::arg("ee") = "home", py::arg("object") = 0, py::arg("grasp") = 0, py::arg("location") = 0)

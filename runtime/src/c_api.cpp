@@ -203,7 +203,7 @@ int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const 
   if (!e || !ee || (!locs && n > 0)) {
     return fail(err, RSC_ERR_INVALID_ARGUMENT, "NULL argument");
   }
-  if (ee->kind < 0 || ee->kind > 3) {
+  if (ee->kind < 0 || ee->kind > RSC_EE_HOVER) {
     return fail(err, RSC_ERR_BAD_OBSERVATION, "ee kind out of range");
   }
   if (n != e->ex.table().objects.size()) {

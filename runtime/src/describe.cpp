@@ -54,6 +54,10 @@ std::string state_name(const StrategyTable& t, const AbstractState& v) {
       break;
     case EeKind::Else: s += "else"; break;
     case EeKind::Location: s += name_of(t.locations, v.ee.location, "location"); break;
+    case EeKind::Hover:
+      s += "hover:" + (v.ee.location == L ? std::string("else") : name_of(t.locations, v.ee.location, "location")) + ":" +
+           name_of(t.grasps, v.ee.grasp, "grasp");
+      break;
   }
   return s + ")";
 }

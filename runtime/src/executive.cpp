@@ -339,18 +339,18 @@ Explanation explain(const AbstractState& b, const AbstractState& v, std::uint32_
     if (b.loc[i] <= L && v.loc[i] <= L) {
       e.moved.push_back(i);
       after.loc[i] = v.loc[i];
-      if (after.ee.kind == EeKind::At && after.ee.object == i) after.ee = Ee::elsewhere();
+      if (after.ee.kind == EeKind::At && after.ee.object == i) after.ee = Ee::hover(b.loc[i], after.ee.grasp);
     } else {
       ++e.unexplained;
     }
   }
   // The hand was at the pre-grasp of an object in ELSE that is still in ELSE but the hand
-  // is no longer aligned: the human moved it within ELSE (one move).
-  if (after.ee.kind == EeKind::At && v.ee.kind == EeKind::Else && after.ee.object < b.loc.size() &&
+  // now hovers there aligned with nothing: the human moved it within ELSE (one move).
+  if (after.ee.kind == EeKind::At && v.ee == Ee::hover(L, after.ee.grasp) && after.ee.object < b.loc.size() &&
       b.loc[after.ee.object] == L && v.loc[after.ee.object] == L) {
     e.moved.push_back(after.ee.object);
     std::sort(e.moved.begin(), e.moved.end());
-    after.ee = Ee::elsewhere();
+    after.ee = Ee::hover(L, after.ee.grasp);
   }
   if (after.ee != v.ee) ++e.unexplained;
   return e;
@@ -400,7 +400,7 @@ const ObserveResult& Executive::observe(const AbstractState& v) {
       if (occupied) continue;
       AbstractState w = cur_;
       w.loc[i] = target;
-      if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::elsewhere();
+      if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::hover(cur_.loc[i], w.ee.grasp);
       feed(w);
       ++moves_;
       ++r.human_moves;
@@ -411,8 +411,8 @@ const ObserveResult& Executive::observe(const AbstractState& v) {
     if (!progress) {  // a cycle of moves through occupied places: count them, one letter
       AbstractState w = cur_;
       for (std::uint32_t i : todo) {
+        if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::hover(w.loc[i], w.ee.grasp);
         w.loc[i] = v.loc[i];
-        if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::elsewhere();
         ++moves_;
         ++r.human_moves;
       }
@@ -523,7 +523,9 @@ bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::s
     }
     return true;
   }
-  // Hand empty: HOME, AT(i,g) at the nearest pre-grasp whose position holds an object, else ELSE.
+  // Hand empty: HOME; at the nearest pre-grasp configuration (p, g), AT(i,g) when an object i
+  // stands at p, else HOVER(p, g) (p = L for an Else sample); at none of them ELSE, which no
+  // state of the table has (the hand is at no configuration of the game).
   v.ee = Ee::elsewhere();
   double best = kInf;
   if (const double d = jdist(obs.joints, t.home); d <= (cur_.ee.kind == EeKind::Home ? jh : jt))
@@ -544,8 +546,8 @@ bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::s
         if (di <= s.tolerance + (here ? opt_.position_hysteresis : 0.0) && di < bd) bd = di, obj = static_cast<int>(i);
       }
     }
-    if (obj < 0 || (c.object != kAnyObject && c.object != static_cast<std::uint32_t>(obj))) continue;
-    const Ee e = Ee::at(static_cast<std::uint32_t>(obj), c.grasp);
+    if (obj >= 0 && c.object != kAnyObject && c.object != static_cast<std::uint32_t>(obj)) continue;
+    const Ee e = obj >= 0 ? Ee::at(static_cast<std::uint32_t>(obj), c.grasp) : Ee::hover(std::min(c.position, L_), c.grasp);
     if (d > (cur_.ee == e ? jh : jt)) continue;
     best = d;
     v.ee = e;

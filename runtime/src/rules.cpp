@@ -26,6 +26,12 @@ std::uint64_t robot_in_the_way(const StrategyTable& t, const AbstractState& v, s
   switch (v.ee.kind) {
     case EeKind::Home: break;
     case EeKind::Else: return 0;
+    case EeKind::Hover:
+      if (v.ee.location >= L) return 0;  // at an Else sample: which one is not known
+      key.place = RobotBlock::Place::PreGrasp;
+      key.location = v.ee.location;
+      key.grasp = v.ee.grasp;
+      break;
     case EeKind::At:
       if (v.ee.object >= v.loc.size() || v.loc[v.ee.object] >= L) return 0;  // the object in Else: unknown
       key.place = RobotBlock::Place::PreGrasp;
@@ -65,7 +71,7 @@ std::vector<HumanMove> human_moves(const StrategyTable& t, const AbstractState& 
       if (target < L && ((robot_in_the_way(t, v, target) >> i) & 1u) != 0) continue;  // the robot is in the way
       HumanMove m{i, target, v};
       m.to.loc[i] = target;
-      if (aligned) m.to.ee = Ee::elsewhere();
+      if (aligned) m.to.ee = Ee::hover(v.loc[i], v.ee.grasp);  // the hand stays where it was
       if (supports_hold(t, m.to)) out.push_back(std::move(m));
     }
   }

@@ -311,7 +311,7 @@ void parse_payload(std::string_view payload, StrategyTable& t, Fail& fail) {
       v.loc.resize(n);
       for (auto& l : v.loc) l = r.u32("object location");
       std::uint8_t k = r.u8("ee kind");
-      if (k > 3) r.fail(LoadError::BadValue, "ee kind " + std::to_string(k) + " is not 0..3");
+      if (k > 4) r.fail(LoadError::BadValue, "ee kind " + std::to_string(k) + " is not 0..4");
       v.ee.kind = static_cast<EeKind>(k);
       v.ee.object = r.u32("ee object");
       v.ee.grasp = r.u32("ee grasp");
@@ -563,8 +563,13 @@ bool state_valid(const StrategyTable& t, const AbstractState& v, std::string* wh
       if (e.object >= n || e.grasp >= G) return *why = "ee AT index out of range", false;
       if (e.location) return *why = "unused ee fields not 0", false;
       return true;
-    case EeKind::Else:
+    case EeKind::Else:  // holding; with the hand empty only as an observation (no configuration)
       if (e.object || e.grasp || e.location) return *why = "unused ee fields not 0", false;
+      return true;
+    case EeKind::Hover:
+      if (held >= 0) return *why = "ee HOVER while holding", false;
+      if (e.location > L || e.grasp >= G) return *why = "ee HOVER index out of range", false;
+      if (e.object) return *why = "unused ee fields not 0", false;
       return true;
     case EeKind::Location:
       if (held < 0) return *why = "ee at a location with the hand empty", false;
@@ -871,6 +876,9 @@ std::pair<LoadError, std::string> validate_table(const StrategyTable& t) {
     if (!state_valid(t, t.states[s], &why))
       return {t.states[s].loc.size() != n ? LoadError::BadCount : LoadError::BadState,
               "abstract state " + std::to_string(s) + ": " + why};
+    if (t.states[s].ee.kind == EeKind::Else &&
+        std::none_of(t.states[s].loc.begin(), t.states[s].loc.end(), [&](std::uint32_t l) { return l > L; }))
+      return {LoadError::BadState, "abstract state " + std::to_string(s) + ": ee ELSE with the hand empty (a free hand is HOME, AT or HOVER)"};
   }
   {
     const AbstractState& v0 = t.states[t.initial_state];

@@ -219,8 +219,8 @@ TEST(Compile, NotWinningExplainsAndWritesNothing) {
 // the table against the scene rebuilds the same world (no "does not fit" refusal).
 // line with 4 Else samples used to lose on its first draw (the free hand "at ELSE" could be
 // at a sample's side pre-grasp that no path leaves) and was only won after redrawing it. With
-// the hand's ELSE start set restricted to where an empty hand can be, and Else samples clear
-// of every primitive sweep, the first draw wins: no redraw, nothing recorded, and the table's
+// the hand's value exact (HOVER at the pre-grasp it was at), and Else samples clear of every
+// primitive sweep, the first draw wins: no redraw, nothing recorded, and the table's
 // Else samples are the scene's.
 TEST(Compile, LineWinsOnItsFirstElseDraw) {
   const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/line.rscene";

@@ -44,6 +44,9 @@ TEST(Abstraction, ValidStatesCountAndRoundTrip) {
           for (int i = 0; i < n; ++i) {
             for (int g = 0; g < G; ++g) ees.push_back({EndEffector::Kind::At, i, g, -1});
           }
+          for (int p = 0; p <= m; ++p) {
+            for (int g = 0; g < G; ++g) ees.push_back({EndEffector::Kind::Hover, -1, g, p});
+          }
           for (const EndEffector& ee : ees) {
             AbsState s{loc, ee};
             if (!abs.valid(s)) continue;
@@ -215,8 +218,12 @@ TEST(Abstraction, HumanMoveMisalignsTheHand) {
   // o0: to else, to l1; o1 (in Else): within else, to l1.
   ASSERT_EQ(he.size(), 4u);
   EXPECT_EQ(abs.action_name(he[0]), "move(o0,else)");
-  EXPECT_EQ(abs.decode(he[0].to).ee.kind, EndEffector::Kind::Else);
-  EXPECT_EQ(abs.decode(he[1].to).ee.kind, EndEffector::Kind::Else);
+  // The hand stays where it was, at o0's old pre-grasp at l0, aligned with nothing.
+  const EndEffector hover{EndEffector::Kind::Hover, -1, 0, 0};
+  EXPECT_EQ(abs.decode(he[0].to).ee, hover);
+  EXPECT_EQ(abs.action_name(he[1]), "move(o0,l1)");
+  EXPECT_EQ(abs.decode(he[1].to).ee, hover);
+  EXPECT_EQ(abs.state_name(he[1].to), "o0:l1 o1:else | ee=hover(l0,g0)");
   EXPECT_EQ(abs.action_name(he[2]), "move(o1,else)");
   EXPECT_EQ(he[2].to, abs.encode(s));  // within Else, hand stays aligned with o0
   EXPECT_EQ(abs.decode(he[3].to).ee, s.ee);

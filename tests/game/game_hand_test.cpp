@@ -66,13 +66,16 @@ TEST(GameHand, LineValuesByHand) {
   Line line;
   // k = 0: transit home->l0 (1) + grab (5) + transfer l0->l1 (2) + drop (5) = 13.
   EXPECT_DOUBLE_EQ(line.solve(0).value, 13);
-  // k = 1: after the transit (1) the human moves o0 to else; the hand is then "anywhere":
-  // transit from every pre-grasp {l0, l1, e0} to e0 costs max(9, 7, 0) = 9, then grab 5,
-  // transfer e0->l1 7, drop 5: 1 + 26 = 27 (moving o0 away at the start gives only 25).
+  // k = 1: after the transit (1) the human moves o0 to else; the hand hovers at l0's
+  // pre-grasp: transit l0 -> e0 costs 9, then grab 5, transfer e0->l1 7, drop 5: 1 + 26 = 27
+  // (moving o0 away at the start gives only 8 + 17 = 25).
   EXPECT_DOUBLE_EQ(line.solve(1).value, 27);
-  // k = 2: as above, and after the second transit the human moves o0 within else (hand
-  // misaligned again): 1 + 9 + 9 + 5 + 7 + 5 = 36.
-  EXPECT_DOUBLE_EQ(line.solve(2).value, 36);
+  // k = 2: as above, and when the hand reaches e0 the human puts o0 back at l0 (the hand
+  // hovers at e0): 1 + 9 + 9 + 5 + 2 + 5 = 31. Moving o0 within else instead leaves the hand
+  // at e0's pre-grasp, the only sample, where o0 still is: 1 + 9 + 0 + 17 = 27. (With the
+  // free-hand ELSE value of format 3, "anywhere", the second answer cost max(9, 7, 0) = 9 and
+  // the value was 36.)
+  EXPECT_DOUBLE_EQ(line.solve(2).value, 31);
 }
 
 TEST(GameHand, FirstRobotActionAndRows) {

@@ -133,6 +133,11 @@ oracle::OState from_code(const Abstraction& abs, StateId s) {
     case EndEffector::Kind::Else: o.ee = 1; break;
     case EndEffector::Kind::Location: o.ee = 2; o.a = a.ee.location; break;
     case EndEffector::Kind::At: o.ee = 3; o.a = a.ee.object; o.b = a.ee.grasp; break;
+    case EndEffector::Kind::Hover:
+      o.ee = 4;
+      o.a = a.ee.location < abs.num_locations() ? a.ee.location : -1;
+      o.b = a.ee.grasp;
+      break;
   }
   return o;
 }
@@ -192,6 +197,12 @@ TEST(GameRandom, AddingAnUnblockingLocationNeverIncreasesTheValue) {
     const int m = static_cast<int>(in.scene.locations.size());
     if (static_cast<int>(in.pos.size()) == m) continue;  // needs an Else sample to copy
     const int n = static_cast<int>(in.scene.objects.size());
+    // With fewer Else samples than objects, two objects in ELSE can share a sample's
+    // configuration, and a transit between them costs 0 (seed 234: the robot goes to o0 in
+    // Else, then to o1 "at the same sample" for free). A human who puts o1 on the new
+    // location instead denies the robot that artefact, so the value can rise there; the
+    // bound is for objects at distinct samples (docs/simulate.md).
+    if (static_cast<int>(in.pos.size()) - m < n) continue;
     const int G = static_cast<int>(in.scene.grasps.size());
     Scene big = in.scene;
     Location extra;

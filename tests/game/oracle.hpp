@@ -19,8 +19,9 @@ namespace rsc::oracle {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// loc: >= 0 location, -1 ELSE, -2-g HAND(g). ee kinds: 0 home, 1 else, 2 location (holding),
-/// 3 at(object a, grasp b).
+/// loc: >= 0 location, -1 ELSE, -2-g HAND(g). ee kinds: 0 home, 1 else (holding), 2 location
+/// (holding), 3 at(object a, grasp b), 4 hover(position a: >= 0 location, -1 an Else sample;
+/// grasp b).
 struct OState {
   std::vector<int> loc;
   int ee = 0, a = -1, b = -1;
@@ -112,22 +113,6 @@ class Model {
     }
     return false;
   }
-  // The pre-grasp endpoints an empty hand can be left at: reached by a free-hand rule from
-  // another endpoint, or by a holding rule followed by a feasible drop at a location.
-  bool hand_can_be_at(std::uint32_t e) const {
-    for (std::uint32_t b = 0; b < cm.endpoints(); ++b)
-      if (b != e && !cm.at(0, b, e).empty()) return true;
-    const int p = static_cast<int>((e - 1) / static_cast<std::uint32_t>(G));
-    const int g = static_cast<int>((e - 1) % static_cast<std::uint32_t>(G));
-    if (p >= m) return false;
-    for (int i = 0; i < n; ++i) {
-      const int r = cm.holding_roadmap[static_cast<std::size_t>(cm.object_shape[i] * G + g)];
-      if (r < 0 || !cm.place_feasible(i, p, g)) continue;
-      for (std::uint32_t b = 0; b < cm.endpoints(); ++b)
-        if (b != e && !cm.at(static_cast<std::size_t>(r), b, e).empty()) return true;
-    }
-    return false;
-  }
   double get_cost(int roadmap, const std::vector<std::uint32_t>& from, const std::vector<std::uint32_t>& to, int actor,
                   const OState& s, int from_aligned = -1, int to_aligned = -1) const {
     if (from.empty() || to.empty()) return kInf;
@@ -153,15 +138,7 @@ class Model {
     if (h < 0) {
       std::vector<std::uint32_t> from;
       if (s.ee == 0) from = {0};
-      if (s.ee == 1) {
-        for (std::uint32_t e = 1; e < cm.endpoints(); ++e) {
-          if (!hand_can_be_at(e)) continue;
-          bool consistent = true;  // no object at a location overlaps the hand there
-          for (int j = 0; j < n; ++j)
-            if (s.loc[j] >= 0 && ((cm.end_hit(0, e, static_cast<std::uint32_t>(s.loc[j])) >> j) & 1u) != 0) consistent = false;
-          if (consistent) from.push_back(e);
-        }
-      }
+      if (s.ee == 4) from = eps_at(s.a, s.b);  // where the hand was when its object was moved
       if (s.ee == 3) from = eps_at(s.loc[s.a], s.b);
       for (int i = 0; i < n; ++i) {
         for (int g = 0; g < G; ++g) {
@@ -233,6 +210,7 @@ class Model {
   std::pair<int, std::uint32_t> robot_at(const OState& s) const {
     if (s.ee == 0) return {0, 0};
     if (s.ee == 3 && s.loc[s.a] >= 0) return {0, 1 + static_cast<std::uint32_t>(s.loc[s.a] * G + s.b)};
+    if (s.ee == 4 && s.a >= 0) return {0, 1 + static_cast<std::uint32_t>(s.a * G + s.b)};
     const int h = held(s);
     if (s.ee == 2 && h >= 0) {
       const int g = -2 - s.loc[h];
@@ -255,9 +233,10 @@ class Model {
           continue;
         OState u = s;
         u.loc[i] = t;
-        if (s.ee == 3 && s.a == i) {
-          u.ee = 1;
-          u.a = u.b = -1;
+        if (s.ee == 3 && s.a == i) {  // the hand stays, aligned with nothing
+          u.ee = 4;
+          u.a = s.loc[i];
+          u.b = s.b;
         }
         out.push_back(u);
       }

@@ -76,7 +76,12 @@ inline StateId to_code(const Abstraction& abs, const oracle::OState& s) {
     case 0: a.ee.kind = EndEffector::Kind::Home; break;
     case 1: a.ee.kind = EndEffector::Kind::Else; break;
     case 2: a.ee.kind = EndEffector::Kind::Location; a.ee.location = s.a; break;
-    default: a.ee.kind = EndEffector::Kind::At; a.ee.object = s.a; a.ee.grasp = s.b; break;
+    case 3: a.ee.kind = EndEffector::Kind::At; a.ee.object = s.a; a.ee.grasp = s.b; break;
+    default:
+      a.ee.kind = EndEffector::Kind::Hover;
+      a.ee.location = s.a >= 0 ? s.a : abs.else_value();
+      a.ee.grasp = s.b;
+      break;
   }
   return abs.encode(a);
 }

@@ -37,8 +37,8 @@ TEST(Executive, EveryReachableRowIsAnsweredAsWritten) {
     bool by_observation = checked % 2 == 0;  // alternate action_done() and observing the successor
     for (const auto& e : route) {
       if (e.human) {
+        if (truth.ee.kind == EeKind::At && truth.ee.object == e.object) truth.ee = Ee::hover(truth.loc[e.object], truth.ee.grasp);
         truth.loc[e.object] = e.target;
-        if (truth.ee.kind == EeKind::At && truth.ee.object == e.object) truth.ee = Ee::elsewhere();
         ASSERT_TRUE(ex.observe_symbolic(locs(truth), truth.ee).ok);
       } else {
         Decision d = ex.next();
@@ -287,12 +287,13 @@ TEST(Gamma, EndEffectorByNearestConfiguration) {
   EXPECT_EQ(ex.classify(obs_at(l0, els, {0.97, 0.02}), &err)->ee, Ee::at(0, 0));
   EXPECT_EQ(ex.classify(obs_at(l0, els, {1.0, 0.96}), &err)->ee, Ee::at(0, 1));
   EXPECT_EQ(ex.classify(obs_at(els, l0, {1.0, 0.96}), &err)->ee, Ee::at(1, 1));
-  // pre-grasp at l1 but nothing there: the hand is somewhere else; with b there: AT(b, top)
-  EXPECT_EQ(ex.classify(obs_at(l0, els, {0.0, 1.0}), &err)->ee, Ee::elsewhere());
+  // pre-grasp at l1 but nothing there: the hand hovers there; with b there: AT(b, top)
+  EXPECT_EQ(ex.classify(obs_at(l0, els, {0.0, 1.0}), &err)->ee, Ee::hover(1, 0));
   EXPECT_EQ(ex.classify(obs_at(l0, l1, {0.0, 1.0}), &err)->ee, Ee::at(1, 0));
   // the Else sample's pre-grasp with b near the sample (tolerance 0.03)
   EXPECT_EQ(ex.classify(obs_at(l0, {0.22, -0.41, 0}, {-1.0, 0.0}), &err)->ee, Ee::at(1, 0));
-  EXPECT_EQ(ex.classify(obs_at(l0, {0.25, -0.4, 0}, {-1.0, 0.0}), &err)->ee, Ee::elsewhere());
+  // ... and with b too far from it: the hand hovers at an Else sample (location code L = 3)
+  EXPECT_EQ(ex.classify(obs_at(l0, {0.25, -0.4, 0}, {-1.0, 0.0}), &err)->ee, Ee::hover(3, 0));
 }
 
 TEST(Gamma, HeldObject) {
@@ -333,6 +334,10 @@ TEST(Gamma, ContinuousEpisodeFollowsTheStrategy) {
         for (const auto& c : t.grasp_configs)
           if (c.position == v.ee.location && c.grasp == v.loc[static_cast<std::size_t>(held)] - 4) return c.q;
         break;
+      case EeKind::Hover:
+        for (const auto& c : t.grasp_configs)
+          if (c.position == std::min(v.ee.location, 3u) && c.grasp == v.ee.grasp) return c.q;
+        break;
       case EeKind::Else:
         if (held >= 0)  // picked from Else: at the sample's pre-grasp
           for (const auto& c : t.grasp_configs)
@@ -372,8 +377,8 @@ void drive(Executive& ex, const std::vector<sample::Event>& route) {
   AbstractState truth = ex.state();
   for (const auto& e : route) {
     if (e.human) {
+      if (truth.ee.kind == EeKind::At && truth.ee.object == e.object) truth.ee = Ee::hover(truth.loc[e.object], truth.ee.grasp);
       truth.loc[e.object] = e.target;
-      if (truth.ee.kind == EeKind::At && truth.ee.object == e.object) truth.ee = Ee::elsewhere();
     } else {
       (void)ex.next();
       truth = *ex.apply(truth, e.action);

@@ -93,11 +93,8 @@ struct Game {
     switch (v.ee.kind) {
       case EeKind::Home: return {t.home};
       case EeKind::At: return configs_at(v.loc[v.ee.object], v.ee.grasp);
-      case EeKind::Else: {
-        std::vector<std::vector<double>> all_c;
-        for (const auto& c : t.grasp_configs) all_c.push_back(c.q);
-        return all_c;
-      }
+      case EeKind::Hover: return configs_at(v.ee.location, v.ee.grasp);
+      case EeKind::Else:
       case EeKind::Location: return {};
     }
     return {};
@@ -178,7 +175,7 @@ struct Game {
         if (occupied) continue;
         AbstractState w = v;
         w.loc[o] = tgt;
-        if (w.ee.kind == EeKind::At && w.ee.object == o) w.ee = Ee::elsewhere();
+        if (w.ee.kind == EeKind::At && w.ee.object == o) w.ee = Ee::hover(v.loc[o], w.ee.grasp);
         out.push_back({o, tgt, w});
       }
     }
@@ -242,9 +239,10 @@ struct Game {
           ees.push_back(Ee::elsewhere());
         } else {
           ees.push_back(Ee::home());
-          ees.push_back(Ee::elsewhere());
           for (std::uint32_t o = 0; o < n; ++o)
             for (std::uint32_t g = 0; g < G; ++g) ees.push_back(Ee::at(o, g));
+          for (std::uint32_t p = 0; p <= L; ++p)
+            for (std::uint32_t g = 0; g < G; ++g) ees.push_back(Ee::hover(p, g));
         }
         for (const Ee& e : ees) {
           v.ee = e;

@@ -28,14 +28,16 @@ struct HumanMove {
 
 /// The objects (bit i = object i) a human cannot set down at location `target` in state v
 /// because the robot, where v says it is, would overlap them there (`robot_blocks`). 0 when
-/// v does not say where the robot is (the hand at ELSE, or aligned with an object in Else).
+/// v does not say where the robot is (holding at ELSE, aligned with an object in Else, or
+/// hovering at an Else sample).
 [[nodiscard]] std::uint64_t robot_in_the_way(const StrategyTable& t, const AbstractState& v, std::uint32_t target);
 
 /// The human moves from v, in the game's order: objects in index order, for each Else first
 /// (also from Else: a move within Else), then the free locations in order. An object in the
 /// hand never moves; a location target must be free; a move that leaves something resting
 /// on an empty location (`supported_by`) or puts an object where the robot is in the way
-/// (`robot_in_the_way`) is not a move of the game.
+/// (`robot_in_the_way`) is not a move of the game. Moving the object the hand is aligned
+/// with (ee = AT(i, g)) leaves the hand hovering there: ee = HOVER(loc_i, g).
 [[nodiscard]] std::vector<HumanMove> human_moves(const StrategyTable& t, const AbstractState& v);
 
 /// The rows of (state index s, q), as [first, last) indices into t.rows (sorted by h).

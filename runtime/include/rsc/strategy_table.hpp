@@ -17,7 +17,7 @@
 namespace rsc::rt {
 
 /// Version of the `.rstrat` format written by `write_table` and accepted by `load_table`.
-inline constexpr std::uint32_t kFormatVersion = 3;
+inline constexpr std::uint32_t kFormatVersion = 4;
 
 /// "any object" in `GraspConfig::object`.
 inline constexpr std::uint32_t kAnyObject = 0xFFFFFFFFu;
@@ -39,20 +39,24 @@ struct LocCode {
 enum class EeKind : std::uint8_t {
   Home = 0,      ///< hand empty, at the home configuration
   At = 1,        ///< hand empty, at the pre-grasp of grasp `grasp` for object `object`
-  Else = 2,      ///< none of the others (hand empty: anywhere; holding: where it picked from Else)
+  Else = 2,      ///< holding: where it picked its object from Else. Hand empty (never in a
+                 ///< table): at no configuration of the table, as the executive classifies it
   Location = 3,  ///< holding: at the pre-place configuration of location `location`
+  Hover = 4,     ///< hand empty: at the pre-grasp of grasp `grasp` at `location` (0..L-1, or L
+                 ///< = an Else sample), aligned with no object: a human moved that object away
 };
 
 /// The end-effector part of an abstract state. Fields not used by `kind` are 0.
 struct Ee {
   EeKind kind = EeKind::Home;
   std::uint32_t object = 0;    ///< At
-  std::uint32_t grasp = 0;     ///< At
-  std::uint32_t location = 0;  ///< Location
+  std::uint32_t grasp = 0;     ///< At, Hover
+  std::uint32_t location = 0;  ///< Location; Hover (L = an Else sample)
   static Ee home() { return {}; }
   static Ee at(std::uint32_t i, std::uint32_t g) { return {EeKind::At, i, g, 0}; }
   static Ee elsewhere() { return {EeKind::Else, 0, 0, 0}; }
   static Ee at_location(std::uint32_t l) { return {EeKind::Location, 0, 0, l}; }
+  static Ee hover(std::uint32_t p, std::uint32_t g) { return {EeKind::Hover, 0, g, p}; }
   friend bool operator==(const Ee&, const Ee&) = default;
   friend auto operator<=>(const Ee&, const Ee&) = default;
 };
