@@ -1,6 +1,7 @@
 // rsc: the command-line driver. The only place that prints and chooses exit codes
 // (docs/exit-codes.md); everything else returns results and diagnostics.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 
 #include <cmath>
 #include <cstdio>
@@ -221,7 +222,11 @@ int cmd_compile(const CompileArgs& a) {
     if (!winning && !r.why.empty()) std::cout << r.why;
     if (!a.quiet)
       for (const std::string& w : r.written) std::cout << "  wrote " << w << (winning ? "" : " (marked not winning)") << "\n";
-    if (!winning && r.written.empty()) std::cout << "no outputs written (use --allow-losing to write the table anyway)\n";
+    if (!winning && r.written.empty()) {
+      const bool solved = std::any_of(r.stages.begin(), r.stages.end(), [](const StageFigure& s) { return s.stage == "game"; });
+      if (!solved) std::cout << "no outputs written (the compile stopped before the game: there is no table to write)\n";
+      else if (!a.allow_losing) std::cout << "no outputs written (use --allow-losing to write the table anyway)\n";
+    }
     if (a.view && (winning || !r.written.empty())) {
       const int rc = view_after_compile(a, o.out_dir);
       if (winning || (rc != code(Exit::Ok) && rc != code(Exit::NotWinning))) return rc;

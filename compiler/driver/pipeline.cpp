@@ -238,7 +238,10 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
                            " milestones, " + std::to_string(edges) + " edges, " + std::to_string(checks) +
                            " collision checks, " + std::to_string(rules) + " rules, " +
                            std::to_string(c->costmap->paths.size()) + " witness paths");
+  t0 = Clock::now();
+  const std::size_t diags_before = diags.items().size();
   lint_geometry(scene, world, *c->costmap, diags);
+  stage("lint", t0, std::to_string(diags.items().size() - diags_before) + " geometry warning(s)");
   if (opts.stop_after != StopAfter::All) {
     c->status = CompileResult::Status::Ok;
     return c;
@@ -301,7 +304,7 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
   constexpr int kTrapRounds = 4;
   std::vector<std::array<double, 3>> excluded;
   Diagnostics notes;
-  double earlier = 0;  // seconds spent in the attempts that were redrawn
+  std::vector<StageFigure> earlier;  // one per attempt whose Else samples were redrawn
   for (int round = 0;; ++round) {
     Diagnostics d;
     const auto t0 = Clock::now();
@@ -311,17 +314,15 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
         spoil_traps_free_hand_in_else(*c->solution))
       traps = trap_else_samples(*c->costmap, *c->scene);
     if (traps.empty()) {
-      if (round > 0)
-        c->stages.insert(c->stages.begin(), StageFigure{"redraws", earlier,
-                                                        std::to_string(round) + " earlier attempt(s) with Else samples "
-                                                        "that trapped the hand"});
+      c->stages.insert(c->stages.begin(), earlier.begin(), earlier.end());
       diags.append(notes);
       diags.append(d);
       return c;
     }
-    earlier += since(t0);
+    std::string skipped;
     for (const TrapSample& t : traps) {
       const Eigen::Isometry3d& pose = c->world->position_pose(t.position);
+      skipped += (skipped.empty() ? "" : ", ") + xy_text(pose);
       notes.note(c->scene->else_region->loc,
                  "no winning strategy with the Else sample at " + xy_text(pose) + ": with the free hand at its `" +
                      c->scene->grasps[t.grasp].name +
@@ -330,6 +331,8 @@ std::unique_ptr<Compiled> compile_in_memory(const std::string& path, const Compi
                  "docs/architecture.md, \"Else samples\"");
       excluded.push_back({pose.translation().x(), pose.translation().y(), pose.translation().z()});
     }
+    earlier.push_back(StageFigure{"attempt " + std::to_string(round + 1), since(t0),
+                                  "not winning; Else sample(s) " + skipped + " trapped the hand: redrawn"});
   }
 }
 
@@ -348,6 +351,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
   const int threads = opts.threads >= 0 ? opts.threads : scene.planner.threads;
   const std::string stem = safe_stem(scene.name);
   OutputSet out(opts.out_dir);
+  const auto t_emit = Clock::now();  // the outputs, the costmap's included ("emit"; density apart)
+  double density_seconds = 0;
 
   out.add(stem + ".costmap.json", costmap_to_json(costmap, scene));
   std::string cm_dot = costmap_to_dot(costmap, scene);
@@ -367,7 +372,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
                      std::to_string(dc->only_dense) + " found only with 2x, " + std::to_string(dc->only_base) +
                      " lost with 2x\n";
     }
-    res.stages.push_back({"density", since(t1), "2x milestones"});
+    density_seconds = since(t1);
+    res.stages.push_back({"density", density_seconds, "2x milestones"});
   }
 
   auto write_report = [&](const std::string& outcome) {
@@ -405,7 +411,6 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
   res.winning = sol.winning;
 
   // --- outputs
-  auto t0 = Clock::now();
   std::string outcome = std::string(sol.winning ? "WINNING" : "NOT WINNING") + ": E_p = " + format_fixed(sol.value) +
                         (sol.winning ? " <= E = " : (std::isinf(sol.value) ? " (the task cannot be guaranteed), E = " : " > E = ")) +
                         format_fixed(scene.task.budget) + " with k = " + std::to_string(scene.task.human_moves) + " human moves";
@@ -419,6 +424,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     }
   }
   if (!sol.winning && !opts.allow_losing) {
+    res.stages.push_back({"emit", since(t_emit) - density_seconds, "nothing written (not winning)"});
+    res.stages.push_back({"total", since(t_all), ""});
     res.status = CompileResult::Status::NotWinning;
     res.summary = outcome + "\n";
     return res;
@@ -466,7 +473,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
   }
   out.add(stem + ".dfa.dot", std::move(dfa_dot));
   out.add(stem + ".strategy.dot", std::move(strat_dot));
-  res.stages.push_back({"emit", since(t0), std::to_string(table->rows.size()) + " table rows, " +
+  res.stages.push_back({"emit", since(t_emit) - density_seconds, std::to_string(table->rows.size()) + " table rows, " +
                                                 std::to_string(table->paths.size()) + " witness paths"});
   res.stages.push_back({"total", since(t_all), ""});
   write_report(outcome);

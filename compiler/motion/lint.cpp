@@ -1,6 +1,7 @@
 // Geometry warnings (compiler/motion/lint.hpp).
 #include "compiler/motion/lint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -44,17 +45,20 @@ void lint_geometry(const Scene& scene, const World& world, const Costmap& cm, Di
                       "raise the grasp's approach `distance` (the held object must clear the tallest object nearby) "
                       "or move the locations apart");
     }
-  // 2. Side approaches from beyond the object.
-  const Eigen::Vector3d base = world.fk(world.home()).translation() * 0;  // the robot's base is the world origin
+  // 2. Side approaches from beyond the object, judged from the grasp's geometry alone, so
+  // that the warning also explains a location this approach leaves unreachable.
+  const Eigen::Vector3d base(scene.robot.base.xyz[0], scene.robot.base.xyz[1], scene.robot.base.xyz[2]);
+  auto applies = [&](std::uint32_t g) {
+    const Grasp& gr = scene.grasps[g];
+    if (gr.classes.empty()) return n > 0;
+    for (const Object& o : scene.objects)
+      for (const std::string& c : gr.classes)
+        if (c == o.name || std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) return true;
+    return false;
+  };
   for (std::uint32_t l = 0; l < m; ++l)
     for (std::uint32_t g = 0; g < G; ++g) {
-      int ref = -1;
-      for (int i = 0; i < n && ref < 0; ++i)
-        if (world.grasp_ok(i, l, static_cast<int>(g)) || world.pregrasp(l, static_cast<int>(g))) ref = i;
-      if (ref < 0 || !world.pregrasp(l, static_cast<int>(g))) continue;
-      bool applies = false;
-      for (int i = 0; i < n; ++i) applies = applies || world.approach_path(i, l, static_cast<int>(g)).size() > 0;
-      if (!applies) continue;
+      if (!applies(g)) continue;
       const Eigen::Vector3d pre = world.pregrasp_tcp(l, static_cast<int>(g)).translation();
       const Eigen::Vector3d at = world.position_pose(l).translation();
       Eigen::Vector3d d = at - pre;  // the approach, roughly

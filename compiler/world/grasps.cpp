@@ -209,12 +209,15 @@ void explain_unreachable(const World& world, World::Impl& w) {
         // Out of reach, or reachable only in collision: say which.
         const std::optional<Config> sol = any_ik(w, world.pregrasp_tcp(p, static_cast<int>(g)));
         std::string why = "the IK solver finds no solution for its pre-grasp within the joint limits (out of reach)";
+        std::string hint = "move the location closer to the robot, or shorten the grasp's approach `distance`";
         if (sol) {
           auto ck = world.make_checker();
           why = "every IK solution of its pre-grasp is in collision, e.g. " + ck->describe_collision(sol->data());
+          hint = "move the obstacle or the location, change the grasp's approach direction, or list the pair in "
+                 "robot.allowed_collisions if it is two robot links that may touch";
         }
         w.grasp_diags.warning(loc.loc, "location `" + loc.name + "` is unreachable with grasp `" + scene.grasps[g].name +
-                                           "`: " + why);
+                                           "`: " + why, hint);
         continue;
       }
       for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -228,11 +231,15 @@ void explain_unreachable(const World& world, World::Impl& w) {
           sweep(world, w, *ck, static_cast<int>(i), p, static_cast<int>(g), unused, &why);
           w.grasp_diags.warning(loc.loc, "location `" + loc.name + "` is unreachable with grasp `" + scene.grasps[g].name +
                                              "` for object `" + scene.objects[i].name + "`" +
-                                             (why.empty() ? std::string() : ": " + why));
+                                             (why.empty() ? std::string() : ": " + why),
+                                         "the straight approach from the pre-grasp must be collision-free: change the grasp's "
+                                         "approach direction or `distance`, or move what it touches");
         }
       }
     }
-    if (!any) w.grasp_diags.warning(loc.loc, "location `" + loc.name + "` is unreachable: no object can be grasped or placed there");
+    if (!any)
+      w.grasp_diags.warning(loc.loc, "location `" + loc.name + "` is unreachable: no object can be grasped or placed there",
+                            "see the warnings above for each grasp; a task that needs this location cannot be won");
   }
 }
 

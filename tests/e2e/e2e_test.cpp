@@ -222,6 +222,38 @@ TEST(Compile, NotWinningExplainsAndWritesNothing) {
 // the hand's value exact (HOVER at the pre-grasp it was at), and Else samples clear of every
 // primitive sweep, the first draw wins: no redraw, nothing recorded, and the table's
 // Else samples are the scene's.
+// The paper's two findings, from the shipped examples (docs/reproduction.md): on arch,
+// Algorithm 2 (start-goal) has no winning strategy, for the paper's reason, and Algorithm 3
+// (recursive) wins; on line both win, with E_p(start-goal) >= E_p(recursive). Seed 7 is the
+// one where the free-hand ELSE set of table format 3 inverted the order (137.2 against 141.6).
+TEST(Compile, ExamplesReproduceThePapersFindings) {
+  auto compile = [](const std::string& scene, const std::string& algorithm, int seed) {
+    const fs::path dir = temp_dir("paper_" + algorithm + std::to_string(seed));
+    CmdResult r = run_rsc("compile " + std::string(RSC_SOURCE_DIR) + "/examples/" + scene + " --algorithm " + algorithm +
+                          " --seed " + std::to_string(seed) + " --no-svg --no-abstraction-json -o " + dir.string());
+    fs::remove_all(dir);
+    return r;
+  };
+  auto e_p = [](const CmdResult& r) {
+    const std::size_t at = r.out.find("WINNING: E_p = ");
+    return at == std::string::npos ? -1.0 : std::stod(r.out.substr(at + 15));
+  };
+  const CmdResult arch_sg = compile("arch.rscene", "start-goal", 1);
+  EXPECT_EQ(arch_sg.code, 3) << arch_sg.out;
+  EXPECT_NE(arch_sg.out.find("Algorithm 2 (start-goal) puts an object at every other"), std::string::npos) << arch_sg.out;
+  const CmdResult arch_rec = compile("arch.rscene", "recursive", 1);
+  EXPECT_EQ(arch_rec.code, 0) << arch_rec.out;
+  EXPECT_GT(e_p(arch_rec), 0) << arch_rec.out;
+  for (int seed : {1, 7}) {
+    const CmdResult sg = compile("line.rscene", "start-goal", seed);
+    const CmdResult rec = compile("line.rscene", "recursive", seed);
+    ASSERT_EQ(sg.code, 0) << sg.out;
+    ASSERT_EQ(rec.code, 0) << rec.out;
+    EXPECT_GE(e_p(sg), e_p(rec) - 1e-9) << "seed " << seed << "\n" << sg.out << rec.out;
+    EXPECT_GT(e_p(rec), 0) << rec.out;
+  }
+}
+
 TEST(Compile, LineWinsOnItsFirstElseDraw) {
   const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/line.rscene";
   const fs::path dir = temp_dir("trap");

@@ -224,6 +224,14 @@ TEST(Abstraction, HumanMoveMisalignsTheHand) {
   EXPECT_EQ(abs.action_name(he[1]), "move(o0,l1)");
   EXPECT_EQ(abs.decode(he[1].to).ee, hover);
   EXPECT_EQ(abs.state_name(he[1].to), "o0:l1 o1:else | ee=hover(l0,g0)");
+  // From there a transit starts at that one configuration (not a set of possible ones).
+  std::vector<RobotEdge> re;
+  abs.robot_actions(he[1].to, re, true);
+  ASSERT_FALSE(re.empty());
+  for (const RobotEdge& e : re) {
+    ASSERT_EQ(e.action.kind, RobotAction::Kind::Transit);
+    for (const WitnessPair& w : e.witnesses) EXPECT_EQ(w.start, cm.endpoint(0, 0));
+  }
   EXPECT_EQ(abs.action_name(he[2]), "move(o1,else)");
   EXPECT_EQ(he[2].to, abs.encode(s));  // within Else, hand stays aligned with o0
   EXPECT_EQ(abs.decode(he[3].to).ee, s.ee);
