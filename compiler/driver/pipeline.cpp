@@ -205,6 +205,40 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
     c->status = CompileResult::Status::NotWinning;  // a located error, and no strategy
     return c;
   }
+  {
+    // The initial state's letter fixes the first DFA step; if no accepting state can be
+    // reached from there by any letters, the task is lost before any motion: say so now.
+    const Dfa& dfa = *c->dfa;
+    std::uint64_t letter = 0;
+    for (std::size_t b = 0; b < dfa.atoms.size(); ++b)
+      for (const Proposition& p : scene.propositions) {
+        if (p.atom != dfa.atoms[b] || p.kind != Proposition::Kind::At) continue;
+        for (int o : p.objects)
+          if (o >= 0 && static_cast<std::size_t>(o) < scene.objects.size() && scene.objects[static_cast<std::size_t>(o)].initial == p.location)
+            letter |= std::uint64_t{1} << b;
+      }
+    const std::uint32_t q1 = dfa.step(dfa.initial, letter);
+    std::vector<char> seen(dfa.num_states, 0);
+    std::vector<std::uint32_t> todo{q1};
+    seen[q1] = 1;
+    bool reachable = false;
+    while (!todo.empty() && !reachable) {
+      const std::uint32_t q = todo.back();
+      todo.pop_back();
+      reachable = dfa.accepting[q] != 0;
+      for (std::uint32_t e = dfa.edge_begin[q]; e < dfa.edge_begin[q + 1]; ++e)
+        if (!seen[dfa.edges[e].dst]) seen[dfa.edges[e].dst] = 1, todo.push_back(dfa.edges[e].dst);
+    }
+    if (!reachable) {
+      diags.error(scene.task.formula_loc,
+                  "the task cannot be completed from the initial state: after its first letter (the objects where "
+                  "the scene puts them) no accepting state of the automaton can be reached, whatever happens",
+                  "a G(...) or an initial !at(...) of the formula is already false at the start; look at the automaton "
+                  "with `rsc dfa --scene " + path + "`");
+      c->status = CompileResult::Status::NotWinning;
+      return c;
+    }
+  }
 
   // --- world
   t0 = Clock::now();
@@ -218,6 +252,11 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   stage("world", t0, std::to_string(world.dof()) + " joints, " + std::to_string(world.num_positions()) +
                          " positions (" + std::to_string(world.num_positions() - world.num_locations()) +
                          " Else samples), " + std::to_string(world.shapes().size()) + " object shapes");
+  t0 = Clock::now();
+  const std::size_t world_diags_before = diags.items().size();
+  lint_world(scene, world, diags);
+  const double world_lint_seconds = since(t0);
+  const std::size_t world_lint_warnings = diags.items().size() - world_diags_before;
 
   // --- costmap
   t0 = Clock::now();
@@ -241,7 +280,8 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   t0 = Clock::now();
   const std::size_t diags_before = diags.items().size();
   lint_geometry(scene, world, *c->costmap, diags);
-  stage("lint", t0, std::to_string(diags.items().size() - diags_before) + " geometry warning(s)");
+  c->stages.push_back({"lint", since(t0) + world_lint_seconds,
+                       std::to_string(diags.items().size() - diags_before + world_lint_warnings) + " geometry warning(s)"});
   if (opts.stop_after != StopAfter::All) {
     c->status = CompileResult::Status::Ok;
     return c;

@@ -172,7 +172,7 @@ std::string explain_missing_motions(const Abstraction& abs) {
           }
           if (!lost.empty())
             out << "  " << pair << ": " << lost
-                << " has no collision-free pre-grasp configuration (see the warnings above)\n";
+                << " has no pre-grasp configuration: out of reach or only in collision (the warnings above say which)\n";
           else if (!inside.empty() && cm.algorithm == PlannerSpec::Algorithm::StartGoal)
             out << "  " << pair << ": " << inside
                 << ". Algorithm 2 (start-goal) puts an object at every other position, so no path leaves it; "

@@ -193,14 +193,22 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
         why = ", " + std::to_string(kept) + " of them collision-free: the free space is too small (at that rate " +
               std::to_string(rm.target) + " milestones would take more than the limit of " +
               std::to_string(rm.max_attempts) + " attempts)";
-      diags.limit_error(where,
+      // Holding, and not one configuration free: the grasp itself puts the object into the
+      // hand (a frame too deep or turned): say so at the grasp.
+      const bool grasp_fault = shape >= 0 && kept == 0 && grasp >= 0 && grasp < static_cast<int>(scene.grasps.size());
+      diags.limit_error(grasp_fault ? scene.grasps[static_cast<std::size_t>(grasp)].loc : where,
                   "roadmap `" + info.name + "`: only " +
                       std::to_string(rm.num_vertices()) + " of " + std::to_string(rm.target) + " milestones after " +
                       std::to_string(rm.attempts) + " sampling attempts" + why,
-                  std::string(shape < 0 ? "almost every configuration of the robot"
-                                        : "almost every configuration holding the object") +
-                      " collides (with an obstacle, itself or the held object); check the obstacles' poses and "
-                      "sizes, the joint limits and `allowed_collisions`, or lower `planner.milestones`");
+                  grasp_fault
+                      ? "no configuration holding the object this way is collision-free: the object as grasp `" +
+                            scene.grasps[static_cast<std::size_t>(grasp)].name +
+                            "` holds it overlaps the robot itself (see the warnings above): move the grasp `frame` "
+                            "back along the approach, or check its rotation"
+                      : std::string(shape < 0 ? "almost every configuration of the robot"
+                                              : "almost every configuration holding the object") +
+                            " collides (with an obstacle, itself or the held object); check the obstacles' poses and "
+                            "sizes, the joint limits and `allowed_collisions`, or lower `planner.milestones`");
       return std::nullopt;
     }
 

@@ -32,6 +32,28 @@ std::vector<Eigen::Isometry3d> World::link_poses(const double* q) const {
   return out;
 }
 Eigen::MatrixXd World::jacobian(const double* q) const { return impl_->jacobian(q); }
+double World::gripper_reach() const {
+  const Impl& w = *impl_;
+  if (w.ee_link < 0) return 0;
+  std::vector<Eigen::Isometry3d> poses;
+  w.link_poses(w.home.data(), poses);
+  const Eigen::Isometry3d to_tcp = (poses[static_cast<std::size_t>(w.ee_link)] * w.tcp).inverse();
+  const int body = w.links[static_cast<std::size_t>(w.ee_link)].body;
+  double reach = 0;
+  for (std::size_t l = 0; l < w.links.size(); ++l) {
+    if (w.links[l].body != body) continue;
+    for (const Part& part : w.links[l].parts) {
+      if (!part.geom) continue;
+      const fcl::AABBd& box = part.geom->aabb_local;
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner((c & 1) ? box.max_.x() : box.min_.x(), (c & 2) ? box.max_.y() : box.min_.y(),
+                                     (c & 4) ? box.max_.z() : box.min_.z());
+        reach = std::max(reach, (to_tcp * poses[l] * part.offset * corner).z());
+      }
+    }
+  }
+  return reach;
+}
 
 // ------------------------------------------------------------------------------------------
 // positions, shapes, grasps

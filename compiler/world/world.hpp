@@ -114,6 +114,10 @@ class World {
   [[nodiscard]] const std::vector<std::string>& link_names() const;
   /// World pose of every link (link_names() order) at q.
   [[nodiscard]] std::vector<Eigen::Isometry3d> link_poses(const double* q) const;
+  /// How far the robot's collision geometry rigidly attached to the TCP (the links of
+  /// ee_link's rigid body: flange, gripper, fingers) reaches beyond the TCP along its z axis,
+  /// the approach direction of the examples' grasps (m; the fingertips; 0 if nothing does).
+  [[nodiscard]] double gripper_reach() const;
   /// Geometric Jacobian (6 x dof: linear rows then angular rows, world frame) of the TCP.
   [[nodiscard]] Eigen::MatrixXd jacobian(const double* q) const;
 

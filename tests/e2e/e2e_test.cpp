@@ -254,6 +254,67 @@ TEST(Compile, ExamplesReproduceThePapersFindings) {
   }
 }
 
+// Geometry warnings: each lint scene gets its warning, at the scene line it is about, with a
+// hint; the shipped examples get none of the world-geometry kinds.
+TEST(Lint, WarningsNameTheGeometryAndTheFix) {
+  struct Case {
+    const char* scene;
+    const char* at;       // "file:line:col: warning: ..." prefix after the file name
+    const char* message;  // part of the message
+    const char* hint;     // part of the hint
+  };
+  const Case cases[] = {
+      {"lint_fingers", ":23:5: warning: ", "puts the fingertips up to 1.5 cm below the surface the object stands on",
+       "move the TCP back along the approach by at least 0.015 m"},
+      {"lint_lowpreplace", ":19:5: warning: ", "is lower than a neighbour: holding `a` there its bottom is",
+       "raise the grasp's approach `distance` by at least"},
+      {"lint_sideaway", ":20:5: warning: ", "grasp `side` approaches `left` from beyond the object, towards the robot",
+       "yaw the location to face the robot"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = temp_dir(std::string("lint_") + c.scene);
+    const std::string scene = std::string(RSC_E2E_SCENES) + "/" + c.scene + ".rscene";
+    CmdResult r = run_rsc("compile " + scene + " --stop-after costmap -q -o " + dir.string());
+    fs::remove_all(dir);
+    const std::size_t at = r.out.find(c.message);
+    ASSERT_NE(at, std::string::npos) << c.scene << "\n" << r.out;
+    const std::size_t line_start = r.out.rfind('\n', at) + 1;
+    EXPECT_NE(r.out.substr(line_start, at - line_start).find(std::string(c.scene) + ".rscene" + c.at), std::string::npos)
+        << r.out.substr(line_start, at - line_start);
+    EXPECT_NE(r.out.find(std::string("hint: ") + c.hint, at), std::string::npos) << r.out;
+  }
+  for (const char* example : {"arch", "line"}) {
+    const fs::path dir = temp_dir(std::string("lint_") + example);
+    CmdResult r = run_rsc("compile " + std::string(RSC_SOURCE_DIR) + "/examples/" + example +
+                          ".rscene --stop-after costmap -q -o " + dir.string());
+    fs::remove_all(dir);
+    ASSERT_EQ(r.code, 0) << r.out;
+    for (const char* kind : {"fingertips", "from beyond the object", "lower than a neighbour"})
+      EXPECT_EQ(r.out.find(kind), std::string::npos) << example << ": " << kind << "\n" << r.out;
+  }
+}
+
+// A task already lost by the initial state (its first letter leaves no accepting DFA state
+// reachable) is refused at the formula, before the world and the costmap are built.
+TEST(Compile, TaskLostAtTheStartIsRefusedBeforeTheCostmap) {
+  std::string text = slurp(fs::path(RSC_E2E_SCENES) / "hop.rscene");
+  const std::string f = "formula: \"F(at(a, l3))\"";
+  const std::size_t pos = text.find(f);
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, f.size(), "formula: \"!at(a, l1) & F(at(a, l3))\"");  // a starts at l1
+  const fs::path here = fs::path(RSC_E2E_SCENES) / ("lost_" + std::to_string(::getpid()) + ".rscene");
+  std::ofstream(here) << text;
+  const fs::path dir = temp_dir("lost");
+  CmdResult r = run_rsc("compile " + here.string() + " -o " + dir.string());
+  fs::remove(here);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(here.string() + ":"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the task cannot be completed from the initial state"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("  world "), std::string::npos) << "the world stage ran:\n" << r.out;
+  EXPECT_FALSE(fs::exists(dir / "hop.report.txt"));
+  fs::remove_all(dir);
+}
+
 TEST(Compile, LineWinsOnItsFirstElseDraw) {
   const std::string scene = std::string(RSC_SOURCE_DIR) + "/examples/line.rscene";
   const fs::path dir = temp_dir("trap");
@@ -316,7 +377,7 @@ TEST(Compile, ImpossibleWithoutHumanNamesTheMissingMotion) {
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("no plan reaches the task even without human moves"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("transfer(l3)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("l3:top has no collision-free pre-grasp configuration"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("l3:top has no pre-grasp configuration: out of reach or only in collision"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("spoiling play"), std::string::npos) << r.out;
 }
 
