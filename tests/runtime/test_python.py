@@ -38,6 +38,16 @@ pos = t.initial_locations()[d["object"]]
 pos = pos if pos < len(t.locations) else len(t.locations)  # sample 0
 want = t.pregrasp(pos, d["grasp"], d["object"])
 assert want is not None and max(abs(x - y) for x, y in zip(d["motion"][-1], want)) <= t.joint_tolerance, (d, want)
+# the arm arrives at that pre-grasp but a human has taken the object away (to somewhere
+# else): the transit is confirmed, one human move counted, and the hand hovers there
+moved = list(poses)
+moved[d["object"]] = [0.9, 0.9, 0.0, 0, 0, 0, 1]
+o = ex.observe(moved, want)
+assert o["ok"] and o["robot_action_confirmed"] and o["human_moves"] == 1, o
+st = ex.state
+assert st["ee"] == "hover" and st["location"] == pos and st["grasp"] == d["grasp"], st
+assert "hover:" in st["name"], st
+ex.reset()
 # wrong sizes are refused, the executive cannot be built on nothing
 assert not ex.observe(poses[:1], t.home)["ok"]
 try:
