@@ -71,8 +71,10 @@ int main(int argc, char** argv) {
 
   bool at_planned_pregrasp = false;  // the hand stands at a pre-grasp planned at run time
   for (int step = 0; step < 40; ++step) {
-    // Perceive and observe. A run-time pre-grasp is no configuration of the table: say
-    // where the hand is with the symbolic state (γ would call it ELSE).
+    // Perceive and observe. A run-time pre-grasp is no configuration of the table (γ would
+    // call it ELSE): give the hand's value with the continuous observation. AT the object
+    // planned for while it is still in Else; if a human took it away, the hand hovers at
+    // an Else pre-grasp, as the game has it (docs/runtime.md "After a Target motion").
     const rt::ObserveResult* r = nullptr;
     if (at_planned_pregrasp) {
       std::optional<rt::AbstractState> s = ex.classify(w, &error);
@@ -80,8 +82,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "observation refused: %s\n", error.c_str());
         return 1;
       }
-      s->ee = ex.state().ee.kind == rt::EeKind::At ? ex.state().ee : s->ee;
-      r = &ex.observe_state(*s);
+      const auto L = static_cast<std::uint32_t>(t.locations.size());
+      rt::Ee ee = ex.state().ee;
+      if (ee.kind == rt::EeKind::At && s->loc[ee.object] != L) ee = rt::Ee::hover(L, ee.grasp);
+      r = &ex.observe_continuous(w, ee);
     } else {
       r = &ex.observe_continuous(w);
     }
