@@ -640,8 +640,10 @@ void GameBuilder::spoil() {
       break;
     }
     // The human's turn. With a finite value: the option of largest value, passing on ties
-    // (fewest moves). With an infinite value: the move into the most hopeless node (infinite
-    // with the fewest moves left for the human), else pass.
+    // (fewest moves). With an infinite value: the human needs j0 more moves to block (the
+    // least j with H_j infinite here); it passes while the robot is hopeless even so
+    // (R_j0 infinite), and otherwise makes a move after which j0 - 1 moves still block. So
+    // the play shows exactly the moves the block needs, no filler.
     const double pass = sol_.robot_value(v, q, h);
     const double here = sol_.human_value(v, q, h);
     HumanEdge best_move;
@@ -659,12 +661,11 @@ void GameBuilder::spoil() {
           }
         }
       } else {
-        int best_level = h;  // smallest j with H_j(y) infinite, among moves to y
-        for (const HumanEdge& e : hedges) {
-          const std::uint32_t q2 = sol_.step(q, e.to);
-          for (int j = 0; j < best_level; ++j) {
-            if (sol_.human_value(e.to, q2, j) == kInfinity) {
-              best_level = j;
+        int j0 = 0;
+        while (j0 < h && sol_.human_value(v, q, j0) < kInfinity) ++j0;
+        if (j0 > 0 && sol_.robot_value(v, q, j0) < kInfinity) {
+          for (const HumanEdge& e : hedges) {
+            if (sol_.human_value(e.to, sol_.step(q, e.to), j0 - 1) == kInfinity) {
               best_move = e;
               moved = true;
               break;

@@ -137,6 +137,23 @@ TEST(GameHand, HumanCanBlockWhenElseIsUngraspable) {
   EXPECT_FALSE(j["winning"].get<bool>());
 }
 
+// With more human moves than the block needs, the spoiling play shows only the moves it
+// needs: one here, however large k is (it used to pad the play with moves of o0 within
+// Else). Every other human move in the play would be filler.
+TEST(GameHand, SpoilingPlayUsesOnlyTheMovesTheBlockNeeds) {
+  Line line(/*grasp_else_ok=*/false);
+  for (int k : {1, 3, 5}) {
+    GameSolution sol = line.solve(k);
+    ASSERT_EQ(sol.value, kInfinity);
+    ASSERT_FALSE(sol.spoil.empty());
+    EXPECT_EQ(sol.spoil.back().kind, PlayStep::Kind::Blocked);
+    int moves = 0;
+    for (const PlayStep& s : sol.spoil) moves += s.kind == PlayStep::Kind::HumanMove ? 1 : 0;
+    EXPECT_EQ(moves, 1) << "k = " << k;
+    EXPECT_NE(sol.reason.find("block the task with 1 move(s)"), std::string::npos) << sol.reason;
+  }
+}
+
 TEST(GameHand, NoActionAtAll) {
   Line line;
   for (auto& f : line.cm.grasp_ok) f = 0;
