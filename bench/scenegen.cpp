@@ -339,6 +339,46 @@ void shelves(Builder& b) {
   b.random_goal(ids);
 }
 
+// A tower: positions t1 (on the table), t2 on t1 and t3 on t2, three blocks of one size on
+// table locations beside it, and a task that builds the tower from the bottom (all three
+// levels, or the lower two). Short approaches against the stacked heights are the point:
+// the top approach distance is drawn from 5-14 cm while the finished tower is 3 blocks
+// tall, so holding a block over a level that is occupied collides unless it goes higher.
+void towers(Builder& b) {
+  const double h = b.rng.uni(0.05, 0.07);  // the fingers (4 cm) stay above the support: h >= 4.5 cm
+  const double w = b.rng.uni(0.035, 0.045);
+  const double x0 = b.rng.uni(0.47, 0.56), y0 = b.rng.uni(-0.06, 0.06);
+  b.add_loc("t1", x0, y0);
+  b.locations.push_back({"t2", x0, y0, h, std::atan2(y0, x0), {0}});
+  b.locations.push_back({"t3", x0, y0, 2 * h, std::atan2(y0, x0), {1}});
+  // Table locations on an arc beside the tower, far enough apart.
+  const double spacing = b.rng.uni(0.09, 0.12);
+  const double r = b.rng.uni(0.42, 0.5);
+  const double side = b.rng.chance(0.5) ? 1.0 : -1.0;
+  std::vector<int> table;
+  for (int j = 0; j < 4; ++j) {
+    const double ang = std::atan2(y0, x0) + side * (0.35 + j * spacing / r);
+    table.push_back(static_cast<int>(b.locations.size()));
+    b.add_loc("b" + std::to_string(j + 1), r * std::cos(ang), r * std::sin(ang));
+  }
+  for (int i = 0; i < 3; ++i) {
+    Obj o;
+    o.name = std::string(1, static_cast<char>('a' + i));
+    o.sx = w;
+    o.sy = w;
+    o.sz = h;
+    b.objects.push_back(o);
+  }
+  shuffle_starts(b, {table[0], table[1], table[2], table[3]});
+  b.add_top(h, b.rng.uni(0.05, 0.14));
+  // Build the tower in a random order of the blocks: all three levels, or the lower two.
+  std::vector<int> order{0, 1, 2};
+  for (int i = 2; i > 0; --i) std::swap(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(b.rng.below(i + 1))]);
+  const int levels = b.rng.chance(0.6) ? 3 : 2;
+  for (int l = 0; l < levels; ++l) b.goal.emplace_back(order[static_cast<std::size_t>(l)], l);
+  std::sort(b.goal.begin(), b.goal.end());
+}
+
 }  // namespace
 
 const char* to_string(Family f) {
@@ -348,6 +388,7 @@ const char* to_string(Family f) {
     case Family::Arches: return "arches";
     case Family::Bins: return "bins";
     case Family::Shelves: return "shelves";
+    case Family::Towers: return "towers";
   }
   return "?";
 }
@@ -366,6 +407,7 @@ GenScene generate(Family family, std::uint64_t seed, const std::string& examples
     case Family::Arches: arches(b); break;
     case Family::Bins: bins(b); break;
     case Family::Shelves: shelves(b); break;
+    case Family::Towers: towers(b); break;
   }
   GenScene g;
   g.family = family;

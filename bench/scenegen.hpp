@@ -1,11 +1,13 @@
 // Random but physically sensible pick-and-place scenes for the soundness campaign
 // (bench/campaign.cpp, docs/campaign.md): a UR5 on the table of examples/, a few objects
-// and locations, a task that rearranges them. Five families:
+// and locations, a task that rearranges them. Six families:
 //   rows     — locations in a row or a cross on the table;
 //   stacks   — locations on top of others (`supported_by`), objects of one height;
 //   arches   — two supports and a top resting on both (the paper's arch, randomised);
 //   bins     — rows split by thin static dividers (bins);
-//   shelves  — a static shelf board above part of the row.
+//   shelves  — a static shelf board above part of the row;
+//   towers   — a three-level tower position (each level `supported_by` the one below),
+//              cubes that start on the table and a task that builds the tower (or part).
 // Randomised: object sizes and heights against the grasps' approach distances, top and side
 // grasps (side-grasp locations yawed to face the robot), the number of Else samples, k in
 // 0..3, the cost-map algorithm. Scenes are small (few objects, 500–900 milestones) so that
@@ -23,10 +25,11 @@
 
 namespace rsc::scenegen {
 
-enum class Family : std::uint8_t { Rows, Stacks, Arches, Bins, Shelves };
+enum class Family : std::uint8_t { Rows, Stacks, Arches, Bins, Shelves, Towers };
 
 /// All families, in report order.
-inline constexpr Family kFamilies[] = {Family::Rows, Family::Stacks, Family::Arches, Family::Bins, Family::Shelves};
+inline constexpr Family kFamilies[] = {Family::Rows, Family::Stacks, Family::Arches,
+                                       Family::Bins, Family::Shelves, Family::Towers};
 
 /// "rows", "stacks", ...
 const char* to_string(Family f);
