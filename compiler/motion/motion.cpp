@@ -224,17 +224,47 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
       }
     }
     // Start-goal pairs: free hand home<->all and (p,g)<->(p',g'); holding (p,g)<->(p',g).
-    // Only a < b is planned; b -> a reuses the reversed witness (the metric is symmetric).
+    // Only a < b is planned; b -> a reuses the reversed witness (the metric is symmetric),
+    // except for the pairs whose masks differ by direction (goal_mask below).
     std::vector<motion::PairQuery> queries;
     auto pos_of = [&](std::uint32_t e) { return e == 0 ? -1 : static_cast<int>((e - 1) / cm.num_grasps); };
     auto mask_of = [&](std::uint32_t e) {
       const int p = pos_of(e);
       return p < 0 ? ~std::uint64_t{0} : ~cm.end_hits[(r * E + e) * P + static_cast<std::uint32_t>(p)];
     };
+    // Algorithm 3 (recursive): the goal's mask also leaves out the objects the robot at the
+    // *start* overlaps at the goal's position: they cannot stand there when the motion
+    // begins (a human cannot set an object down where the robot is, and no motion arrives at
+    // the start while one stands there: its last state meets it). Only where the state
+    // always fixes the robot: the start at home or at a location's pre-grasp, the goal's
+    // position a location. This direction only (the start's own position keeps its mask: the
+    // goal must not meet what stands there), so such a pair is planned both ways instead of
+    // reusing the reversed witness. Algorithm 2 (start-goal) keeps the strict masks: it is
+    // the paper's conservative baseline (docs/costmap.md, "Obstacles at the ends").
+    const bool directional = scene.planner.algorithm == PlannerSpec::Algorithm::Recursive;
+    auto goal_mask = [&](std::uint32_t start, std::uint32_t goal) {
+      const int pg = pos_of(goal), ps = pos_of(start);
+      std::uint64_t m = mask_of(goal);
+      if (directional && pg >= 0 && pg < static_cast<int>(cm.num_locations) && ps < static_cast<int>(cm.num_locations) &&
+          ps != pg)
+        m &= ~cm.end_hits[(r * E + start) * P + static_cast<std::uint32_t>(pg)];
+      return m;
+    };
+    std::vector<char> one_way;  // per query: its reverse is planned by its own query
     for (std::uint32_t a = 0; a < E; ++a)
       for (std::uint32_t b = a + 1; b < E; ++b)
-        if (rm.endpoint_vertex[a] != motion::kNoVertex && rm.endpoint_vertex[b] != motion::kNoVertex)
-          queries.push_back({a, b, pos_of(a), pos_of(b), mask_of(a), mask_of(b)});
+        if (rm.endpoint_vertex[a] != motion::kNoVertex && rm.endpoint_vertex[b] != motion::kNoVertex) {
+          const std::uint64_t mb = goal_mask(a, b), ma = goal_mask(b, a);
+          if (mb == mask_of(b) && ma == mask_of(a)) {
+            queries.push_back({a, b, pos_of(a), pos_of(b), mask_of(a), mask_of(b)});
+            one_way.push_back(0);
+          } else {
+            queries.push_back({a, b, pos_of(a), pos_of(b), mask_of(a), mb});
+            queries.push_back({b, a, pos_of(b), pos_of(a), mask_of(b), ma});
+            one_way.push_back(1);
+            one_way.push_back(1);
+          }
+        }
 
     motion::PairParams pp;
     pp.algorithm = scene.planner.algorithm;
@@ -259,6 +289,7 @@ std::optional<Costmap> build_impl(const Scene& scene, const World& world, Diagno
       for (auto& rule : res.rules) {
         fwd.push_back({rule.cond, rule.cost, static_cast<std::uint32_t>(cm.paths.size())});
         cm.paths.push_back(rule.path);
+        if (one_way[i]) continue;
         std::reverse(rule.path.begin(), rule.path.end());
         bwd.push_back({rule.cond, rule.cost, static_cast<std::uint32_t>(cm.paths.size())});
         cm.paths.push_back(std::move(rule.path));

@@ -218,13 +218,19 @@ TEST(LineCostmap, WitnessesAvoidTheObjectsAtTheirEnds) {
             // Outside the ends: the usual complement of the condition, whole positions.
             c->set_obstacles(complement(cm, a, b, rule.cond));
             EXPECT_TRUE(path_free(*c, cm.paths[rule.path], res)) << cm.roadmaps[r].name << " " << a << "->" << b;
-            // At the ends: every object the end configuration is clear of, object by object.
+            // At the ends: every object the end configuration is clear of, object by object;
+            // at the goal's position (a location), not those the robot at the start overlaps
+            // there (they cannot stand there when the motion begins; the start at home or a
+            // location's pre-grasp).
             for (std::uint32_t e : {a, b}) {
               const int p = pos(e);
               if (p < 0) continue;
               EXPECT_FALSE(std::binary_search(rule.cond.begin(), rule.cond.end(), static_cast<std::uint32_t>(p)))
                   << "an end became a condition";
-              const std::uint64_t may_stand = ~cm.end_hit(r, e, static_cast<std::uint32_t>(p)) & ((std::uint64_t{1} << n) - 1);
+              std::uint64_t may_stand = ~cm.end_hit(r, e, static_cast<std::uint32_t>(p)) & ((std::uint64_t{1} << n) - 1);
+              if (cm.algorithm == PlannerSpec::Algorithm::Recursive && e == b && p < static_cast<int>(cm.num_locations) &&
+                  pos(a) < static_cast<int>(cm.num_locations) && pos(a) != p)
+                may_stand &= ~cm.end_hit(r, a, static_cast<std::uint32_t>(p));
               if (may_stand != 0) ++with_end_objects;
               const auto& path = cm.paths[rule.path];
               for (std::size_t i = 0; i < path.size(); ++i) {
