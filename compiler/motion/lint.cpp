@@ -49,21 +49,6 @@ Extent extent(const World& world, int s, const Eigen::Isometry3d& pose) {
   return e;
 }
 
-bool grasp_applies(const Scene& scene, std::uint32_t g, const Object& o) {
-  const Grasp& gr = scene.grasps[g];
-  if (gr.classes.empty()) return true;
-  for (const std::string& c : gr.classes)
-    if (c == o.name || std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) return true;
-  return false;
-}
-
-Eigen::Isometry3d iso(const Pose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(p.quat[3], p.quat[0], p.quat[1], p.quat[2]).normalized().toRotationMatrix();
-  t.translation() = Eigen::Vector3d(p.xyz[0], p.xyz[1], p.xyz[2]);
-  return t;
-}
-
 }  // namespace
 
 void lint_geometry(const Scene& scene, const World& world, const Costmap& cm, Diagnostics& diags) {
@@ -116,11 +101,11 @@ void lint_geometry(const Scene& scene, const World& world, const Costmap& cm, Di
   for (std::uint32_t l = 0; l < m; ++l)
     for (std::uint32_t g = 0; g < G; ++g) {
       const Eigen::Isometry3d tcp = world.pregrasp_tcp(l, static_cast<int>(g));
-      const Eigen::Isometry3d frame_inv = iso(scene.grasps[g].frame).inverse();
+      const Eigen::Isometry3d frame_inv = to_iso(scene.grasps[g].frame).inverse();
       double worst = 0;
       std::string text;
       for (int i = 0; i < n; ++i) {
-        if (!grasp_applies(scene, g, scene.objects[static_cast<std::size_t>(i)])) continue;
+        if (!world.grasp_applies(i, static_cast<int>(g))) continue;
         const Extent held = extent(world, world.object_shape(i), tcp * frame_inv);
         for (std::uint32_t q = 0; q < m; ++q) {
           if (q == l) continue;
@@ -157,11 +142,8 @@ void lint_world(const Scene& scene, const World& world, Diagnostics& diags) {
   // that the warning also explains a location this approach leaves unreachable.
   const Eigen::Vector3d base(scene.robot.base.xyz[0], scene.robot.base.xyz[1], scene.robot.base.xyz[2]);
   auto applies = [&](std::uint32_t g) {
-    const Grasp& gr = scene.grasps[g];
-    if (gr.classes.empty()) return n > 0;
-    for (const Object& o : scene.objects)
-      for (const std::string& c : gr.classes)
-        if (c == o.name || std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) return true;
+    for (int i = 0; i < n; ++i)
+      if (world.grasp_applies(i, static_cast<int>(g))) return true;
     return false;
   };
   for (std::uint32_t l = 0; l < m; ++l)
@@ -191,11 +173,8 @@ void lint_world(const Scene& scene, const World& world, Diagnostics& diags) {
       std::string objs, first_loc;
       double worst = 0;
       for (int i = 0; i < n; ++i) {
-        bool applies_i = gr.classes.empty();
+        if (!world.grasp_applies(i, static_cast<int>(g))) continue;
         const Object& o = scene.objects[static_cast<std::size_t>(i)];
-        for (const std::string& c : gr.classes)
-          applies_i = applies_i || c == o.name || std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end();
-        if (!applies_i) continue;
         for (std::uint32_t l = 0; l < m; ++l) {
           const Eigen::Isometry3d tcp = world.grasp_tcp(i, l, static_cast<int>(g));
           const Eigen::Vector3d tip = tcp * Eigen::Vector3d(0, 0, reach);

@@ -71,9 +71,12 @@ int World::object_shape(int i) const { return impl_->object_shape[static_cast<st
 Eigen::Isometry3d World::object_shape_pose(int i, const Eigen::Isometry3d& object_frame) const {
   return object_frame * impl_->object_shape_pose[static_cast<std::size_t>(i)];
 }
+bool World::grasp_applies(int i, int g) const {
+  return impl_->grasp_applies[static_cast<std::size_t>(i)][static_cast<std::size_t>(g)] != 0;
+}
 bool World::shape_grasp_applies(int s, int g) const {
   for (std::size_t i = 0; i < impl_->object_shape.size(); ++i)
-    if (impl_->object_shape[i] == s && impl_->grasp_applies[i][static_cast<std::size_t>(g)]) return true;
+    if (impl_->object_shape[i] == s && grasp_applies(static_cast<int>(i), g)) return true;
   return false;
 }
 

@@ -153,6 +153,8 @@ class World {
   [[nodiscard]] int object_shape(int i) const;
   /// Shape centre of object i when its frame is at `object_frame`.
   [[nodiscard]] Eigen::Isometry3d object_shape_pose(int i, const Eigen::Isometry3d& object_frame) const;
+  /// True if grasp g applies to object i (Grasp::classes empty, or naming i or one of its classes).
+  [[nodiscard]] bool grasp_applies(int i, int g) const;
   /// True if grasp g applies to some object of shape s (i.e. a holding roadmap (s, g) exists).
   [[nodiscard]] bool shape_grasp_applies(int s, int g) const;
   /// Shapes s and t (shapes() indices) with their centres at `a` and `b` intersect (FCL on
