@@ -339,7 +339,7 @@ Explanation explain(const AbstractState& b, const AbstractState& v, std::uint32_
     if (b.loc[i] <= L && v.loc[i] <= L) {
       e.moved.push_back(i);
       after.loc[i] = v.loc[i];
-      if (after.ee.kind == EeKind::At && after.ee.object == i) after.ee = Ee::hover(b.loc[i], after.ee.grasp);
+      after.ee = ee_after_move(after.ee, i, b.loc[i]);
     } else {
       ++e.unexplained;
     }
@@ -350,7 +350,7 @@ Explanation explain(const AbstractState& b, const AbstractState& v, std::uint32_
       b.loc[after.ee.object] == L && v.loc[after.ee.object] == L) {
     e.moved.push_back(after.ee.object);
     std::sort(e.moved.begin(), e.moved.end());
-    after.ee = Ee::hover(L, after.ee.grasp);
+    after.ee = ee_after_move(after.ee, after.ee.object, L);
   }
   if (after.ee != v.ee) ++e.unexplained;
   return e;
@@ -400,7 +400,7 @@ const ObserveResult& Executive::observe(const AbstractState& v) {
       if (occupied) continue;
       AbstractState w = cur_;
       w.loc[i] = target;
-      if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::hover(cur_.loc[i], w.ee.grasp);
+      w.ee = ee_after_move(w.ee, i, cur_.loc[i]);
       feed(w);
       ++moves_;
       ++r.human_moves;
@@ -411,7 +411,7 @@ const ObserveResult& Executive::observe(const AbstractState& v) {
     if (!progress) {  // a cycle of moves through occupied places: count them, one letter
       AbstractState w = cur_;
       for (std::uint32_t i : todo) {
-        if (w.ee.kind == EeKind::At && w.ee.object == i) w.ee = Ee::hover(w.loc[i], w.ee.grasp);
+        w.ee = ee_after_move(w.ee, i, w.loc[i]);
         w.loc[i] = v.loc[i];
         ++moves_;
         ++r.human_moves;

@@ -64,14 +64,13 @@ std::vector<HumanMove> human_moves(const StrategyTable& t, const AbstractState& 
   std::vector<HumanMove> out;
   for (std::uint32_t i = 0; i < v.loc.size(); ++i) {
     if (v.loc[i] > L) continue;  // in the hand
-    const bool aligned = v.ee.kind == EeKind::At && v.ee.object == i;
     for (std::uint32_t k = 0; k <= L; ++k) {
       const std::uint32_t target = k == 0 ? L : k - 1;  // Else first, then the locations (as the game)
       if (target < L && std::find(v.loc.begin(), v.loc.end(), target) != v.loc.end()) continue;  // occupied (or itself)
       if (target < L && ((robot_in_the_way(t, v, target) >> i) & 1u) != 0) continue;  // the robot is in the way
       HumanMove m{i, target, v};
       m.to.loc[i] = target;
-      if (aligned) m.to.ee = Ee::hover(v.loc[i], v.ee.grasp);  // the hand stays where it was
+      m.to.ee = ee_after_move(v.ee, i, v.loc[i]);
       if (supports_hold(t, m.to)) out.push_back(std::move(m));
     }
   }

@@ -32,6 +32,14 @@ struct HumanMove {
 /// hovering at an Else sample).
 [[nodiscard]] std::uint64_t robot_in_the_way(const StrategyTable& t, const AbstractState& v, std::uint32_t target);
 
+/// The end-effector value after a human moves `object`, which stood at location code `from`
+/// (a location, or L for Else), with the hand at `ee`: HOVER(from, g) if the hand was AT(object,
+/// g) — it stays where it was, aligned with nothing — else `ee` (docs/semantics.md "Human
+/// actions"; the game's Abstraction::ee_after_move).
+[[nodiscard]] inline Ee ee_after_move(const Ee& ee, std::uint32_t object, std::uint32_t from) {
+  return ee.kind == EeKind::At && ee.object == object ? Ee::hover(from, ee.grasp) : ee;
+}
+
 /// The human moves from v, in the game's order: objects in index order, for each Else first
 /// (also from Else: a move within Else), then the free locations in order. An object in the
 /// hand never moves; a location target must be free; a move that leaves something resting
