@@ -32,6 +32,8 @@ void SceneOverrides::apply(CompileOptions& o) const {
   o.human_moves = k;
   o.budget = budget;
   o.threads = threads;
+  if (game == "exhaustive") o.solver = GameOptions::Solver::Exhaustive;
+  if (game == "on-the-fly") o.solver = GameOptions::Solver::OnTheFly;
 }
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& note) {
@@ -43,6 +45,11 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& n
   cmd.add_option("-k,--human-moves", o.k, "Override task.human_moves" + note)
       ->check(CLI::Range(0, static_cast<int>(limits::kMaxHumanMoves)));
   cmd.add_option("-E,--budget", o.budget, "Override task.budget" + note)->check(CLI::PositiveNumber);
+  cmd.add_option("--game", o.game,
+                 "Game solver (docs/game.md \"Solvers\"): auto (default: exhaustive when it fits the node limit "
+                 "and no objects are interchangeable, else on-the-fly) | on-the-fly (forward search pruned by a "
+                 "lower bound, exact) | exhaustive (the whole reachable game)" + note)
+      ->check(CLI::IsMember({"auto", "on-the-fly", "exhaustive"}));
   cmd.add_option("-j,--threads", o.threads, "Worker threads (0 = all cores; results do not depend on it)")
       ->check(CLI::Range(0, 256));
 }

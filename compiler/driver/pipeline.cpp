@@ -28,6 +28,15 @@ namespace rsc {
 
 namespace {
 
+// ", on-the-fly: bounds 40.1, 80.2, 95.5 (the last proves E_p), 1234 nodes expanded, 12 MB"
+std::string search_figures(const GameStats& gs) {
+  if (gs.solver != "on-the-fly") return gs.solver.empty() ? "" : ", " + gs.solver;
+  std::string out = ", on-the-fly: bound" + std::string(gs.bounds.size() > 1 ? "s " : " ");
+  for (std::size_t i = 0; i < gs.bounds.size(); ++i) out += (i > 0 ? ", " : "") + format_value(gs.bounds[i]);
+  out += ", " + std::to_string(gs.expanded) + " nodes expanded, " + std::to_string((gs.bytes + (1u << 19)) >> 20) + " MB";
+  return out;
+}
+
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -293,6 +302,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   if (!c->abstraction) return fail();
   GameOptions gopts = GameOptions::from_scene(scene);
   gopts.max_game_nodes = opts.max_game_nodes;
+  gopts.solver = opts.solver;
   if (opts.progress) opts.progress("game", 0, 1);
   c->solution = solve_game(*c->abstraction, gopts, diags);
   if (!c->solution) return fail();
@@ -301,7 +311,8 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   stage("game", t0, std::to_string(gs.states) + " abstract states, " + std::to_string(gs.product) +
                         " (state, q) pairs, " + std::to_string(gs.game_nodes) + " game nodes, " +
                         std::to_string(gs.robot_edges) + " robot + " + std::to_string(gs.human_edges) +
-                        " human edges, " + std::to_string(c->solution->rows.size()) + " strategy rows");
+                        " human edges, " + std::to_string(c->solution->rows.size()) + " strategy rows" +
+                        search_figures(gs));
   c->status = c->solution->winning ? CompileResult::Status::Ok : CompileResult::Status::NotWinning;
   return c;
 }

@@ -185,6 +185,18 @@ class Abstraction {
   [[nodiscard]] std::uint64_t label(StateId s) const;
   /// The true atoms of rho(v), sorted.
   [[nodiscard]] std::vector<std::string> label_atoms(StateId s) const;
+  /// What DFA atom `b` means (docs/semantics.md "Labels"): holding an object of `objects`
+  /// (bit i = object i), or one of them standing at `location`; location -2 for an atom no
+  /// proposition defines (never true).
+  struct AtomInfo {
+    bool holding = false;
+    int location = -1;
+    std::uint64_t objects = 0;
+  };
+  [[nodiscard]] AtomInfo atom_info(std::size_t b) const {
+    const AtomDef& a = atoms_[b];
+    return {a.holding, a.location, a.objects};
+  }
   /// DFA atoms that no scene proposition defines (always false).
   [[nodiscard]] const std::vector<std::string>& unmatched_atoms() const { return unmatched_; }
 

@@ -2,146 +2,18 @@
 // built on the fly and solved layer by layer with a Dijkstra-style propagation.
 #include "compiler/game/game.hpp"
 
-#include <sys/mman.h>
-
 #include <algorithm>
-#include <array>
-#include <bit>
-#include <cstdlib>
-#include <cstring>
-#include <new>
 #include <chrono>
 #include <cstdio>
 #include <queue>
 #include <unordered_map>
 
+#include "compiler/game/game_builder.hpp"
+
 namespace rsc {
 
-namespace {
+using namespace game_detail;
 
-std::uint64_t mix(StateId s, std::uint32_t q) {
-  std::uint64_t h = s * 0x9E3779B97F4A7C15ull ^ (static_cast<std::uint64_t>(q) + 0x632BE59BD9B4E019ull);
-  h ^= h >> 31;
-  h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 29;
-  return h;
-}
-
-
-// Allocator for the solver's large arrays (edges, per-node records): blocks of 2 MiB or
-// more are 2 MiB-aligned and advised as transparent huge pages, which cuts the page faults
-// of first touch (measured: they were a third of the exploration time at 5 objects /
-// 7 locations). Smaller blocks come from operator new. The advice is only a hint.
-template <class T>
-struct BigAlloc {
-  using value_type = T;
-  static constexpr std::size_t kHuge = std::size_t{1} << 21;
-  BigAlloc() = default;
-  template <class U>
-  BigAlloc(const BigAlloc<U>& /*other*/) {}  // NOLINT(google-explicit-constructor)
-  T* allocate(std::size_t n) {
-    const std::size_t bytes = n * sizeof(T);
-    if (bytes < kHuge) return static_cast<T*>(::operator new(bytes));
-    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-    void* p = std::aligned_alloc(kHuge, rounded);
-    if (p == nullptr) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-    ::madvise(p, rounded, MADV_HUGEPAGE);
-#endif
-    return static_cast<T*>(p);
-  }
-  void deallocate(T* p, std::size_t n) {
-    if (n * sizeof(T) < kHuge) {
-      ::operator delete(p);
-    } else {
-      std::free(p);
-    }
-  }
-  template <class U>
-  bool operator==(const BigAlloc<U>& /*other*/) const {
-    return true;
-  }
-};
-template <class T>
-using BigVector = std::vector<T, BigAlloc<T>>;
-
-constexpr std::uint16_t kNone = 0xffff;
-
-// The priority queue of the layered propagation: pops entries in increasing
-// (value, human, x) order, exactly as a binary heap on that order would, and accepts only
-// values >= the last popped (true of the propagation: costs are >= 0 and max(r, M) >= r).
-// A radix heap on the bit patterns of the non-negative doubles (their order is the
-// numeric order); bucket 0 holds the entries whose value equals the last popped value and
-// is kept as a binary heap on (human, x), so ties leave in the documented order.
-class MonotoneQueue {
- public:
-  struct Entry {
-    std::uint64_t key;  // bit pattern of the value
-    std::uint32_t x;
-    std::uint8_t human;  // 0 = ROBOT node, 1 = HUMAN node
-    [[nodiscard]] double value() const {
-      double v;
-      std::memcpy(&v, &key, sizeof v);
-      return v;
-    }
-  };
-
-  void reset() {
-    for (auto& b : bucket_) b.clear();
-    last_ = 0;
-    size_ = 0;
-  }
-  [[nodiscard]] bool empty() const { return size_ == 0; }
-
-  void push(double value, std::uint32_t x, std::uint8_t human) {
-    std::uint64_t key;
-    std::memcpy(&key, &value, sizeof key);
-    key &= ~(std::uint64_t{1} << 63);  // -0.0 -> +0.0
-    const Entry e{key, x, human};
-    const int b = index(key);
-    bucket_[static_cast<std::size_t>(b)].push_back(e);
-    if (b == 0) std::push_heap(bucket_[0].begin(), bucket_[0].end(), TieLater{});
-    ++size_;
-  }
-
-  Entry pop() {
-    if (bucket_[0].empty()) {
-      std::size_t i = 1;
-      while (bucket_[i].empty()) ++i;
-      std::uint64_t lo = ~std::uint64_t{0};
-      for (const Entry& e : bucket_[i]) lo = std::min(lo, e.key);
-      last_ = lo;
-      std::vector<Entry> moving;
-      moving.swap(bucket_[i]);
-      for (const Entry& e : moving) bucket_[static_cast<std::size_t>(index(e.key))].push_back(e);
-      moving.clear();
-      bucket_[i].swap(moving);  // keep the capacity
-      std::make_heap(bucket_[0].begin(), bucket_[0].end(), TieLater{});
-    }
-    std::pop_heap(bucket_[0].begin(), bucket_[0].end(), TieLater{});
-    const Entry e = bucket_[0].back();
-    bucket_[0].pop_back();
-    --size_;
-    return e;
-  }
-
- private:
-  struct TieLater {
-    bool operator()(const Entry& a, const Entry& b) const {
-      if (a.human != b.human) return a.human > b.human;
-      return a.x > b.x;
-    }
-  };
-  [[nodiscard]] int index(std::uint64_t key) const {
-    const std::uint64_t d = key ^ last_;
-    return d == 0 ? 0 : 64 - std::countl_zero(d);
-  }
-  std::array<std::vector<Entry>, 65> bucket_;
-  std::uint64_t last_ = 0;
-  std::size_t size_ = 0;
-};
-
-}  // namespace
 
 std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter) { return dfa.step(q, letter); }
 
@@ -165,7 +37,21 @@ std::int64_t GameSolution::find_block(std::uint64_t lp, std::uint32_t q) const {
   }
 }
 
+StateId GameSolution::key(StateId s) const { return reduced_ ? abs_->canonical(s) : s; }
+
 std::int64_t GameSolution::find(StateId s, std::uint32_t q) const {
+  s = key(s);
+  if (!pair_table_.empty()) {
+    const std::size_t mask = pair_table_.size() - 1;
+    const std::uint64_t h = mix(s, q);
+    const std::uint64_t tag = h >> 32;
+    for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
+      const std::uint64_t e = pair_table_[slot];
+      if (e == 0) return -1;
+      const std::uint32_t i = static_cast<std::uint32_t>(e) - 1;
+      if ((e >> 32) == tag && key_state_[i] == s && key_q_[i] == q) return static_cast<std::int64_t>(i);
+    }
+  }
   const std::int64_t b = find_block(s / ee_radix_, q);
   if (b < 0) return -1;
   const std::uint32_t e = slots_[static_cast<std::size_t>(b) * ee_radix_ + s % ee_radix_];
@@ -195,6 +81,7 @@ double GameSolution::human_value(StateId s, std::uint32_t q, int h) const {
 
 std::optional<StrategyRow> GameSolution::choice(StateId s, std::uint32_t q, int h) const {
   if (accepting(q)) return std::nullopt;
+  s = key(s);
   const std::int64_t x = find(s, q);
   if (x < 0 || h < 0 || h >= static_cast<int>(choice_.size())) return std::nullopt;
   const std::uint16_t c = choice_[h][static_cast<std::size_t>(x)];
@@ -208,7 +95,7 @@ std::optional<StrategyRow> GameSolution::choice(StateId s, std::uint32_t q, int 
   row.q = q;
   row.h = h;
   row.action = e.action;
-  row.next = e.to;
+  row.next = key(e.to);
   row.next_q = step(q, e.to);
   row.cost = e.cost;
   row.value = robot_val_[h][static_cast<std::size_t>(x)];
@@ -217,64 +104,6 @@ std::optional<StrategyRow> GameSolution::choice(StateId s, std::uint32_t q, int 
   row.argmax = e.argmax;
   return row;
 }
-
-/// Builds the explored product and runs the layered propagation (friend of GameSolution).
-class GameBuilder {
- public:
-  GameBuilder(const Abstraction& abs, const GameOptions& opts, GameSolution& sol)
-      : abs_(abs), dfa_(abs.dfa()), opts_(opts), sol_(sol) {
-    sol_.abs_ = &abs;
-  }
-
-  bool explore(Diagnostics& diags);
-  void solve();
-  void extract_rows();
-  void spoil();
-
- private:
-  std::uint32_t block(std::uint64_t lp, std::uint32_t q);
-  std::uint32_t pair_in(std::uint32_t b, std::uint32_t ee);
-  void grow_blocks();
-  void human_targets(std::uint32_t b, StateId v);
-  std::uint32_t step(std::uint32_t q, std::uint64_t letter);
-  [[nodiscard]] bool accepting(std::uint32_t q) const { return q < dfa_.accepting.size() && dfa_.accepting[q] != 0; }
-
-  const Abstraction& abs_;
-  const Dfa& dfa_;
-  const GameOptions& opts_;
-  GameSolution& sol_;
-  std::vector<std::unordered_map<std::uint64_t, std::uint32_t>> step_cache_;
-  // Forward robot edges (CSR by pair): cost; reverse edges: predecessor pair and forward index.
-  struct Fwd {
-    std::uint32_t succ;
-    std::uint16_t action;  // index into Abstraction::robot_actions of the source
-    double cost;
-  };
-  struct Rev {
-    std::uint32_t pred;
-    std::uint16_t action;
-    double cost;
-  };
-  BigVector<Rev> rev_;
-  // After the renumbering, the pairs of block b are [block_first_[b], block_first_[b + 1]).
-  std::vector<std::uint32_t> block_first_;
-  BigVector<std::uint64_t> rev_begin_;
-  std::uint32_t start_ = 0;  // index of the start pair
-  // Human moves per block (the same for every end-effector value of the block): target
-  // block and moved object, [hb_begin_[b], hb_begin_[b] + hb_count_[b]).
-  struct HumanTarget {
-    std::uint32_t block;
-    std::uint32_t object;
-    std::int32_t target;  // location, -1 = ELSE
-  };
-  // Human moves do not depend on the end-effector value, except that the robot can be in the
-  // way of a location (Abstraction::in_the_way, checked per pair where the moves are used).
-  std::vector<std::uint64_t> hb_begin_;
-  std::vector<std::uint32_t> hb_count_;
-  std::vector<HumanTarget> hb_;
-  static constexpr std::uint64_t kNotYet = ~std::uint64_t{0};
-  std::uint64_t human_edges_ = 0;
-};
 
 void GameBuilder::grow_blocks() {
   std::vector<std::uint64_t>& t = sol_.block_table_;
@@ -761,13 +590,40 @@ std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions
   GameBuilder b(abs, opts, sol);
   GameStats& st = sol.stats;
   st.valid_states = abs.count_valid_states();
+  // DFA states a pair can be expanded with: non-accepting ones that can still accept.
+  std::uint32_t live = 0;
   {
-    long double est = static_cast<long double>(st.valid_states) * dfa.num_states * (opts.human_moves + 1) * 2;
+    std::vector<std::uint8_t> reach(dfa.num_states, 0);
+    for (std::uint32_t q = 0; q < dfa.num_states; ++q) reach[q] = dfa.accepting[q];
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const DfaEdge& e : dfa.edges) {
+        if (reach[e.src] == 0 && reach[e.dst] != 0) {
+          reach[e.src] = 1;
+          changed = true;
+        }
+      }
+    }
+    for (std::uint32_t q = 0; q < dfa.num_states; ++q) live += (reach[q] != 0 && dfa.accepting[q] == 0) ? 1 : 0;
+    live = std::max<std::uint32_t>(live, 1);
+  }
+  {
+    long double est = static_cast<long double>(st.valid_states) * live * (opts.human_moves + 1) * 2;
     st.estimate = est > 1.8e19L ? UINT64_MAX : static_cast<std::uint64_t>(est);
+  }
+  const bool on_the_fly = opts.solver == GameOptions::Solver::OnTheFly ||
+                          (opts.solver == GameOptions::Solver::Auto && (abs.symmetric() || st.estimate > opts.max_game_nodes));
+  if (on_the_fly) {
+    std::optional<GameSolution> s = solve_game_on_the_fly(abs, opts, diags);
+    if (s) {
+      s->stats.valid_states = st.valid_states;
+      s->stats.estimate = st.estimate;
+    }
+    return s;
   }
   if (st.estimate > opts.max_game_nodes) {
     diags.limit_error({}, "game: estimated size " + std::to_string(st.estimate) + " nodes (" + std::to_string(st.valid_states) +
-                        " abstract states x " + std::to_string(dfa.num_states) + " DFA states x " +
+                        " abstract states x " + std::to_string(live) + " live DFA states x " +
                         std::to_string(opts.human_moves + 1) + " human budgets x 2 turns) exceeds the limit of " +
                         std::to_string(opts.max_game_nodes),
                 "reduce the number of objects or locations, the human budget k, or simplify the task; or raise the node limit (GameOptions::max_game_nodes, `rsc compile --max-states`)");
@@ -781,6 +637,7 @@ std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions
   b.extract_rows();
   if (!sol.winning) b.spoil();
   const auto t2 = Clock::now();
+  st.solver = "exhaustive";
   st.explore_seconds = std::chrono::duration<double>(t1 - t0).count();
   st.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
   return sol;

@@ -28,8 +28,23 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 struct GameOptions {
   int human_moves = 0;   ///< k
   double budget = 0;     ///< E
-  /// Resource limit: refuse when the estimate |valid states| x |DFA states| x (k+1) x 2
-  /// exceeds this, and stop if the explored game grows beyond it. Memory is roughly 45 bytes
+  /// Which solver (docs/game.md "Solvers"). Both give the same value E_p to the last bit
+  /// and rows whose values are those of the exhaustive game.
+  enum class Solver : std::uint8_t {
+    /// Exhaustive when its estimate fits max_game_nodes and the abstraction has no
+    /// interchangeable objects, else on-the-fly (the default).
+    Auto,
+    /// Forward search from the start node, pruned by an admissible lower bound computed from
+    /// the cost map and by the bound B <= E, B raised until the value is proved (default).
+    OnTheFly,
+    /// The whole reachable product, solved layer by layer (the reference).
+    Exhaustive,
+  };
+  Solver solver = Solver::Auto;
+  /// Resource limit: the exhaustive solver refuses when the estimate |valid states| x |live
+  /// DFA states| x (k+1) x 2 exceeds this (live: non-accepting states that can still reach an
+  /// accepting one; pairs with another DFA state are never expanded), and both solvers stop
+  /// if the explored (kept) game grows beyond it. Memory is roughly 45 bytes
   /// per node (measured: 27 M nodes, 1.2 GiB), so the default stays below about 7 GiB.
   std::uint64_t max_game_nodes = 150'000'000;
   /// Longest spoiling play reported (steps).
@@ -71,7 +86,7 @@ struct PlayStep {
 
 struct GameStats {
   std::uint64_t valid_states = 0;    ///< |V| (combinatorial)
-  std::uint64_t estimate = 0;        ///< |V| x |Q| x (k+1) x 2, the pre-build estimate
+  std::uint64_t estimate = 0;        ///< |V| x |live Q| x (k+1) x 2, the pre-build estimate
   std::uint64_t states = 0;          ///< distinct abstract states v explored
   std::uint64_t product = 0;         ///< reachable (v, q) pairs
   std::uint64_t game_nodes = 0;      ///< product x (k+1) x 2
@@ -80,6 +95,15 @@ struct GameStats {
   std::uint64_t settled = 0;         ///< nodes with a finite value (all layers)
   double explore_seconds = 0;
   double solve_seconds = 0;
+  /// On-the-fly solver: bounds tried (B_1 < B_2 < ...), the last one proving the value, and
+  /// (state, q, h) nodes it expanded in all; 0 for the exhaustive solver.
+  std::vector<double> bounds;
+  std::uint64_t expanded = 0;
+  /// Bytes of the solver's main arrays at their peak (pairs, edges, values).
+  std::uint64_t bytes = 0;
+  /// "on-the-fly" or "exhaustive"; "exhaustive (fallback)" when the on-the-fly solver found the
+  /// game losing and the exhaustive one computed the exact value and spoiling play.
+  std::string solver;
 };
 
 /// The solved game. Keeps pointers to the Abstraction (and its Dfa): they must outlive it.
@@ -106,13 +130,22 @@ class GameSolution {
   /// node is unexplored, accepting or has infinite value.
   [[nodiscard]] std::optional<StrategyRow> choice(StateId s, std::uint32_t q, int h) const;
   [[nodiscard]] const Abstraction& abstraction() const { return *abs_; }
+  /// Solved on canonical states (docs/semantics.md "Symmetry"): the on-the-fly solver over a
+  /// symmetric() abstraction. Lookups then canonicalise the state they are given, and rows
+  /// (state, next) are canonical; RealStrategy maps them back to real objects.
+  [[nodiscard]] bool reduced() const { return reduced_; }
   [[nodiscard]] bool accepting(std::uint32_t q) const;
   /// DFA successor of q on the label of s.
   [[nodiscard]] std::uint32_t step(std::uint32_t q, StateId s) const;
 
  private:
   friend class GameBuilder;
+  friend class GameSearch;
   const Abstraction* abs_ = nullptr;
+  // On-the-fly solutions: (state, q) -> pair index + 1 by open addressing, (tag << 32) | index.
+  std::vector<std::uint64_t> pair_table_;
+  bool reduced_ = false;
+  [[nodiscard]] StateId key(StateId s) const;
   // Explored (v, q) pairs. They are grouped in blocks: a block is (loc part, q), the loc
   // part being the state code without its end-effector digit (code / ee radix); a block
   // holds one slot per end-effector value. Blocks are found by an open-addressing hash.

@@ -22,10 +22,13 @@ bool same(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
 }
 
-GameSolution solve(const Abstraction& abs, int k) {
+// The exhaustive solver by default (AgreesWithBruteForceOnEveryNode reads every node's
+// value); the strategy is also played out from the on-the-fly solver's rows.
+GameSolution solve(const Abstraction& abs, int k, GameOptions::Solver solver = GameOptions::Solver::Exhaustive) {
   GameOptions o;
   o.human_moves = k;
   o.budget = 1e9;
+  o.solver = solver;
   Diagnostics d;
   auto sol = solve_game(abs, o, d);
   EXPECT_TRUE(sol.has_value()) << (d.empty() ? "" : d.items()[0].message);
@@ -150,9 +153,11 @@ TEST(GameRandom, EveryRowHoldsAgainstEveryHumanBehaviour) {
     ASSERT_TRUE(abs_built);
     const Abstraction& abs = *abs_built;
     oracle::Model md(in.scene, in.cm, in.dfa);
-    for (int k = 0; k <= 3; ++k) {
-      SCOPED_TRACE("seed " + std::to_string(seed) + " k " + std::to_string(k));
-      GameSolution sol = solve(abs, k);
+    for (int run = 0; run < 8; ++run) {
+      const int k = run / 2;
+      const auto solver = run % 2 == 0 ? GameOptions::Solver::Exhaustive : GameOptions::Solver::OnTheFly;
+      SCOPED_TRACE("seed " + std::to_string(seed) + " k " + std::to_string(k) + (run % 2 == 0 ? " exhaustive" : " on-the-fly"));
+      GameSolution sol = solve(abs, k, solver);
       // The start node itself: the human moves first.
       if (sol.value < kInfinity) {
         Player p{abs, sol, md, {}, {}, false, {}};
