@@ -24,6 +24,7 @@ add_library(rsc_runtime STATIC
   src/describe.cpp
   src/executive.cpp
   src/rules.cpp
+  src/symmetry.cpp
   src/c_api.cpp)
 add_library(rsc::rsc_runtime ALIAS rsc_runtime)
 target_include_directories(rsc_runtime PUBLIC
@@ -57,7 +58,7 @@ install(TARGETS rsc_runtime EXPORT rscTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT rsc_runtime
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES include/rsc_runtime.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT rsc_runtime)
-install(FILES include/rsc/strategy_table.hpp include/rsc/executive.hpp include/rsc/rules.hpp
+install(FILES include/rsc/strategy_table.hpp include/rsc/executive.hpp include/rsc/rules.hpp include/rsc/symmetry.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rsc COMPONENT rsc_runtime)
 install(EXPORT rscTargets NAMESPACE rsc:: DESTINATION ${RSC_RUNTIME_CMAKE_DIR} COMPONENT rsc_runtime)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/rscConfig.cmake.in

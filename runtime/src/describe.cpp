@@ -75,6 +75,15 @@ std::string describe_table(const StrategyTable& t) {
   line("value E_p", num(t.value));
   line("winning", t.winning ? "yes" : "no");
   line("objects", std::to_string(t.objects.size()));
+  // Orbits of interchangeable objects (section SYMM): the rows are canonical.
+  for (std::uint32_t r = 0; r < t.orbit_of.size(); ++r) {
+    if (t.orbit_of[r] != r) continue;
+    std::string members;
+    std::size_t count = 0;
+    for (std::uint32_t i = r; i < t.orbit_of.size(); ++i)
+      if (t.orbit_of[i] == r) members += (count++ ? " " : "") + name_of(t.objects, i, "object");
+    if (count >= 2) line("interchangeable", members + " (rows in canonical form, docs/semantics.md \"Symmetry\")");
+  }
   line("locations", std::to_string(t.locations.size()));
   line("grasps", std::to_string(t.grasps.size()));
   line("else samples", std::to_string(t.else_samples.size()));

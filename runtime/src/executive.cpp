@@ -155,6 +155,10 @@ void Executive::init() {
   index_.reserve(t_->states.size());
   for (std::size_t i = 0; i < t_->states.size(); ++i) index_.emplace_back(t_->states[i], static_cast<std::uint32_t>(i));
   std::sort(index_.begin(), index_.end());
+  sym_ = Symmetry(*t_);
+  canon_.loc.reserve(n_);
+  perm_.reserve(n_);
+  inv_.assign(n_, 0);
   edge_begin_.assign(std::size_t{t_->dfa.num_states} + 1, 0);
   for (const auto& e : t_->dfa.edges)
     if (e.src < t_->dfa.num_states) ++edge_begin_[e.src + 1];
@@ -244,6 +248,12 @@ std::optional<AbstractState> Executive::apply(const AbstractState& v, const Acti
 }
 
 int Executive::state_index(const AbstractState& v) const {
+  if (!sym_.symmetric()) return lookup(v);
+  sym_.canonical(v, canon_, perm_);
+  return lookup(canon_);
+}
+
+int Executive::lookup(const AbstractState& v) const {
   auto it = std::lower_bound(index_.begin(), index_.end(), v,
                              [](const auto& e, const AbstractState& s) { return e.first < s; });
   if (it == index_.end() || it->first != v) return -1;
@@ -570,7 +580,7 @@ const GraspConfig* find_config(const StrategyTable& t, std::uint32_t p, std::uin
 // The witness of row r for this situation (docs/runtime.md "Motions"): it must end at the
 // configuration the action's target asks for (transit: the pre-grasp of the object's
 // observed position; transfer: the pre-place of the location) and start at the joints.
-void Executive::choose_motion(const Row& r, Decision& d) {
+void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
   const StrategyTable& t = *t_;
   d.path = -1;
   d.motion = {};
@@ -582,7 +592,6 @@ void Executive::choose_motion(const Row& r, Decision& d) {
     }
     return;
   }
-  const Action& a = r.action;
   const GraspConfig* target = nullptr;
   PlanRequest& plan = d.plan;
   plan.object = a.object;
@@ -701,7 +710,12 @@ const Decision& Executive::next() {
     return d;
   }
   const long h_left = static_cast<long>(t.human_moves) - static_cast<long>(moves_);
+  // A table with orbits has canonical rows (docs/semantics.md "Symmetry"): look up the
+  // canonical form of the state and map the row's action back to real objects (inv_).
   const int s = state_index(cur_);
+  const AbstractState& look = sym_.symmetric() ? canon_ : cur_;
+  if (sym_.symmetric())
+    for (std::uint32_t i = 0; i < perm_.size() && i < inv_.size(); ++i) inv_[perm_[i]] = i;
   int row = -1;
   if (s >= 0) {
     const auto [first, last] = row_range(t, static_cast<std::uint32_t>(s), q_);
@@ -729,10 +743,10 @@ const Decision& Executive::next() {
     std::tuple<std::size_t, long, double, std::size_t> best{~std::size_t{0}, 0, 0, 0};
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
       const Row& r = t.rows[i];
-      if (r.q != q_ || !detail_action_enabled(t, cur_, r.action)) continue;
+      if (r.q != q_ || !detail_action_enabled(t, look, r.action)) continue;
       const AbstractState& w = t.states[r.state];
-      std::size_t ham = w.ee == cur_.ee ? 0 : 1;
-      for (std::size_t j = 0; j < n_; ++j) ham += w.loc[j] != cur_.loc[j] ? 1 : 0;
+      std::size_t ham = w.ee == look.ee ? 0 : 1;
+      for (std::size_t j = 0; j < n_; ++j) ham += w.loc[j] != look.loc[j] ? 1 : 0;
       const std::tuple<std::size_t, long, double, std::size_t> score{ham, std::labs(static_cast<long>(r.h) - h_left),
                                                                       r.value, i};
       if (row < 0 || score < best) best = score, row = static_cast<int>(i);
@@ -748,9 +762,11 @@ const Decision& Executive::next() {
     return d;
   }
   const Row& r = t.rows[static_cast<std::size_t>(row)];
+  Action act = r.action;  // in real object indices
+  if (sym_.symmetric() && act.object < inv_.size()) act.object = inv_[act.object];
   d.row = row;
-  d.action = r.action;
-  d.name = row_names_[static_cast<std::size_t>(row)];
+  d.action = act;
+  d.name = act == r.action ? row_names_[static_cast<std::size_t>(row)] : action_name(t, act);
   d.cost = r.cost;
   d.value = r.value;
   const bool exact = d.match == RowMatch::Exact || d.match == RowMatch::HigherH;
@@ -759,12 +775,12 @@ const Decision& Executive::next() {
   // No progress: the same action in the same (state, q) after observations that changed
   // nothing the table explains (docs/runtime.md "No progress").
   if (observed_since_next_) {
-    const bool same = last_row_ >= 0 && r.action == last_action_ && cur_ == last_state_ && q_ == last_q_ &&
+    const bool same = last_row_ >= 0 && act == last_action_ && cur_ == last_state_ && q_ == last_q_ &&
                       !progress_since_next_;
     repeats_ = same ? repeats_ + 1 : 0;
   }
   last_row_ = row;
-  last_action_ = r.action;
+  last_action_ = act;
   last_state_ = cur_;
   last_q_ = q_;
   observed_since_next_ = progress_since_next_ = false;
@@ -776,7 +792,7 @@ const Decision& Executive::next() {
     return d;
   }
 
-  choose_motion(r, d);  // may set plan and a reason
+  choose_motion(r, act, d);  // may set plan and a reason
   if (d.plan.kind != PlanKind::None) {
     d.status = DecisionStatus::NeedsPlanning;
   } else {
@@ -794,7 +810,7 @@ const Decision& Executive::next() {
       d.reason += "the state is not in the table; using the nearest state's row";
   }
   if (d.status != DecisionStatus::Ok) explain_else_hand(d);
-  pending_ = r.action;
+  pending_ = act;
   return d;
 }
 

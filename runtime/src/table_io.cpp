@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "rsc/strategy_table.hpp"
+#include "rsc/symmetry.hpp"
 
 namespace rsc::rt {
 namespace {
@@ -400,6 +401,14 @@ void parse_payload(std::string_view payload, StrategyTable& t, Fail& fail) {
       b.target = r.u32("robot block target");
       b.objects = r.u64("robot block objects");
     }
+    r.finish();
+  }
+  if (!top.ok()) return;
+  {  // SYMM
+    Reader r = top.section("SYMM");
+    std::uint32_t no = r.count("orbit count", 4);
+    t.orbit_of.resize(no);
+    for (auto& o : t.orbit_of) o = r.u32("orbit of an object");
     r.finish();
   }
   if (!top.ok()) return;
@@ -793,6 +802,11 @@ std::string write_table(const StrategyTable& t) {
   }
   w.end();
 
+  w.begin("SYMM");
+  w.count(t.orbit_of.size());
+  for (std::uint32_t o : t.orbit_of) w.u32(o);
+  w.end();
+
   w.begin("PATH");
   w.count(t.paths.size());
   for (const auto& p : t.paths) {
@@ -983,6 +997,71 @@ std::pair<LoadError, std::string> validate_table(const StrategyTable& t) {
         return {LoadError::BadValue, what + ": not sorted by (place, location, grasp, held, target) or duplicated"};
     }
   }
+  // interchangeable objects (docs/semantics.md "Symmetry"): the orbits must be ones the
+  // table itself cannot tell apart, or canonical rows would answer for states they do not mean
+  Symmetry sym;
+  if (!t.orbit_of.empty()) {
+    if (t.orbit_of.size() != n) return {LoadError::BadCount, "orbits: not one per object"};
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t o = t.orbit_of[i];
+      if (o > i || t.orbit_of[o] != o)
+        return {LoadError::BadIndex, "orbit of object " + std::to_string(i) +
+                                         ": not the smallest index of its orbit (orbit id <= object index, and the id's own orbit)"};
+    }
+    auto same_in_orbits = [&](std::uint64_t mask) {
+      for (std::size_t i = 0; i < n && i < 64; ++i)
+        if (((mask >> i) & 1u) != ((mask >> t.orbit_of[i]) & 1u)) return false;
+      return true;
+    };
+    for (std::size_t a = 0; a < t.propositions.size(); ++a) {
+      std::vector<char> covered(n, 0);
+      for (std::uint32_t o : t.propositions[a].objects) covered[o] = 1;
+      for (std::size_t i = 0; i < n; ++i)
+        if (covered[i] != covered[t.orbit_of[i]])
+          return {LoadError::BadValue, "orbits: proposition " + std::to_string(a) + " (" + t.atoms[a] +
+                                           ") covers part of the orbit of object " + std::to_string(t.orbit_of[i])};
+    }
+    for (std::size_t i = 0; i < t.object_shape_poses.size(); ++i) {
+      const Frame& f = t.object_shape_poses[i];
+      const Frame& g = t.object_shape_poses[t.orbit_of[i]];
+      if (f.xyz != g.xyz || f.quat != g.quat)
+        return {LoadError::BadValue, "orbits: object " + std::to_string(i) + " has another shape pose than its orbit's"};
+    }
+    for (const GraspConfig& g : t.grasp_configs)
+      if (g.object != kAnyObject && t.orbit_of[g.object] != g.object)
+        return {LoadError::BadValue, "orbits: a grasp configuration for object " + std::to_string(g.object) +
+                                         " only, which its orbit shares"};
+    for (std::size_t i = 0; i < t.robot_blocks.size(); ++i) {
+      const RobotBlock& b = t.robot_blocks[i];
+      if (!same_in_orbits(b.objects))
+        return {LoadError::BadValue, "orbits: robot block " + std::to_string(i) + " tells objects of one orbit apart"};
+      if (b.place != RobotBlock::Place::PrePlace) continue;
+      RobotBlock rep = b;
+      rep.held = t.orbit_of[b.held];
+      const auto it = std::lower_bound(t.robot_blocks.begin(), t.robot_blocks.end(), rep,
+                                       [](const RobotBlock& x, const RobotBlock& y) {
+                                         return std::tie(x.place, x.location, x.grasp, x.held, x.target) <
+                                                std::tie(y.place, y.location, y.grasp, y.held, y.target);
+                                       });
+      if (it == t.robot_blocks.end() || *it != rep)
+        return {LoadError::BadValue, "orbits: robot block " + std::to_string(i) + " holding object " +
+                                         std::to_string(b.held) + " differs from the block holding its orbit's first object"};
+    }
+    if (!t.robot_blocks.empty()) {  // and every member holds what the first member holds
+      for (const RobotBlock& b : t.robot_blocks) {
+        if (b.place != RobotBlock::Place::PrePlace || t.orbit_of[b.held] != b.held) continue;
+        for (std::size_t j = b.held + 1; j < n; ++j) {
+          if (t.orbit_of[j] != b.held) continue;
+          RobotBlock m = b;
+          m.held = static_cast<std::uint32_t>(j);
+          if (!std::binary_search(t.robot_blocks.begin(), t.robot_blocks.end(), m))
+            return {LoadError::BadValue, "orbits: no robot block holding object " + std::to_string(j) +
+                                             " where its orbit's first object has one"};
+        }
+      }
+    }
+    sym = Symmetry(t);
+  }
   // paths
   for (std::size_t i = 0; i < t.paths.size(); ++i)
     for (const auto& w : t.paths[i].waypoints) {
@@ -1002,6 +1081,8 @@ std::pair<LoadError, std::string> validate_table(const StrategyTable& t) {
     }
     std::string why;
     if (!action_enabled(t, t.states[r.state], r.action, &why)) return {LoadError::BadRow, what + ": " + why};
+    if ((i == 0 || t.rows[i - 1].state != r.state) && !sym.is_canonical(t.states[r.state]))
+      return {LoadError::BadRow, what + ": its state is not in canonical form (the table has orbits, section SYMM)"};
     if (!finite(r.cost) || r.cost < 0) return {LoadError::BadValue, what + ": cost not finite >= 0"};
     if (!nonneg_or_inf(r.value)) return {LoadError::BadValue, what + ": value NaN or negative"};
     for (auto p : r.paths)

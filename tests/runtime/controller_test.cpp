@@ -320,7 +320,7 @@ TEST(Identity, RoundTripAndVersion) {
   LoadResult r = load_table(bytes);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.table, t);
-  EXPECT_EQ(kFormatVersion, 4u);
+  EXPECT_EQ(kFormatVersion, 5u);
   EXPECT_EQ(fingerprint(""), 0xcbf29ce484222325ull);  // FNV-1a 64 offset basis
   EXPECT_EQ(fingerprint("a"), 0xaf63dc4c8601ec8cull);
 }

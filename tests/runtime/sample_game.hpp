@@ -3,6 +3,9 @@
 // buffer is needed to undo a blocking human move), 2 grasps (top, side),
 // 1 Else sample, a 2-joint "robot" whose configurations are points in the plane.
 // Task: F(at(a,l1) & at(b,l0)) with the extra atom holding(block); k = 2.
+// Symmetric variant (Game(true)): F(at(block,l1) & at(block,l0)): a and b are interchangeable
+// (docs/semantics.md "Symmetry"), the table has orbits and only canonical rows, explored
+// over canonical states.
 // The game follows docs/semantics.md ("Abstract states", "Robot actions", "Human actions", "The
 // game") with its own code: enumeration, costs (GetCost = max over configuration pairs),
 // value iteration, the strategy (first minimal action in a fixed order), and the rows of
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "rsc/strategy_table.hpp"
+#include "rsc/symmetry.hpp"
 
 namespace rsc::rt::sample {
 
@@ -34,7 +38,16 @@ struct Event {
 
 struct Game {
   static constexpr std::uint32_t L = 3, G = 2, n = 2, k = 2, kElse = L;
+  bool symmetric = false;
   StrategyTable t;
+  Symmetry sym;
+  AbstractState canon(const AbstractState& v) const {
+    if (!symmetric) return v;
+    AbstractState c;
+    std::vector<std::uint32_t> perm;
+    sym.canonical(v, c, perm);
+    return c;
+  }
   std::vector<AbstractState> all;  // every valid state, in enumeration order
   std::map<AbstractState, std::uint32_t> id;
   // values: (state id, q, h) -> value
@@ -183,8 +196,13 @@ struct Game {
   }
   std::uint64_t letter(const AbstractState& v) const {
     std::uint64_t b = 0;
-    if (v.loc[0] == 1) b |= 1;          // at(a,l1)
-    if (v.loc[1] == 0) b |= 2;          // at(b,l0)
+    if (symmetric) {
+      if (v.loc[0] == 1 || v.loc[1] == 1) b |= 1;  // at(block,l1)
+      if (v.loc[0] == 0 || v.loc[1] == 0) b |= 2;  // at(block,l0)
+    } else {
+      if (v.loc[0] == 1) b |= 1;  // at(a,l1)
+      if (v.loc[1] == 0) b |= 2;  // at(b,l0)
+    }
     if (v.loc[0] > L || v.loc[1] > L) b |= 4;  // holding(block)
     return b;
   }
@@ -206,6 +224,13 @@ struct Game {
     t.grasps = {"top", "side"};
     t.atoms = {"at(a,l1)", "at(b,l0)", "holding(block)"};
     t.propositions = {{PropKind::At, {0}, 1}, {PropKind::At, {1}, 0}, {PropKind::Holding, {0, 1}, 0}};
+    if (symmetric) {
+      t.scene = "sample_symmetric";
+      t.atoms = {"at(block,l1)", "at(block,l0)", "holding(block)"};
+      t.propositions = {{PropKind::At, {0, 1}, 1}, {PropKind::At, {0, 1}, 0}, {PropKind::Holding, {0, 1}, 0}};
+      t.orbit_of = {0, 0};
+      sym = Symmetry(t);
+    }
     t.dfa.num_states = 2;
     t.dfa.initial = 0;
     t.dfa.accepting = {0, 1};
@@ -289,7 +314,7 @@ struct Game {
     AbstractState v0;
     v0.loc = {0, kElse};  // a at l0, b in Else
     v0.ee = Ee::home();
-    const std::uint32_t s0 = id.at(v0);
+    const std::uint32_t s0 = id.at(canon(v0));
     const std::uint32_t q0 = step(0, letter(v0));
     // HUMAN nodes: (s, q, h, visible route?)
     std::deque<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t, bool, std::vector<Event>>> todo;
@@ -308,7 +333,7 @@ struct Game {
           if (m.a == it->second.first) {
             auto e2 = ev;
             e2.push_back({false, 0, 0, m.a});
-            todo.emplace_back(id.at(m.next), step(q, letter(m.next)), h, vis, e2);
+            todo.emplace_back(id.at(canon(m.next)), step(q, letter(m.next)), h, vis, e2);
           }
       }
       if (h > 0)
@@ -316,7 +341,7 @@ struct Game {
           const bool invisible = m.next == all[s];
           auto e2 = ev;
           e2.push_back({true, m.object, m.target, {}});
-          todo.emplace_back(id.at(m.next), step(q, letter(m.next)), h - 1, vis && !invisible, e2);
+          todo.emplace_back(id.at(canon(m.next)), step(q, letter(m.next)), h - 1, vis && !invisible, e2);
         }
     }
   }
@@ -369,7 +394,7 @@ struct Game {
     t.winning = t.value <= t.budget;
   }
 
-  Game() {
+  explicit Game(bool symmetric_task = false) : symmetric(symmetric_task) {
     build_header();
     enumerate();
     solve();
@@ -380,5 +405,7 @@ struct Game {
 
 /// The sample strategy table.
 inline StrategyTable make_table() { return Game().t; }
+/// The symmetric sample table (a and b interchangeable, canonical rows).
+inline StrategyTable make_symmetric_table() { return Game(true).t; }
 
 }  // namespace rsc::rt::sample

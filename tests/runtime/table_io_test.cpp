@@ -280,7 +280,7 @@ TEST(TableIo, ValidatorNamesTheProblem) {
 
 TEST(TableIo, DescribeShowsTheHeader) {
   const std::string d = describe_table(sample());
-  for (const char* s : {"format: rstrat 4", "scene: sample", "algorithm: recursive", "human moves k: 2",
+  for (const char* s : {"format: rstrat 5", "scene: sample", "algorithm: recursive", "human moves k: 2",
                         "param milestones: 2000", "winning: yes", "objects: 2", "rows: "})
     EXPECT_NE(d.find(s), std::string::npos) << s << "\n" << d;
   EXPECT_NE(d.find("value E_p: "), std::string::npos);

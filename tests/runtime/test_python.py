@@ -21,7 +21,7 @@ except ValueError:
 
 t = rsc_runtime.Table.load(table_path)
 assert t.scene == "sample" and t.dof == 2 and t.objects == ["a", "b"], (t.scene, t.dof, t.objects)
-assert rsc_runtime.format_version == 4
+assert rsc_runtime.format_version == 5
 ex = rsc_runtime.Executive(t)
 poses = [t.location_pose(0), t.else_sample_pose(0)]
 # a zero quaternion (perception not ready) is refused

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rsc/strategy_table.hpp"
+#include "rsc/symmetry.hpp"
 
 namespace rsc::rt {
 
@@ -216,7 +217,8 @@ class Executive {
   [[nodiscard]] std::uint32_t step(std::uint32_t q, std::uint64_t letter, bool* matched = nullptr) const;
   /// The successor of v by robot action a (docs/semantics.md "Robot actions"); nullopt if not enabled.
   [[nodiscard]] std::optional<AbstractState> apply(const AbstractState& v, const Action& a) const;
-  /// Index of v in the table's states, or -1.
+  /// Index of v in the table's states, or -1. For a table with orbits (section SYMM), the
+  /// index of v's canonical form (docs/semantics.md "Symmetry"), whose rows answer for v.
   [[nodiscard]] int state_index(const AbstractState& v) const;
   /// For a joint state in the controller's order (`names`): order[j] = the index in it of
   /// the table's joint j (map with `joints[j] = state[order[j]]`). nullopt and `*error` if a
@@ -232,7 +234,8 @@ class Executive {
   void init();
   void feed(const AbstractState& v);
   const ObserveResult& observe(const AbstractState& v);
-  void choose_motion(const Row& r, Decision& d);
+  void choose_motion(const Row& r, const Action& a, Decision& d);
+  [[nodiscard]] int lookup(const AbstractState& v) const;
   void explain_else_hand(Decision& d) const;
 
   std::shared_ptr<const StrategyTable> t_;
@@ -255,6 +258,12 @@ class Executive {
   std::uint32_t repeats_ = 0;
   std::uint32_t L_ = 0, G_ = 0, n_ = 0;
   std::vector<std::pair<AbstractState, std::uint32_t>> index_;  ///< sorted by state
+  // interchangeable objects (docs/semantics.md "Symmetry"): rows are canonical; the lookup
+  // canonicalises the state and maps the row's action back to real objects
+  Symmetry sym_;
+  mutable AbstractState canon_;              ///< scratch: canonical form of the state looked up
+  mutable std::vector<std::uint32_t> perm_;  ///< scratch: perm_[real] = canonical index
+  std::vector<std::uint32_t> inv_;           ///< inv_[canonical] = real index (next())
   AbstractState cur_;
   std::uint32_t q_ = 0;
   std::uint32_t moves_ = 0;

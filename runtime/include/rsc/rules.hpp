@@ -12,6 +12,7 @@
 
 #include "rsc/executive.hpp"
 #include "rsc/strategy_table.hpp"
+#include "rsc/symmetry.hpp"
 
 namespace rsc::rt {
 

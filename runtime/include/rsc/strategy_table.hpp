@@ -17,7 +17,7 @@
 namespace rsc::rt {
 
 /// Version of the `.rstrat` format written by `write_table` and accepted by `load_table`.
-inline constexpr std::uint32_t kFormatVersion = 4;
+inline constexpr std::uint32_t kFormatVersion = 5;
 
 /// "any object" in `GraspConfig::object`.
 inline constexpr std::uint32_t kAnyObject = 0xFFFFFFFFu;
@@ -259,6 +259,13 @@ struct StrategyTable {
   /// Sorted by (place, location, grasp, held, target), unique keys; empty = the robot is
   /// never in the way (or the table does not know: tables built by hand).
   std::vector<RobotBlock> robot_blocks;
+
+  // --- interchangeable objects (section SYMM, docs/semantics.md "Symmetry")
+  /// Per object (n entries), the smallest object index of its orbit; empty = no symmetry.
+  /// With orbits, every row's state is in canonical form and the row's action names objects
+  /// in canonical numbering; the executive maps observations and actions (rsc/rules.hpp
+  /// `Symmetry`), so a controller sees real object indices.
+  std::vector<std::uint32_t> orbit_of;
 
   friend bool operator==(const StrategyTable&, const StrategyTable&) = default;
 };
