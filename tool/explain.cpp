@@ -37,6 +37,9 @@ class TableExplainer {
     const rt::StrategyTable& t = *t_;
     out_ << "value E_p = " << format_value(t.value) << ", budget E = " << format_value(t.budget)
          << ", human moves k = " << t.human_moves << ": " << (t.winning ? "winning" : "NOT winning") << "\n";
+    if (sym_.symmetric())
+      out_ << "interchangeable objects: the rows are in canonical form (docs/semantics.md \"Symmetry\"); each state below is\n"
+              "looked up canonicalised and the row's action mapped back to the real objects\n";
     out_ << "start: " << name(ex_.state()) << " (q = " << ex_.dfa_state() << ")\n";
     human(ex_.state(), ex_.dfa_state(), t.human_moves, depth, 1, 0);
     if (truncated_) out_ << "... (truncated after " << kMaxLines << " lines; lower the depth)\n";
@@ -179,12 +182,18 @@ class TableExplainer {
                        "): the strategy guarantees nothing here");
       return;
     }
-    const std::optional<rt::AbstractState> next = ex_.apply(v, r->action);
+    rt::Action act = r->action;  // canonical objects: back to the real ones
+    if (sym_.symmetric()) {
+      sym_.canonical(v, canon_, perm_);
+      const auto it = std::find(perm_.begin(), perm_.end(), act.object);
+      if (it != perm_.end()) act.object = static_cast<std::uint32_t>(it - perm_.begin());
+    }
+    const std::optional<rt::AbstractState> next = ex_.apply(v, act);
     if (!next) {
-      line(indent, "row action " + rt::action_name(*t_, r->action) + " is not enabled in " + name(v));
+      line(indent, "row action " + rt::action_name(*t_, act) + " is not enabled in " + name(v));
       return;
     }
-    line(indent, "robot " + rt::action_name(*t_, r->action) + ", cost " + format_value(r->cost) + " (at most " +
+    line(indent, "robot " + rt::action_name(*t_, act) + ", cost " + format_value(r->cost) + " (at most " +
                      format_value(r->value) + " from here) -> " + name(*next));
     human(*next, ex_.step(q, ex_.letter(*next)), h, depth - 1, opts_.worst_only ? indent : indent + 1, moved);  // one branch: flat
   }
@@ -193,6 +202,9 @@ class TableExplainer {
   rt::Executive ex_;
   ExplainOptions opts_;
   rt::Values values_{ex_};
+  rt::Symmetry sym_{*t_};
+  rt::AbstractState canon_;
+  std::vector<std::uint32_t> perm_;
   std::ostringstream out_;
   int lines_ = 0;
   bool truncated_ = false;

@@ -16,6 +16,7 @@
 #include "compiler/driver/pipeline.hpp"
 #include "compiler/emit/output.hpp"
 #include "compiler/emit/render.hpp"
+#include "compiler/game/abstraction.hpp"
 #include "compiler/world/world.hpp"
 #include "lang/scene.hpp"
 #include "lang/summary.hpp"
@@ -49,6 +50,9 @@ int cmd_check(const std::string& path) {
   print_diags(diags, sources);
   if (!world) return code(exit_for(failure_status(diags)));
   std::cout << describe_scene(*scene) << describe_world(*world);
+  // Interchangeable objects as far as the scene says (docs/semantics.md "Symmetry"); the
+  // compile may split an orbit where the cost map tells two objects apart.
+  std::cout << describe_orbits(*scene, scene_orbit_of(*scene));
   std::cout << "ok: " << path << " is a valid scene\n";
   return code(Exit::Ok);
 }

@@ -21,6 +21,7 @@
 #include "compiler/emit/output.hpp"
 #include "compiler/emit/render.hpp"
 #include "compiler/game/game_emit.hpp"
+#include "compiler/game/real_strategy.hpp"
 #include "compiler/world/world.hpp"
 #include "tool/common.hpp"
 #include "tool/progress.hpp"
@@ -148,7 +149,7 @@ struct NodeKey {
 class ViewBuilder {
  public:
   ViewBuilder(const Compiled& c) : c_(c), sc_(*c.scene), w_(*c.world), cm_(*c.costmap), sol_(*c.solution),
-                                   abs_(sol_.abstraction()) {}
+                                   abs_(sol_.abstraction()), real_(sol_) {}
 
   std::optional<Json> build(std::string* error) {
     Json j;
@@ -426,6 +427,9 @@ class ViewBuilder {
   // The play graph: every HUMAN node (s, q, h) reachable from the start when the robot
   // follows the strategy and the human plays any allowed move or passes. A node holds its
   // values, the robot's answer if the human passes, and the node after each human move.
+  // States are real: for a game solved on canonical states (docs/semantics.md "Symmetry")
+  // RealStrategy maps every choice back to the real objects, so that a box keeps its
+  // identity along a play.
   void play_graph(Json& j) {
     std::map<NodeKey, int> ids;
     std::deque<NodeKey> queue;
@@ -439,7 +443,7 @@ class ViewBuilder {
       queue.push_back(k);
       return i;
     };
-    get({sol_.start_state, sol_.start_q, sol_.human_moves});
+    get({real_.reduced() ? abs_.initial() : sol_.start_state, sol_.start_q, sol_.human_moves});
     std::vector<Json> nodes;
     std::vector<HumanEdge> hedges;
     while (!queue.empty()) {
@@ -450,12 +454,12 @@ class ViewBuilder {
       n["s"] = si;
       n["q"] = k.q;
       n["h"] = k.h;
-      n["hv"] = num_or_null(sol_.human_value(k.s, k.q, k.h));
-      n["rv"] = num_or_null(sol_.robot_value(k.s, k.q, k.h));
+      n["hv"] = num_or_null(real_.human_value(k.s, k.q, k.h));
+      n["rv"] = num_or_null(real_.robot_value(k.s, k.q, k.h));
       const bool acc = sol_.accepting(k.q);
       n["acc"] = acc;
       if (!acc) {
-        if (const std::optional<StrategyRow> row = sol_.choice(k.s, k.q, k.h)) {
+        if (const std::optional<StrategyRow> row = real_.choice(k.s, k.q, k.h)) {
           n["a"] = action_index(row->action);
           n["c"] = row->cost;
           n["n"] = get({row->next, row->next_q, k.h});
@@ -479,7 +483,8 @@ class ViewBuilder {
     j["nodes"] = nodes;
     j["paths"] = paths_;
     Json spoil = Json::array();
-    for (const PlayStep& st : sol_.spoil) {
+    for (const PlayStep& canonical_step : sol_.spoil) {
+      const PlayStep st = real_step(canonical_step);
       const char* kind = "robot";
       switch (st.kind) {
         case PlayStep::Kind::HumanMove: kind = "human"; break;
@@ -492,7 +497,7 @@ class ViewBuilder {
       if (st.kind == PlayStep::Kind::HumanMove) sj["to"] = state_index(st.human.to);
       if (st.kind == PlayStep::Kind::Robot) {
         sj["a"] = action_index(st.robot);
-        if (const std::optional<StrategyRow> row = sol_.choice(st.state, st.q, st.h); row && row->action == st.robot) {
+        if (const std::optional<StrategyRow> row = real_.choice(st.state, st.q, st.h); row && row->action == st.robot) {
           const int ni = state_index(row->next);
           sj["to"] = ni;
           sj["mo"] = motion(*row, decoded_[static_cast<std::size_t>(sj["s"].get<int>())], decoded_[static_cast<std::size_t>(ni)]);
@@ -565,7 +570,40 @@ class ViewBuilder {
   const World& w_;
   const Costmap& cm_;
   const GameSolution& sol_;
+  // The spoiling play of a game solved on canonical states names canonical objects: each
+  // step is replayed on the real state reached so far (real_state_), its object mapped back.
+  PlayStep real_step(const PlayStep& st) {
+    if (!real_.reduced()) return st;
+    if (!spoil_started_) real_state_ = abs_.initial(), spoil_started_ = true;
+    std::vector<int> perm;
+    if (abs_.canonical(real_state_, perm) != st.state) real_state_ = st.state;  // lost track: show it as stored
+    if (abs_.canonical(real_state_, perm) != st.state) return st;
+    auto real_object = [&](int c) {
+      const auto it = std::find(perm.begin(), perm.end(), c);
+      return it == perm.end() ? c : static_cast<int>(it - perm.begin());
+    };
+    PlayStep out = st;
+    out.state = real_state_;
+    if (st.kind == PlayStep::Kind::HumanMove) {
+      out.human.object = real_object(st.human.object);
+      std::vector<HumanEdge> hedges;
+      abs_.human_actions(real_state_, hedges);
+      for (const HumanEdge& e : hedges)
+        if (e.object == out.human.object && e.target == out.human.target) out.human = e;
+      real_state_ = out.human.to;
+    } else if (st.kind == PlayStep::Kind::Robot) {
+      out.robot.object = real_object(st.robot.object);
+      std::vector<RobotEdge> edges;
+      abs_.robot_actions(real_state_, edges);
+      for (const RobotEdge& e : edges)
+        if (e.action == out.robot) real_state_ = e.to;
+    }
+    return out;
+  }
+  StateId real_state_ = 0;
+  bool spoil_started_ = false;
   const Abstraction& abs_;
+  RealStrategy real_;
   MeshTable meshes_;
   std::map<StateId, int> state_ids_;
   Json states_ = Json::array();

@@ -18,6 +18,7 @@
 #include "compiler/game/missing.hpp"
 #include "compiler/motion/lint.hpp"
 #include "compiler/game/game_emit.hpp"
+#include "compiler/game/real_strategy.hpp"
 #include "compiler/motion/motion.hpp"
 #include "compiler/world/world.hpp"
 #include "lang/scene.hpp"
@@ -291,6 +292,12 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   t0 = Clock::now();
   c->abstraction = Abstraction::build(scene, *c->costmap, *c->dfa, diags);
   if (!c->abstraction) return fail();
+  if (std::string orbits = describe_orbits(scene, c->abstraction->orbit_of()); !orbits.empty()) {
+    // Interchangeable objects (docs/semantics.md "Symmetry"), one orbit per line.
+    while (!orbits.empty() && orbits.back() == '\n') orbits.pop_back();
+    for (std::size_t at; (at = orbits.find('\n')) != std::string::npos;) orbits.replace(at, 1, "; ");
+    c->stages.push_back({"symmetry", since(t0), orbits});
+  }
   GameOptions gopts = GameOptions::from_scene(scene);
   gopts.max_game_nodes = opts.max_game_nodes;
   if (opts.progress) opts.progress("game", 0, 1);
@@ -312,10 +319,11 @@ std::optional<SceneSvgMotion> nominal_motion(const GameSolution& sol, const Cost
   const Abstraction& abs = sol.abstraction();
   std::optional<SceneSvgMotion> best;
   double best_cost = -1;
-  StateId s = sol.start_state;
+  const RealStrategy real(sol);  // real objects (docs/semantics.md "Symmetry")
+  StateId s = real.reduced() ? abs.initial() : sol.start_state;
   std::uint32_t q = sol.start_q;
   for (int step = 1; step <= 1000 && !sol.accepting(q); ++step) {
-    const std::optional<StrategyRow> row = sol.choice(s, q, sol.human_moves);
+    const std::optional<StrategyRow> row = real.choice(s, q, sol.human_moves);
     if (!row) break;
     const bool take = chosen > 0 ? step == chosen : row->cost > best_cost;
     if (row->roadmap >= 0 && row->argmax >= 0 && take) {

@@ -136,17 +136,28 @@ std::optional<rt::StrategyTable> make_strategy_table(
     t.dfa.edges.push_back(std::move(re));
   }
 
+  // Interchangeable objects (docs/semantics.md "Symmetry"): a game solved on canonical
+  // states has canonical rows; the table then carries the orbits (section SYMM) and the real
+  // v0, and the runtime maps states and actions. Rows of a game solved unreduced (some state
+  // not canonical) are written as they are, without orbits.
+  const bool canonical_rows =
+      abs.symmetric() && std::all_of(sol.rows.begin(), sol.rows.end(),
+                                     [&](const StrategyRow& r) { return abs.canonical(r.state) == r.state; });
+  const StateId v0 = canonical_rows ? abs.initial() : sol.start_state;
+  if (canonical_rows)
+    for (int o : abs.orbit_of()) t.orbit_of.push_back(static_cast<std::uint32_t>(o));
+
   // Explicit states: v0 and every row's state, ordered by state code (rows are sorted by
   // (state, q, h), so row order is preserved).
   std::map<StateId, std::uint32_t> state_index;
-  state_index[sol.start_state] = 0;
+  state_index[v0] = 0;
   for (const StrategyRow& r : sol.rows) state_index[r.state] = 0;
   std::uint32_t next = 0;
   for (auto& [id, idx] : state_index) {
     idx = next++;
     t.states.push_back(to_runtime_state(abs.decode(id)));
   }
-  t.initial_state = state_index.at(sol.start_state);
+  t.initial_state = state_index.at(v0);
 
   std::map<std::uint32_t, std::uint32_t> path_index;  // costmap path -> table path
   auto use_path = [&](std::uint32_t p) {

@@ -144,7 +144,214 @@ Abstraction::Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& 
     for (std::uint32_t e = 0; e < costmap.endpoints() && !has_robot_blocks_; ++e)
       for (int l = 0; l < m_ && !has_robot_blocks_; ++l)
         has_robot_blocks_ = costmap.end_hit(r, e, static_cast<std::uint32_t>(l)) != 0;
+  compute_orbits();
   ok_ = true;
+}
+
+namespace {
+// Mask m with bits i and j exchanged.
+std::uint64_t swap_bits(std::uint64_t m, int i, int j) {
+  const std::uint64_t bi = (m >> i) & 1u;
+  const std::uint64_t bj = (m >> j) & 1u;
+  return bi == bj ? m : m ^ ((std::uint64_t{1} << i) | (std::uint64_t{1} << j));
+}
+bool same_bits(std::uint64_t m, int i, int j) { return ((m >> i) & 1u) == ((m >> j) & 1u); }
+}  // namespace
+
+// The transposition (i j) is an automorphism of the abstraction iff everything that reads an
+// object index treats i and j alike (docs/semantics.md "Symmetry"): the shape and its pose in
+// the object frame (the holding roadmap, the runtime's grasp frames), the applicable grasps,
+// the GRASP/PLACE feasibility and sweeps (Costmap::grasp_ok, place_ok, primitive_hits, with
+// i and j exchanged in the masks), the end overlaps (Costmap::end_hits) and every task atom.
+bool Abstraction::interchangeable(int i, int j) const {
+  const Costmap& cm = *costmap_;
+  const Object& oi = scene_->objects[static_cast<std::size_t>(i)];
+  const Object& oj = scene_->objects[static_cast<std::size_t>(j)];
+  if (cm.object_shape[static_cast<std::size_t>(i)] != cm.object_shape[static_cast<std::size_t>(j)]) return false;
+  if (oi.shape_pose.xyz != oj.shape_pose.xyz || oi.shape_pose.quat != oj.shape_pose.quat) return false;
+  for (int g = 0; g < g_; ++g)
+    if (grasp_applies(i, g) != grasp_applies(j, g)) return false;
+  const std::size_t slice = static_cast<std::size_t>(p_) * static_cast<std::size_t>(g_);
+  for (std::size_t k = 0; k < slice; ++k) {
+    if (cm.grasp_ok[static_cast<std::size_t>(i) * slice + k] != cm.grasp_ok[static_cast<std::size_t>(j) * slice + k]) return false;
+    if (cm.place_ok[static_cast<std::size_t>(i) * slice + k] != cm.place_ok[static_cast<std::size_t>(j) * slice + k]) return false;
+  }
+  for (const AtomDef& a : atoms_)
+    if (!same_bits(a.objects, i, j)) return false;
+  for (std::uint64_t m : cm.end_hits)
+    if (!same_bits(m, i, j)) return false;
+  if (!cm.primitive_hits.empty()) {
+    const std::size_t per_object = slice * static_cast<std::size_t>(p_);
+    if (cm.primitive_hits.size() < per_object * static_cast<std::size_t>(n_)) return false;  // not the scene's table
+    for (int k = 0; k < n_; ++k) {
+      const std::uint64_t* hk = cm.primitive_hits.data() + static_cast<std::size_t>(k) * per_object;
+      if (k == i) {
+        const std::uint64_t* hj = cm.primitive_hits.data() + static_cast<std::size_t>(j) * per_object;
+        for (std::size_t x = 0; x < per_object; ++x)
+          if (swap_bits(hk[x], i, j) != hj[x]) return false;
+      } else if (k != j) {
+        for (std::size_t x = 0; x < per_object; ++x)
+          if (!same_bits(hk[x], i, j)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Transpositions that are automorphisms compose ((i k) = (i j)(j k)(i j)), so "interchangeable"
+// is an equivalence: each object joins the first orbit whose smallest member it swaps with.
+void Abstraction::compute_orbits() {
+  orbit_of_.assign(static_cast<std::size_t>(n_), 0);
+  std::vector<int> reps;
+  for (int i = 0; i < n_; ++i) {
+    orbit_of_[static_cast<std::size_t>(i)] = i;
+    for (int r : reps) {
+      if (interchangeable(r, i)) {
+        orbit_of_[static_cast<std::size_t>(i)] = r;
+        break;
+      }
+    }
+    if (orbit_of_[static_cast<std::size_t>(i)] == i) reps.push_back(i);
+  }
+  orbit_members_.clear();
+  orbit_begin_.assign(1, 0);
+  for (int r : reps) {
+    const std::size_t before = orbit_members_.size();
+    for (int i = r; i < n_; ++i)
+      if (orbit_of_[static_cast<std::size_t>(i)] == r) orbit_members_.push_back(i);
+    if (orbit_members_.size() - before < 2) {
+      orbit_members_.resize(before);
+    } else {
+      orbit_begin_.push_back(static_cast<int>(orbit_members_.size()));
+    }
+  }
+  has_orbit_ = orbit_begin_.size() > 1;
+}
+
+std::vector<std::vector<int>> Abstraction::orbits() const {
+  std::vector<std::vector<int>> out;
+  for (std::size_t o = 0; o + 1 < orbit_begin_.size(); ++o)
+    out.emplace_back(orbit_members_.begin() + orbit_begin_[o], orbit_members_.begin() + orbit_begin_[o + 1]);
+  return out;
+}
+
+std::vector<int> scene_orbit_of(const Scene& scene) {
+  const int n = static_cast<int>(scene.objects.size());
+  auto applies = [&](int i, const Grasp& g) {
+    const Object& o = scene.objects[static_cast<std::size_t>(i)];
+    if (g.classes.empty()) return true;
+    for (const std::string& c : g.classes)
+      if (c == o.name || std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) return true;
+    return false;
+  };
+  auto covers = [](const Proposition& p, int i) { return std::find(p.objects.begin(), p.objects.end(), i) != p.objects.end(); };
+  auto alike = [&](int i, int j) {
+    const Object& a = scene.objects[static_cast<std::size_t>(i)];
+    const Object& b = scene.objects[static_cast<std::size_t>(j)];
+    if (!(a.shape == b.shape) || a.shape_pose.xyz != b.shape_pose.xyz || a.shape_pose.quat != b.shape_pose.quat) return false;
+    for (const Grasp& g : scene.grasps)
+      if (applies(i, g) != applies(j, g)) return false;
+    for (const Proposition& p : scene.propositions)
+      if (covers(p, i) != covers(p, j)) return false;
+    return true;
+  };
+  std::vector<int> orbit(static_cast<std::size_t>(n));
+  std::vector<int> reps;
+  for (int i = 0; i < n; ++i) {
+    orbit[static_cast<std::size_t>(i)] = i;
+    for (int r : reps)
+      if (alike(r, i)) {
+        orbit[static_cast<std::size_t>(i)] = r;
+        break;
+      }
+    if (orbit[static_cast<std::size_t>(i)] == i) reps.push_back(i);
+  }
+  return orbit;
+}
+
+std::string describe_orbits(const Scene& scene, const std::vector<int>& orbit_of) {
+  std::string out;
+  const int n = static_cast<int>(std::min(orbit_of.size(), scene.objects.size()));
+  for (int r = 0; r < n; ++r) {
+    if (orbit_of[static_cast<std::size_t>(r)] != r) continue;
+    std::vector<int> members;
+    for (int i = r; i < n; ++i)
+      if (orbit_of[static_cast<std::size_t>(i)] == r) members.push_back(i);
+    if (members.size() < 2) continue;
+    std::vector<std::string> common = scene.objects[static_cast<std::size_t>(r)].classes;
+    out += "interchangeable:";
+    for (int i : members) {
+      const Object& o = scene.objects[static_cast<std::size_t>(i)];
+      out += " " + o.name;
+      std::vector<std::string> keep;
+      for (const std::string& c : common)
+        if (std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) keep.push_back(c);
+      common = std::move(keep);
+    }
+    if (!common.empty()) {
+      out += common.size() == 1 ? " (class" : " (classes";
+      for (const std::string& c : common) out += " " + c;
+      out += ")";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+StateId Abstraction::canonical(StateId s) const { return symmetric() ? canonical_impl(s, nullptr) : s; }
+
+StateId Abstraction::canonical(StateId s, std::vector<int>& perm) const {
+  perm.resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) perm[static_cast<std::size_t>(i)] = i;
+  return symmetric() ? canonical_impl(s, perm.data()) : s;
+}
+
+// docs/semantics.md "Symmetry", "Canonical form". Per orbit, the members' keys
+// 2*loc + (aligned ? 0 : 1) sorted ascending (ties: the lower real index first) go to the
+// members in ascending index order; only objects in ELSE can share a loc value.
+StateId Abstraction::canonical_impl(StateId s, int* perm) const {
+  // One division per digit to read the state, multiplications to write it back.
+  std::array<int, kMaxObjects> loc;  // filled before read: no zeroing on the hot path
+  const int ee = static_cast<int>(s % ee_radix_);
+  StateId rest = s / ee_radix_;
+  for (int i = 0; i < n_; ++i) {
+    const StateId q = rest / loc_radix_;
+    loc[static_cast<std::size_t>(i)] = static_cast<int>(rest - q * loc_radix_);
+    rest = q;
+  }
+  const int at = ee - 2 - m_;
+  const int aligned = (at >= 0 && ee < hover_base_) ? at / g_ : -1;
+  int new_aligned = aligned;
+  std::array<int, kMaxObjects> key;
+  std::array<int, kMaxObjects> who;
+  for (std::size_t o = 0; o + 1 < orbit_begin_.size(); ++o) {
+    const int* mem = orbit_members_.data() + orbit_begin_[o];
+    const int k = orbit_begin_[o + 1] - orbit_begin_[o];
+    for (int t = 0; t < k; ++t) {
+      const int i = mem[t];
+      // Insertion by (key, index): members come in ascending index, so equal keys stay in order.
+      const int kv = 2 * loc[static_cast<std::size_t>(i)] + (i == aligned ? 0 : 1);
+      int u = t;
+      while (u > 0 && key[static_cast<std::size_t>(u - 1)] > kv) {
+        key[static_cast<std::size_t>(u)] = key[static_cast<std::size_t>(u - 1)];
+        who[static_cast<std::size_t>(u)] = who[static_cast<std::size_t>(u - 1)];
+        --u;
+      }
+      key[static_cast<std::size_t>(u)] = kv;
+      who[static_cast<std::size_t>(u)] = i;
+    }
+    for (int t = 0; t < k; ++t) {
+      const int dst = mem[t];
+      const int src = who[static_cast<std::size_t>(t)];
+      loc[static_cast<std::size_t>(dst)] = key[static_cast<std::size_t>(t)] >> 1;
+      if (src == aligned) new_aligned = dst;
+      if (perm != nullptr) perm[src] = dst;
+    }
+  }
+  StateId out = 0;
+  for (int i = n_ - 1; i >= 0; --i) out = out * loc_radix_ + static_cast<StateId>(loc[static_cast<std::size_t>(i)]);
+  const int new_ee = new_aligned != aligned ? 2 + m_ + new_aligned * g_ + at % g_ : ee;
+  return out * ee_radix_ + static_cast<StateId>(new_ee);
 }
 
 bool Abstraction::grasp_applies(int object, int grasp) const {

@@ -203,6 +203,26 @@ class Abstraction {
   [[nodiscard]] std::string action_text(const RobotAction& a) const;
   [[nodiscard]] std::string action_text(const HumanEdge& e) const;
 
+  /// Interchangeable objects (docs/semantics.md "Symmetry"): per object, the smallest object
+  /// index of its orbit. Computed from the scene, the costmap and the DFA atoms when the
+  /// abstraction is built, whatever set_symmetry says (an object alone in its orbit has its
+  /// own index).
+  [[nodiscard]] const std::vector<int>& orbit_of() const { return orbit_of_; }
+  /// The orbits of two or more objects, each ascending, ordered by their smallest index.
+  [[nodiscard]] std::vector<std::vector<int>> orbits() const;
+  /// The reduction is on (set_symmetry) and some orbit has two or more objects.
+  [[nodiscard]] bool symmetric() const { return symmetry_on_ && has_orbit_; }
+  /// Turns the reduction on (the default) or off (canonical() is then the identity: the
+  /// unreduced game).
+  void set_symmetry(bool on) { symmetry_on_ = on; }
+  /// The canonical form of s under the orbit permutations (docs/semantics.md "Symmetry"):
+  /// within each orbit the objects, by ascending index, take the orbit's loc values sorted
+  /// ascending, an object the hand is AT first among equal values; ee = AT(i, g) follows i.
+  /// The identity when !symmetric(). Allocates nothing.
+  [[nodiscard]] StateId canonical(StateId s) const;
+  /// The same, with perm[i] = the canonical index of real object i (perm is resized to n).
+  [[nodiscard]] StateId canonical(StateId s, std::vector<int>& perm) const;
+
   /// Whether grasp g applies to object i (Grasp::classes empty, or naming the object or
   /// one of its classes).
   [[nodiscard]] bool grasp_applies(int object, int grasp) const;
@@ -247,6 +267,11 @@ class Abstraction {
   [[nodiscard]] bool supports_hold(const Raw& raw, int object, int new_loc) const;
 
   Abstraction(const Scene& scene, const Costmap& costmap, const Dfa& dfa, Diagnostics& diags);
+  // Whether swapping objects i and j maps the abstraction to itself (docs/semantics.md "Symmetry").
+  [[nodiscard]] bool interchangeable(int i, int j) const;
+  void compute_orbits();
+  // canonical() with perm (n entries) filled when non-null.
+  [[nodiscard]] StateId canonical_impl(StateId s, int* perm) const;
 
   const Scene* scene_ = nullptr;
   const Costmap* costmap_ = nullptr;
@@ -262,6 +287,22 @@ class Abstraction {
   bool relaxed_ = false;                    // relaxed()
   std::vector<AtomDef> atoms_;
   std::vector<std::string> unmatched_;
+  std::vector<int> orbit_of_;               // per object: smallest index of its orbit
+  std::vector<int> orbit_members_;          // members of the orbits of >= 2 objects, orbit by orbit, ascending
+  std::vector<int> orbit_begin_;            // orbit o: [orbit_begin_[o], orbit_begin_[o+1]) of orbit_members_
+  bool has_orbit_ = false;
+  bool symmetry_on_ = true;
 };
+
+/// Orbits from the scene alone (docs/semantics.md "Symmetry"): objects of one shape placed
+/// alike in their frames, with the same applicable grasps, that every proposition of the scene
+/// covers both or neither. What `rsc check` can say before the cost map; per object, the
+/// smallest index of its orbit. Abstraction::orbit_of refines it with the cost map and the
+/// task's atoms.
+[[nodiscard]] std::vector<int> scene_orbit_of(const Scene& scene);
+
+/// One line per orbit of two or more objects, "interchangeable: b1 b2 b3 (class box)" (the
+/// classes every member has, if any), each ending in a newline; empty when there is none.
+[[nodiscard]] std::string describe_orbits(const Scene& scene, const std::vector<int>& orbit_of);
 
 }  // namespace rsc

@@ -1,5 +1,6 @@
 // JSON, DOT and text outputs of the abstraction and the solved game (docs/semantics.md formats).
 #include "compiler/game/game_emit.hpp"
+#include "compiler/game/real_strategy.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -126,6 +127,7 @@ std::string strategy_to_json(const GameSolution& sol) {
 
 std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
   const Abstraction& abs = sol.abstraction();
+  const RealStrategy real(sol);  // real objects (docs/semantics.md "Symmetry")
   struct Node {
     StateId s;
     std::uint32_t q;
@@ -153,7 +155,7 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
     const std::size_t i = id.size();
     id.emplace(n, i);
     queue.push_back(n);
-    const double val = n.human ? sol.human_value(n.s, n.q, n.h) : sol.robot_value(n.s, n.q, n.h);
+    const double val = n.human ? real.human_value(n.s, n.q, n.h) : real.robot_value(n.s, n.q, n.h);
     nodes << "  n" << i << " [shape=" << (n.human ? "ellipse" : "box");
     if (sol.accepting(n.q)) nodes << ", style=filled, fillcolor=\"#c8f0c8\"";
     else if (!n.human) nodes << ", style=filled, fillcolor=\"#dde8ff\"";
@@ -161,7 +163,7 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
           << (n.human ? " human" : " robot") << "\\nvalue " << format_value(val) << "\"];\n";
     return static_cast<std::int64_t>(i);
   };
-  get({sol.start_state, sol.start_q, sol.human_moves, true});
+  get({real.reduced() ? abs.initial() : sol.start_state, sol.start_q, sol.human_moves, true});
   std::vector<HumanEdge> hedges;
   while (!queue.empty()) {
     const Node n = queue.front();
@@ -182,7 +184,7 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
         }
       }
     } else {
-      const std::optional<StrategyRow> row = sol.choice(n.s, n.q, n.h);
+      const std::optional<StrategyRow> row = real.choice(n.s, n.q, n.h);
       if (!row) continue;
       const std::int64_t t = get({row->next, row->next_q, n.h, true});
       if (t >= 0) {
@@ -249,6 +251,7 @@ std::string state_lines(const Abstraction& abs, StateId s) {
 
 std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOptions& opts) {
   const Abstraction& abs = sol.abstraction();
+  const RealStrategy real(sol);  // real objects (docs/semantics.md "Symmetry")
   std::ostringstream nodes, edges;
   std::size_t count = 0;
   auto node = [&](const std::string& label, const char* attrs) {
@@ -268,11 +271,11 @@ std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOption
       [&](std::size_t from, StateId s, std::uint32_t q, int h, int depth) {
         if (sol.accepting(q)) return;
         if (depth <= 0) {
-          const std::size_t m = node("… at most " + format_value(sol.human_value(s, q, h)) + " more", kMore);
+          const std::size_t m = node("… at most " + format_value(real.human_value(s, q, h)) + " more", kMore);
           edges << "  n" << from << " -> n" << m << " [style=dotted, arrowhead=none];\n";
           return;
         }
-        const std::optional<StrategyRow> row = sol.choice(s, q, h);
+        const std::optional<StrategyRow> row = real.choice(s, q, h);
         if (!row) return;
         const auto key = std::make_tuple(row->next, row->next_q, h, depth - 1);
         const auto it = drawn.find(key);
@@ -289,16 +292,16 @@ std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOption
         answers(n, row->next, row->next_q, h, depth - 1);
       };
 
-  StateId s = sol.start_state;
+  StateId s = real.reduced() ? abs.initial() : sol.start_state;
   std::uint32_t q = sol.start_q;
   const int h = sol.human_moves;
-  std::size_t prev = node("start\n" + state_lines(abs, s) + "\nguaranteed " + format_value(sol.human_value(s, q, h)),
+  std::size_t prev = node("start\n" + state_lines(abs, s) + "\nguaranteed " + format_value(real.human_value(s, q, h)),
                           ", shape=box, style=filled, fillcolor=\"#eeeeee\", group=spine");
   std::vector<HumanEdge> hedges;
   double total = 0;
   for (int step = 0; step < 1000 && !sol.accepting(q); ++step) {
     // The robot's step of the nominal play.
-    const std::optional<StrategyRow> row = sol.choice(s, q, h);
+    const std::optional<StrategyRow> row = real.choice(s, q, h);
     if (!row) {
       const std::size_t n = node("no action guarantees the task", kHuman);
       edges << "  n" << prev << " -> n" << n << ";\n";
@@ -310,7 +313,7 @@ std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOption
         node(state_change(abs, s, row->next) + "\n" +
                  (done ? "task complete, total " + format_value(total)
                        : "spent " + format_value(total) + ", guaranteed " +
-                             format_value(sol.human_value(row->next, row->next_q, h))),
+                             format_value(real.human_value(row->next, row->next_q, h))),
              done ? ", shape=box, style=\"rounded,filled,bold\", fillcolor=\"#c8f0c8\", group=spine"
                   : ", shape=box, style=\"rounded,filled,bold\", fillcolor=\"#dde8ff\", group=spine");
     edges << "  n" << prev << " -> n" << n << " [weight=20, penwidth=2, color=\"#2040a0\", label=\""
@@ -325,7 +328,7 @@ std::string strategy_play_tree_dot(const GameSolution& sol, const PlayTreeOption
       };
       std::vector<Dev> devs;
       for (std::size_t i = 0; i < hedges.size(); ++i) {
-        devs.push_back({sol.human_value(hedges[i].to, sol.step(q, hedges[i].to), h - 1), i});
+        devs.push_back({real.human_value(hedges[i].to, sol.step(q, hedges[i].to), h - 1), i});
       }
       std::stable_sort(devs.begin(), devs.end(), [](const Dev& a, const Dev& b) { return a.value > b.value; });
       std::size_t shown = 0;
@@ -361,6 +364,7 @@ namespace {
 struct Explainer {
   const GameSolution& sol;
   const Abstraction& abs;
+  RealStrategy real;  // real objects (docs/semantics.md "Symmetry")
   ExplainOptions opts;
   std::ostringstream out;
   std::size_t lines = 0;
@@ -385,7 +389,7 @@ struct Explainer {
       return;
     }
     if (depth <= 0) {
-      line(indent, "... (value " + format_value(sol.human_value(s, q, h)) + ")");
+      line(indent, "... (value " + format_value(real.human_value(s, q, h)) + ")");
       return;
     }
     if (h == 0) {
@@ -393,7 +397,7 @@ struct Explainer {
       return;
     }
     if (opts.human_depth >= 0 && moved >= opts.human_depth) {
-      line(indent, "(further human moves not shown; with them at most " + format_value(sol.human_value(s, q, h)) +
+      line(indent, "(further human moves not shown; with them at most " + format_value(real.human_value(s, q, h)) +
                        " to finish)");
       robot(s, q, h, depth, indent, moved);
       return;
@@ -405,11 +409,11 @@ struct Explainer {
     }
     if (opts.worst_only) {
       // The worst-case human: the move of highest value, unless passing is as bad.
-      const double pass = sol.robot_value(s, q, h);
+      const double pass = real.robot_value(s, q, h);
       int worst = -1;
       double worst_value = pass;
       for (std::size_t i = 0; i < hedges.size(); ++i) {
-        const double v = sol.human_value(hedges[i].to, sol.step(q, hedges[i].to), h - 1);
+        const double v = real.human_value(hedges[i].to, sol.step(q, hedges[i].to), h - 1);
         if (v > worst_value) {
           worst = static_cast<int>(i);
           worst_value = v;
@@ -432,14 +436,14 @@ struct Explainer {
     for (const HumanEdge& e : hedges) {
       const std::uint32_t q2 = sol.step(q, e.to);
       line(indent, "if the human moves " + abs.action_text(e) + " (then at most " +
-                       format_value(sol.human_value(e.to, q2, h - 1)) + " to finish):");
+                       format_value(real.human_value(e.to, q2, h - 1)) + " to finish):");
       human(e.to, q2, h - 1, depth, indent + 1, moved + 1);
     }
   }
 
   void robot(StateId s, std::uint32_t q, int h, int depth, int indent, int moved) {
     if (truncated) return;
-    const std::optional<StrategyRow> row = sol.choice(s, q, h);
+    const std::optional<StrategyRow> row = real.choice(s, q, h);
     if (!row) {
       line(indent, "the robot has no action that guarantees the task from " + abs.state_name(s));
       return;
@@ -467,7 +471,7 @@ std::string explain_strategy(const GameSolution& sol, int depth) {
 }
 
 std::string explain_strategy(const GameSolution& sol, const ExplainOptions& opts) {
-  Explainer ex{sol, sol.abstraction(), opts, {}, 0, false};
+  Explainer ex{sol, sol.abstraction(), RealStrategy(sol), opts, {}, 0, false};
   const int depth = opts.depth;
   ex.out << "value E_p = " << format_value(sol.value) << ", budget E = " << format_value(sol.budget) << ", human moves k = " << sol.human_moves
          << ": " << (sol.winning ? "winning" : "NOT winning") << "\n";
@@ -478,8 +482,12 @@ std::string explain_strategy(const GameSolution& sol, const ExplainOptions& opts
       ex.out << "  " << (i + 1) << ". " << sol.spoil[i].text << "\n";
     }
   }
-  ex.out << "start: " << ex.abs.state_name(sol.start_state) << " (q = " << sol.start_q << ")\n";
-  ex.human(sol.start_state, sol.start_q, sol.human_moves, depth, 1, 0);
+  const StateId start = ex.real.reduced() ? ex.abs.initial() : sol.start_state;
+  if (ex.real.reduced())
+    ex.out << "interchangeable objects: solved on canonical states (docs/semantics.md \"Symmetry\"); the choices below are\n"
+              "mapped back to the real objects\n";
+  ex.out << "start: " << ex.abs.state_name(start) << " (q = " << sol.start_q << ")\n";
+  ex.human(start, sol.start_q, sol.human_moves, depth, 1, 0);
   if (ex.truncated) ex.out << "... (truncated after " << Explainer::kMaxLines << " lines; lower the depth)\n";
   return ex.out.str();
 }

@@ -22,8 +22,11 @@ double ValueOracle::human(const rt::AbstractState& v, std::uint32_t q, int h) {
   return values_.human(v, q, static_cast<std::uint32_t>(h));
 }
 
+// The game's key of v: its canonical form when the table has orbits (the game was solved on
+// canonical states, docs/semantics.md "Symmetry"; values are the same for every permutation).
 StateId ValueOracle::encode(const rt::AbstractState& v) const {
-  return sol_->abstraction().encode(from_runtime_state(v));
+  const StateId s = sol_->abstraction().encode(from_runtime_state(v));
+  return ex_.table().orbit_of.empty() ? s : sol_->abstraction().canonical(s);
 }
 
 bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std::string& how) {
