@@ -10,3 +10,9 @@ target_compile_definitions(record_test PRIVATE RSC_SIM_TEST_DIR="${CMAKE_CURRENT
                                                RSC_E2E_SCENES="${PROJECT_SOURCE_DIR}/tests/e2e/scenes")
 rsc_warnings(record_test)
 gtest_discover_tests(record_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(symmetry_sim_test symmetry_sim_test.cpp)
+target_link_libraries(symmetry_sim_test PRIVATE rsc_compiler GTest::gtest_main)
+target_compile_definitions(symmetry_sim_test PRIVATE RSC_SIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+rsc_warnings(symmetry_sim_test)
+gtest_discover_tests(symmetry_sim_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,112 @@
+// A reduced strategy table end to end (docs/semantics.md "Symmetry"): tiny_symmetric.rscene
+// (two interchangeable boxes, v0 not canonical) is compiled unreduced; its solution, asked only
+// at canonical states and closed under canonical play, gives a reduced solution. The table
+// writer must store the orbits and the real v0, RealStrategy must map choices back to real
+// objects optimally, and the executive must play the canonical table in closed loop against
+// random and adversarial humans without a violation, with the unreduced E_p.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <deque>
+#include <set>
+#include <string>
+#include <tuple>
+
+#include "compiler/emit/table.hpp"
+#include "compiler/game/real_strategy.hpp"
+#include "compiler/sim/sim.hpp"
+#include "rsc/symmetry.hpp"
+#include "tests/sim/compiled_scene.hpp"
+
+namespace rsc {
+namespace {
+
+// The canonical closure of the strategy of `sol` from canonical(v0).
+std::vector<StrategyRow> canonical_rows(const GameSolution& sol) {
+  const Abstraction& abs = sol.abstraction();
+  std::set<std::tuple<StateId, std::uint32_t, int>> seen;
+  std::deque<std::tuple<StateId, std::uint32_t, int>> todo{{abs.canonical(sol.start_state), sol.start_q, sol.human_moves}};
+  std::vector<StrategyRow> rows;
+  std::vector<HumanEdge> hedges;
+  while (!todo.empty()) {
+    const auto [s, q, h] = todo.front();
+    todo.pop_front();
+    if (!seen.insert({s, q, h}).second || sol.accepting(q)) continue;
+    if (std::optional<StrategyRow> row = sol.choice(s, q, h)) {
+      todo.emplace_back(abs.canonical(row->next), row->next_q, h);
+      rows.push_back(std::move(*row));
+    }
+    if (h > 0) {
+      abs.human_actions(s, hedges);
+      for (const HumanEdge& e : hedges) todo.emplace_back(abs.canonical(e.to), sol.step(q, e.to), h - 1);
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const StrategyRow& a, const StrategyRow& b) {
+    return std::tie(a.state, a.q, a.h) < std::tie(b.state, b.q, b.h);
+  });
+  return rows;
+}
+
+TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
+  test::CompiledScene c = test::compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny_symmetric.rscene");
+  ASSERT_TRUE(c.table);
+  const GameSolution& sol = *c.compiled->solution;
+  const Abstraction& abs = sol.abstraction();
+  ASSERT_EQ(abs.orbit_of(), (std::vector<int>{0, 0}));
+  ASSERT_TRUE(abs.symmetric());
+  ASSERT_NE(abs.canonical(abs.initial()), abs.initial());  // v0 is not canonical
+  EXPECT_TRUE(c.table->orbit_of.empty());                  // the unreduced solution's table: no orbits
+  EXPECT_FALSE(RealStrategy(sol).reduced());
+
+  GameSolution red = sol;
+  red.rows = canonical_rows(sol);
+  ASSERT_FALSE(red.rows.empty());
+  EXPECT_LT(red.rows.size(), sol.rows.size());
+  const RealStrategy real(red);
+  ASSERT_TRUE(real.reduced());
+  // RealStrategy: at every real state of the unreduced strategy, an action on real objects
+  // that is optimal (cost + value after = the node's value).
+  std::size_t mapped = 0;
+  for (const StrategyRow& r : sol.rows) {
+    const std::optional<StrategyRow> m = real.choice(r.state, r.q, r.h);
+    ASSERT_TRUE(m) << abs.state_name(r.state);
+    EXPECT_EQ(m->state, r.state);
+    EXPECT_NEAR(m->cost + sol.human_value(m->next, m->next_q, r.h), sol.robot_value(r.state, r.q, r.h), 1e-9)
+        << abs.state_name(r.state) << ": " << abs.action_name(m->action);
+    mapped += abs.canonical(r.state) != r.state ? 1 : 0;
+  }
+  EXPECT_GT(mapped, 0u);
+
+  Diagnostics diags;
+  std::optional<rt::StrategyTable> t =
+      make_strategy_table(*c.compiled->scene, *c.compiled->costmap, *c.compiled->dfa, red, {}, diags);
+  ASSERT_TRUE(t) << diags.render(SourceMap{});
+  EXPECT_EQ(t->orbit_of, (std::vector<std::uint32_t>{0, 0}));
+  EXPECT_EQ(t->states[t->initial_state], to_runtime_state(abs.decode(abs.initial())));  // the real v0
+  EXPECT_EQ(t->value, sol.value);
+  const rt::Symmetry sym(*t);
+  for (const rt::Row& r : t->rows) EXPECT_TRUE(sym.is_canonical(t->states[r.state]));
+  const rt::LoadResult back = rt::load_table(rt::write_table(*t));
+  ASSERT_TRUE(back.ok()) << back.message;
+  auto table = std::make_shared<const rt::StrategyTable>(back.table);
+
+  for (HumanModel::Kind kind : {HumanModel::Kind::Random, HumanModel::Kind::Adversarial}) {
+    SimOptions o;
+    o.runs = kind == HumanModel::Kind::Random ? 60 : 30;
+    o.human.kind = kind;
+    Diagnostics sd;
+    const std::optional<SimReport> rep = simulate(*c.compiled->scene, *c.compiled->world, table, &red, o, sd);
+    ASSERT_TRUE(rep) << sd.render(SourceMap{});
+    EXPECT_EQ(rep->violations, 0) << rep->text;
+    EXPECT_EQ(rep->bound, sol.value);
+    int completed = 0;
+    for (const SimRun& run : rep->runs) completed += run.completed ? 1 : 0;
+    // Every run completes, but those a random human left at an Else pose where the grasp is
+    // infeasible (not a violation, docs/simulate.md).
+    EXPECT_EQ(completed + rep->unreachable, o.runs) << rep->text;
+    EXPECT_GE(completed, o.runs * 9 / 10);
+  }
+}
+
+}  // namespace
+}  // namespace rsc
