@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <fstream>
 #include <set>
 #include <string>
 #include <tuple>
@@ -89,6 +90,10 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
   const rt::LoadResult back = rt::load_table(rt::write_table(*t));
   ASSERT_TRUE(back.ok()) << back.message;
   auto table = std::make_shared<const rt::StrategyTable>(back.table);
+  {  // for `rsc explain` / `rsc show` by hand: the reduced table in the test's temporary directory
+    std::ofstream out(::testing::TempDir() + "tiny_symmetric_reduced.rstrat", std::ios::binary);
+    out << rt::write_table(*t);
+  }
 
   for (HumanModel::Kind kind : {HumanModel::Kind::Random, HumanModel::Kind::Adversarial}) {
     SimOptions o;
