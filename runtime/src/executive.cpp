@@ -170,7 +170,9 @@ void Executive::init() {
     longest = std::max(longest, row_names_.back().size());
   }
   // Scratch space sized once: the steady state allocates nothing.
-  decision_.name.reserve(longest);
+  std::size_t longest_object = 0;  // a reduced table names the real object (next())
+  for (const std::string& o : t_->objects) longest_object = std::max(longest_object, o.size());
+  decision_.name.reserve(longest + (t_->orbit_of.empty() ? 0 : longest_object));
   decision_.reason.reserve(256);
   obs_result_.error.reserve(128);
   scratch_.loc.reserve(n_);
@@ -766,7 +768,15 @@ const Decision& Executive::next() {
   if (sym_.symmetric() && act.object < inv_.size()) act.object = inv_[act.object];
   d.row = row;
   d.action = act;
-  d.name = act == r.action ? row_names_[static_cast<std::size_t>(row)] : action_name(t, act);
+  if (act == r.action || act.kind == ActionKind::Transfer || act.kind == ActionKind::Drop) {
+    d.name = row_names_[static_cast<std::size_t>(row)];  // transfer(l) / drop(l) name no object
+  } else {  // action_name of the real object, in the reserved capacity (no allocation)
+    d.name = act.kind == ActionKind::Transit ? "transit(" : "grab(";
+    d.name += t.objects[act.object];
+    d.name += ',';
+    d.name += t.grasps[act.grasp];
+    d.name += ')';
+  }
   d.cost = r.cost;
   d.value = r.value;
   const bool exact = d.match == RowMatch::Exact || d.match == RowMatch::HigherH;

@@ -42,6 +42,39 @@ TEST(Allocations, SteadyStateObserveAndNextAllocateNothing) {
   EXPECT_EQ(rsc::support::heap_allocations.load() - before, 0) << "allocations in 1000 steady-state cycles";
 }
 
+// A reduced table (interchangeable a and b, docs/semantics.md "Symmetry") observed with the
+// objects swapped: the canonical lookup and the mapping back allocate nothing either.
+TEST(Allocations, SteadyStateOfAReducedTableAllocatesNothing) {
+  const StrategyTable t = sample::make_symmetric_table();
+  ASSERT_FALSE(t.orbit_of.empty());
+  Executive ex(t);
+  auto obs = [&](double noise_x) {
+    ContinuousObs o;
+    o.objects = {{t.else_samples[0].xyz, {0, 0, 0, 1}}, {{0.5 + noise_x, 0.0, 0.0}, {0, 0, 0, 1}}};  // a in Else, b at l0
+    o.joints = t.home;
+    return o;
+  };
+  const ContinuousObs a = obs(0.003), b = obs(-0.004);
+  ASSERT_TRUE(ex.observe_continuous(a).ok);
+  const Decision& first = ex.next();
+  ASSERT_EQ(first.status, DecisionStatus::Ok) << first.reason;
+  ASSERT_EQ(first.action.kind, ActionKind::Transit);
+  const std::string name = first.name;
+  ExecutiveOptions o = ex.options();
+  o.max_repeats = 1u << 30;
+  ASSERT_TRUE(ex.set_options(o));
+  const long before = rsc::support::heap_allocations.load();
+  for (int i = 0; i < 1000; ++i) {
+    const ObserveResult& r = ex.observe_continuous(i % 2 ? a : b);
+    const Decision& d = ex.next();
+    ASSERT_TRUE(r.ok);
+    ASSERT_EQ(d.status, DecisionStatus::Ok);
+  }
+  EXPECT_EQ(rsc::support::heap_allocations.load() - before, 0) << "allocations in 1000 steady-state cycles";
+  EXPECT_EQ(ex.next().name, name);
+  EXPECT_EQ(name, action_name(t, ex.next().action));
+}
+
 TEST(Allocations, SteadyStateThroughTheCApi) {
   const std::string bytes = write_table(sample::make_table());
   rsc_table* t = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
