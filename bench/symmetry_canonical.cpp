@@ -1,14 +1,20 @@
 // Cost of Abstraction::canonical (docs/semantics.md "Symmetry"), which the on-the-fly game
 // calls on every successor: N boxes of one orbit (class atom only), M locations, one grasp,
 // 3 Else samples, random valid states. Prints ns per call for the one-argument form, the
-// form with the permutation, and the code decode alone for comparison.
+// form with the permutation, and the code decode alone for comparison; then, for small N,
+// the states reachable from v0 by robot and human actions and how many are canonical (the
+// states a reduced game keeps).
 //
-//   symmetry_canonical            N = 2, 4, 6, 8, 12 with M = 2N + 1
+//   symmetry_canonical            N = 2, 4, 6, 8, 12 with M = 2N + 1; reachable counts for N <= 4
+//   symmetry_canonical R          reachable counts up to N = R
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <unordered_set>
 #include <vector>
 
 #include "compiler/game/abstraction.hpp"
@@ -18,7 +24,7 @@ namespace {
 
 using namespace rsc;
 
-void run(int n) {
+void run(int n, bool reach) {
   const int m = 2 * n + 1, samples = 3;
   Scene sc = test::make_scene(n, m, 1, std::vector<int>(static_cast<std::size_t>(n), -1),
                               std::vector<std::vector<std::string>>(static_cast<std::size_t>(n), {"box"}));
@@ -63,11 +69,36 @@ void run(int n) {
   });
   std::printf("N = %2d boxes, M = %2d: canonical %6.1f ns, with perm %6.1f ns, reading the %d loc digits %6.1f ns  (%llx)\n",
               n, m, c1, c2, n, c3, static_cast<unsigned long long>(s1 ^ s2 ^ s3));
+  if (!reach) return;
+  // Reachable states from v0 (objects 0.. at locations 0..) and their canonical forms.
+  AbsState v0;
+  for (int i = 0; i < n; ++i) v0.loc.push_back(i);
+  v0.ee = {EndEffector::Kind::Home};
+  std::unordered_set<StateId> seen{abs->encode(v0)}, canon;
+  std::vector<StateId> todo{abs->encode(v0)};
+  std::vector<RobotEdge> re;
+  std::vector<HumanEdge> he;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!todo.empty()) {
+    const StateId s = todo.back();
+    todo.pop_back();
+    canon.insert(abs->canonical(s));
+    abs->robot_actions(s, re);
+    for (const RobotEdge& e : re)
+      if (seen.insert(e.to).second) todo.push_back(e.to);
+    abs->human_actions(s, he);
+    for (const HumanEdge& e : he)
+      if (seen.insert(e.to).second) todo.push_back(e.to);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("          reachable states %zu, canonical %zu (%.1fx fewer; N! = %.0f), %.2f s\n", seen.size(), canon.size(),
+              static_cast<double>(seen.size()) / static_cast<double>(canon.size()), std::tgamma(n + 1.0), secs);
 }
 
 }  // namespace
 
-int main() {
-  for (int n : {2, 4, 6, 8, 12}) run(n);
+int main(int argc, char** argv) {
+  const int reach_up_to = argc > 1 ? std::atoi(argv[1]) : 4;
+  for (int n : {2, 3, 4, 5, 6, 8, 12}) run(n, n <= reach_up_to);
   return 0;
 }
