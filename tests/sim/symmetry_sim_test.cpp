@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "compiler/emit/table.hpp"
+#include "compiler/game/game_emit.hpp"
 #include "compiler/game/real_strategy.hpp"
 #include "compiler/sim/sim.hpp"
 #include "rsc/symmetry.hpp"
@@ -77,6 +78,20 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
     mapped += abs.canonical(r.state) != r.state ? 1 : 0;
   }
   EXPECT_GT(mapped, 0u);
+
+  // The readable outputs play the reduced solution from the real v0 on real objects.
+  const std::string text = explain_strategy(red, 2);
+  EXPECT_NE(text.find("interchangeable objects: solved on canonical states"), std::string::npos) << text;
+  EXPECT_NE(text.find("start: " + abs.state_name(abs.initial())), std::string::npos) << text;
+  EXPECT_EQ(explain_strategy(sol, 2).find("interchangeable"), std::string::npos);
+  {  // the first robot action is the one the real state calls for
+    const std::optional<StrategyRow> first = real.choice(abs.initial(), sol.start_q, sol.human_moves);
+    ASSERT_TRUE(first);
+    EXPECT_NE(text.find("robot " + abs.action_name(first->action) + " — " + abs.action_text(first->action)), std::string::npos)
+        << text;
+  }
+  EXPECT_NE(strategy_play_tree_dot(red).find(abs.state_name(abs.initial()).substr(0, 5)), std::string::npos);
+  EXPECT_NE(strategy_to_dot(red).find("digraph strategy"), std::string::npos);
 
   Diagnostics diags;
   std::optional<rt::StrategyTable> t =
