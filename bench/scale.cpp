@@ -61,6 +61,7 @@ struct Row {
   std::string name;
   std::map<std::string, Stage> stages;
   std::optional<std::uint64_t> states, pairs, nodes;
+  std::optional<std::uint64_t> estimate;       // a refusal's `estimated size ... (N abstract states`
   std::optional<std::uint64_t> lint_warnings;  // from the `lint` line: `N geometry warning(s)`
   double wall = 0;              // seconds, measured here
   double peak_mib = 0;          // ru_maxrss of the child
@@ -241,6 +242,18 @@ void parse_log(const std::string& text, Row& row) {
       if (at != std::string::npos) row.error = trim(line.substr(at + 7));
     }
   }
+  // A refused game: `estimated size 336216784 nodes (42027098 abstract states x ...`.
+  if (const auto at = row.error.find("estimated size "); at != std::string::npos) {
+    const auto paren = row.error.find('(', at);
+    if (paren != std::string::npos) {
+      try {
+        std::size_t used = 0;
+        const std::uint64_t v = std::stoull(row.error.substr(paren + 1), &used);
+        if (row.error.compare(paren + 1 + used, 7, " abstra") == 0) row.estimate = v;
+      } catch (const std::exception&) {
+      }
+    }
+  }
   if (const auto l = row.stages.find("lint"); l != row.stages.end()) {
     try {
       row.lint_warnings = std::stoull(l->second.sizes);
@@ -325,12 +338,16 @@ void classify(Row& row, double timeout, double cap_gib) {
       row.verdict += " (exit " + std::to_string(row.exit_code) + ")";
   }
   if (row.error.empty() && row.exit_code != 0) {
-    // The last non-empty line of the log says most (CLI11's usage errors, a crash).
+    // Without a diagnostic: the log's first non-empty line (CLI11's usage errors say what
+    // was wrong first, then "Run with --help"), or for a crash its last.
     std::istringstream in(row.log);
-    std::string line, last;
+    std::string line, first, last;
     while (std::getline(in, line))
-      if (!trim(line).empty()) last = trim(line);
-    row.error = last;
+      if (!trim(line).empty()) {
+        if (first.empty()) first = trim(line);
+        last = trim(line);
+      }
+    row.error = row.signal ? last : first;
   }
 }
 
@@ -351,7 +368,7 @@ void print_table(const std::vector<Row>& rows, std::ostream& os) {
   std::vector<std::vector<std::string>> cells;
   for (const Row& r : rows) {
     cells.push_back({rsc::palletgen::to_string(r.cfg.variant), std::to_string(r.cfg.n), std::to_string(r.cfg.k),
-                     opt_count(r.states), opt_count(r.pairs), opt_count(r.nodes), stage_secs(r, "world"),
+                     r.states ? with_commas(*r.states) : r.estimate ? "~" + with_commas(*r.estimate) : "-", opt_count(r.pairs), opt_count(r.nodes), stage_secs(r, "world"),
                      stage_secs(r, "costmap"), stage_secs(r, "game"), stage_secs(r, "emit"), stage_secs(r, "total"),
                      fixed(r.wall, 2), fixed(r.peak_mib, 0) + " MiB", r.verdict, r.e_p.empty() ? "-" : r.e_p});
   }
@@ -376,6 +393,10 @@ void print_table(const std::vector<Row>& rows, std::ostream& os) {
   os << "\n";
   for (const auto& row : cells) line(row);
   bool notes = false;
+  if (std::any_of(rows.begin(), rows.end(), [](const Row& r) { return !r.states && r.estimate; })) {
+    os << "\n~: the refusal's estimate of the abstract states (the game was not built)\n";
+    notes = true;
+  }
   for (const Row& r : rows)
     if (!r.solved() && !r.error.empty() && r.exit_code != 0) {
       if (!notes) os << "\n";
@@ -393,7 +414,7 @@ std::string tsv_field(std::string s) {
 std::string tsv(const std::vector<Row>& rows) {
   std::ostringstream f;
   f << "variant\tN\tk\tstates\tpairs\tgame_nodes\tscene_s\tdfa_s\tworld_s\tlint_s\tcostmap_s\tgame_s\temit_s\ttotal_s\twall_"
-       "s\tlint_warnings\tpeak_rss_mib\toutput_bytes\texit\tverdict\tE_p\terror\tgame_line\tscene\tlog\n";
+       "s\testimated_states\tlint_warnings\tpeak_rss_mib\toutput_bytes\texit\tverdict\tE_p\terror\tgame_line\tscene\tlog\n";
   for (const Row& r : rows) {
     auto n = [](const std::optional<std::uint64_t>& v) { return v ? std::to_string(*v) : std::string(); };
     auto s = [&](const char* st) {
@@ -404,7 +425,7 @@ std::string tsv(const std::vector<Row>& rows) {
     f << rsc::palletgen::to_string(r.cfg.variant) << '\t' << r.cfg.n << '\t' << r.cfg.k << '\t' << n(r.states) << '\t'
       << n(r.pairs) << '\t' << n(r.nodes) << '\t' << s("scene") << '\t' << s("dfa") << '\t' << s("world") << '\t'
       << s("lint") << '\t' << s("costmap") << '\t' << s("game") << '\t' << s("emit") << '\t' << s("total") << '\t'
-      << fixed(r.wall, 3) << '\t' << n(r.lint_warnings) << '\t' << fixed(r.peak_mib, 1) << '\t' << r.output_bytes << '\t'
+      << fixed(r.wall, 3) << '\t' << n(r.estimate) << '\t' << n(r.lint_warnings) << '\t' << fixed(r.peak_mib, 1) << '\t' << r.output_bytes << '\t'
       << (r.signal ? "signal " + std::to_string(r.signal) : std::to_string(r.exit_code)) << '\t' << tsv_field(r.verdict)
       << '\t' << r.e_p << '\t' << tsv_field(r.solved() ? "" : r.error) << '\t'
       << tsv_field(g == r.stages.end() ? "" : g->second.sizes) << '\t' << r.name << ".rscene" << '\t' << r.name
@@ -432,7 +453,7 @@ std::string plot_svg(const std::vector<Row>& rows, const std::string& title) {
   const double width = 2 * (ml + pw + mr) + gap, height = mt + ph + mb + 70;
   int nmin = 1000, nmax = -1;
   for (const Row& r : rows) nmin = std::min(nmin, r.cfg.n), nmax = std::max(nmax, r.cfg.n);
-  if (nmax == nmin) --nmin, ++nmax;
+  const double xlo = nmin - 0.5, xhi = nmax + 0.5;  // half a step of margin either side
   // Series in first-seen order.
   std::vector<std::pair<Variant, int>> series;
   for (const Row& r : rows) {
@@ -455,7 +476,7 @@ std::string plot_svg(const std::vector<Row>& rows, const std::string& title) {
     }
     if (hi <= 0) lo = 1, hi = 10;
     const double d0 = std::floor(std::log10(lo)), d1 = std::max(d0 + 1, std::ceil(std::log10(hi)));
-    auto X = [&](double n) { return x0 + (n - nmin) / (nmax - nmin) * pw; };
+    auto X = [&](double n) { return x0 + (n - xlo) / (xhi - xlo) * pw; };
     auto Y = [&](double v) { return y0 + ph - (std::log10(std::max(v, 1e-9)) - d0) / (d1 - d0) * ph; };
     o << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << pw << "\" height=\"" << ph
       << "\" fill=\"none\" stroke=\"#444\"/>\n";
