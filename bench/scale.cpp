@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -157,6 +158,18 @@ std::uintmax_t dir_bytes(const fs::path& d) {
   return total;
 }
 
+// The running compile, killed with its process group if the benchmark is interrupted (the
+// child is in a group of its own, so a Ctrl-C on the terminal does not reach it).
+volatile sig_atomic_t g_child = 0;
+
+void on_signal(int sig) {
+  if (g_child > 0) {
+    kill(-static_cast<pid_t>(g_child), SIGKILL);
+    kill(static_cast<pid_t>(g_child), SIGKILL);
+  }
+  _exit(128 + sig);
+}
+
 // Runs argv in a child with stdout and stderr into `log`, RLIMIT_AS `cap` bytes, killed
 // after `timeout` seconds. Fills exit code / signal / timeout / wall / peak RSS.
 void run_child(const std::vector<std::string>& args, const std::string& log, double timeout, std::uint64_t cap, Row& row) {
@@ -184,6 +197,8 @@ void run_child(const std::vector<std::string>& args, const std::string& log, dou
     (void)ignored;
     _exit(127);
   }
+  setpgid(pid, pid);  // as the child does: whichever runs first
+  g_child = pid;
   int status = 0;
   struct rusage ru{};
   for (;;) {
@@ -191,6 +206,7 @@ void run_child(const std::vector<std::string>& args, const std::string& log, dou
     if (r == pid) break;
     if (r < 0 && errno != EINTR) {
       row.error = std::string("wait4 failed: ") + std::strerror(errno);
+      g_child = 0;
       return;
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -204,6 +220,7 @@ void run_child(const std::vector<std::string>& args, const std::string& log, dou
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(el < 2 ? 5 : 50));
   }
+  g_child = 0;
   row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   row.peak_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;  // KiB on Linux
   if (WIFEXITED(status)) row.exit_code = WEXITSTATUS(status);
@@ -626,6 +643,9 @@ int main(int argc, char** argv) {
   std::string extra_text;
   for (const std::string& a : extra) extra_text += " " + a;
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);
   std::vector<Row> rows;
   for (std::size_t i = 0; i < configs.size(); ++i) {
     Row row;
