@@ -9,16 +9,16 @@
 //            brick (5 x 6.5 x 5 cm), each its own class; kit slot si takes the class of
 //            part i; task F(at(cube,s1) & at(pillar,s2) & ...): class atoms only.
 //
-// Geometry (the same for every N up to kMaxParts, so that a scene of N parts is the scene
-// of N - 1 parts plus one part and one slot): the pick row is an arc of radius 0.58 m about
+// Geometry (one rule for every N up to kMaxParts; the rows are centred, so positions shift
+// by half a step as N grows): the pick row is an arc of radius 0.58 m about
 // the robot's base, centred in front of it, with 10 cm between neighbouring parts; the tray
 // is two rows along y at x = 0.36 m and x = 0.44 m in front of the base, slots 8 cm apart in
 // both directions (slot s1 first row, s2 second row, s3 first row, ...), ceil(N/2) slots
 // per row centred on y = 0. 8 cm leaves 1.8 cm between a finger and the neighbouring box. The
 // Else region is a 0.3 x 0.2 m rectangle at (0.02, -0.5), behind the pick row's right end,
-// with 3 samples 10 cm apart and from every location. Parts of the pick row and slots are
-// yawed to face the base. One top grasp per part height (palletising: one grasp, `top`),
-// pre-grasp 10 cm above; `planner.algorithm: recursive`.
+// with 3 samples 10 cm apart and from every location. The pick row's locations are yawed
+// to face the base (the fingers close radially); the tray's are not. One top grasp per
+// part height (palletising: one grasp, `top`), pre-grasp 10 cm above; `recursive`.
 //
 // Budget: unless given, E = budget_rule(N, k) = 30 * (N + 2k + 1): a box move costs
 // 10 (grasp + place) plus two arm motions of at most about 5 rad each at the scene's
