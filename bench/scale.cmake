@@ -27,3 +27,12 @@ if(RSC_BUILD_TESTS)
   rsc_warnings(palletgen_test)
   gtest_discover_tests(palletgen_test TEST_PREFIX palletgen. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 endif()
+
+# The solvers against each other on generated cells (E_p to the last bit, reduced rows).
+if(RSC_BUILD_TESTS)
+  add_executable(solvers_test ${CMAKE_CURRENT_LIST_DIR}/solvers_test.cpp)
+  target_link_libraries(solvers_test PRIVATE rsc_palletgen rsc_compiler GTest::gtest_main)
+  target_compile_definitions(solvers_test PRIVATE RSC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rsc_warnings(solvers_test)
+  gtest_discover_tests(solvers_test TEST_PREFIX solvers. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

@@ -34,6 +34,7 @@ void SceneOverrides::apply(CompileOptions& o) const {
   o.threads = threads;
   if (game == "exhaustive") o.solver = GameOptions::Solver::Exhaustive;
   if (game == "on-the-fly") o.solver = GameOptions::Solver::OnTheFly;
+  if (symmetry == "off") o.symmetry = false;
 }
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& note) {
@@ -50,6 +51,10 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& n
                  "and no objects are interchangeable, else on-the-fly) | on-the-fly (forward search pruned by a "
                  "lower bound, exact) | exhaustive (the whole reachable game)" + note)
       ->check(CLI::IsMember({"auto", "on-the-fly", "exhaustive"}));
+  cmd.add_option("--symmetry", o.symmetry,
+                 "on (default): solve on canonical states when objects are interchangeable (docs/semantics.md "
+                 "\"Symmetry\"); off: the unreduced game" + note)
+      ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("-j,--threads", o.threads, "Worker threads (0 = all cores; results do not depend on it)")
       ->check(CLI::Range(0, 256));
 }

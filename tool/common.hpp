@@ -52,10 +52,11 @@ struct SceneOverrides {
   std::string algorithm;              ///< planner.algorithm; empty: the scene's
   int threads = -1;                   ///< worker threads; -1: planner.threads
   std::string game;                   ///< the game solver: auto | on-the-fly | exhaustive; empty: auto
+  std::string symmetry;               ///< on | off: solve on canonical states; empty: on
   /// Puts the given overrides into `o`.
   void apply(CompileOptions& o) const;
 };
-/// Adds --algorithm, --seed, --milestones, -k/--human-moves, -E/--budget, --game and -j/--threads
+/// Adds --algorithm, --seed, --milestones, -k/--human-moves, -E/--budget, --game, --symmetry and -j/--threads
 /// to `cmd`; `note` is appended to the help of each override.
 void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& note = "");
 

@@ -301,6 +301,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
   t0 = Clock::now();
   c->abstraction = Abstraction::build(scene, *c->costmap, *c->dfa, diags);
   if (!c->abstraction) return fail();
+  c->abstraction->set_symmetry(opts.symmetry);
   if (std::string orbits = describe_orbits(scene, c->abstraction->orbit_of()); !orbits.empty()) {
     // Interchangeable objects (docs/semantics.md "Symmetry"), one orbit per line.
     while (!orbits.empty() && orbits.back() == '\n') orbits.pop_back();

@@ -44,6 +44,7 @@ struct CompileOptions {
   std::uint64_t max_abstraction_json_states = kMaxAbstractionJsonStates;
   std::uint64_t max_game_nodes = GameOptions{}.max_game_nodes;  ///< the game's resource limit
   GameOptions::Solver solver = GameOptions::Solver::Auto;        ///< docs/game.md "Solvers"
+  bool symmetry = true;             ///< solve on canonical states (docs/semantics.md "Symmetry")
   bool svg = true;                  ///< render SVGs next to the DOT files
   std::size_t max_dot_nodes = 2000; ///< nodes of the strategy graph in NAME.strategy.dot
   std::size_t max_svg_nodes = 120;  ///< node budget of the play tree drawn in NAME.strategy.svg (and NAME.play.dot)

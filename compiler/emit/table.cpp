@@ -137,12 +137,10 @@ std::optional<rt::StrategyTable> make_strategy_table(
   }
 
   // Interchangeable objects (docs/semantics.md "Symmetry"): a game solved on canonical
-  // states has canonical rows; the table then carries the orbits (section SYMM) and the real
-  // v0, and the runtime maps states and actions. Rows of a game solved unreduced (some state
-  // not canonical) are written as they are, without orbits.
-  const bool canonical_rows =
-      abs.symmetric() && std::all_of(sol.rows.begin(), sol.rows.end(),
-                                     [&](const StrategyRow& r) { return abs.canonical(r.state) == r.state; });
+  // states (GameSolution::reduced) has canonical rows; the table then carries the orbits
+  // (section SYMM) and the real v0, and the runtime maps states and actions. Rows of a game
+  // solved unreduced are written as they are, without orbits.
+  const bool canonical_rows = sol.reduced();
   const StateId v0 = canonical_rows ? abs.initial() : sol.start_state;
   if (canonical_rows)
     for (int o : abs.orbit_of()) t.orbit_of.push_back(static_cast<std::uint32_t>(o));

@@ -6,9 +6,7 @@
 namespace rsc {
 
 RealStrategy::RealStrategy(const GameSolution& sol) : sol_(&sol) {
-  const Abstraction& abs = sol.abstraction();
-  reduced_ = abs.symmetric() && std::all_of(sol.rows.begin(), sol.rows.end(),
-                                            [&](const StrategyRow& r) { return abs.canonical(r.state) == r.state; });
+  reduced_ = sol.reduced();
 }
 
 std::optional<StrategyRow> RealStrategy::choice(StateId s, std::uint32_t q, int h) const {

@@ -19,8 +19,7 @@ class RealStrategy {
  public:
   /// `sol` (and its Abstraction) must outlive this object.
   explicit RealStrategy(const GameSolution& sol);
-  /// Whether `sol` was solved on canonical states: its abstraction is symmetric() and
-  /// every row's state is in canonical form.
+  /// Whether `sol` was solved on canonical states (GameSolution::reduced).
   [[nodiscard]] bool reduced() const { return reduced_; }
   [[nodiscard]] const GameSolution& solution() const { return *sol_; }
   /// The strategy's choice at real state s: state, action, next state and witnesses for the

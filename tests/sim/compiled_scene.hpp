@@ -18,12 +18,12 @@ struct CompiledScene {
   std::shared_ptr<const rt::StrategyTable> table;  ///< null if the compile failed
 };
 
-/// Compiles `path` (one thread, no SVGs) and builds its table; a failure is a test failure.
-inline CompiledScene compile_scene(const std::string& path) {
+/// Compiles `path` (one thread, no SVGs, otherwise `o`) and builds its table; a failure is a
+/// test failure.
+inline CompiledScene compile_scene(const std::string& path, CompileOptions o = {}) {
   CompiledScene c;
   Diagnostics diags;
   SourceMap sources;
-  CompileOptions o;
   o.threads = 1;
   o.svg = false;
   c.compiled = compile_in_memory(path, o, diags, sources);

@@ -23,47 +23,27 @@
 namespace rsc {
 namespace {
 
-// The canonical closure of the strategy of `sol` from canonical(v0).
-std::vector<StrategyRow> canonical_rows(const GameSolution& sol) {
-  const Abstraction& abs = sol.abstraction();
-  std::set<std::tuple<StateId, std::uint32_t, int>> seen;
-  std::deque<std::tuple<StateId, std::uint32_t, int>> todo{{abs.canonical(sol.start_state), sol.start_q, sol.human_moves}};
-  std::vector<StrategyRow> rows;
-  std::vector<HumanEdge> hedges;
-  while (!todo.empty()) {
-    const auto [s, q, h] = todo.front();
-    todo.pop_front();
-    if (!seen.insert({s, q, h}).second || sol.accepting(q)) continue;
-    if (std::optional<StrategyRow> row = sol.choice(s, q, h)) {
-      todo.emplace_back(abs.canonical(row->next), row->next_q, h);
-      rows.push_back(std::move(*row));
-    }
-    if (h > 0) {
-      abs.human_actions(s, hedges);
-      for (const HumanEdge& e : hedges) todo.emplace_back(abs.canonical(e.to), sol.step(q, e.to), h - 1);
-    }
-  }
-  std::sort(rows.begin(), rows.end(), [](const StrategyRow& a, const StrategyRow& b) {
-    return std::tie(a.state, a.q, a.h) < std::tie(b.state, b.q, b.h);
-  });
-  return rows;
-}
-
 TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
+  // Unreduced (the exhaustive solver) and reduced (the default: on canonical states).
+  CompileOptions unreduced;
+  unreduced.solver = GameOptions::Solver::Exhaustive;
+  test::CompiledScene cu = test::compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny_symmetric.rscene", unreduced);
   test::CompiledScene c = test::compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny_symmetric.rscene");
-  ASSERT_TRUE(c.table);
-  const GameSolution& sol = *c.compiled->solution;
+  ASSERT_TRUE(cu.table && c.table);
+  const GameSolution& sol = *cu.compiled->solution;
   const Abstraction& abs = sol.abstraction();
   ASSERT_EQ(abs.orbit_of(), (std::vector<int>{0, 0}));
   ASSERT_TRUE(abs.symmetric());
   ASSERT_NE(abs.canonical(abs.initial()), abs.initial());  // v0 is not canonical
-  EXPECT_TRUE(c.table->orbit_of.empty());                  // the unreduced solution's table: no orbits
+  EXPECT_TRUE(cu.table->orbit_of.empty());                 // the unreduced solution's table: no orbits
   EXPECT_FALSE(RealStrategy(sol).reduced());
 
-  GameSolution red = sol;
-  red.rows = canonical_rows(sol);
+  const GameSolution& red = *c.compiled->solution;
+  ASSERT_TRUE(red.reduced());
+  EXPECT_EQ(red.value, sol.value);  // to the last bit
   ASSERT_FALSE(red.rows.empty());
   EXPECT_LT(red.rows.size(), sol.rows.size());
+  for (const StrategyRow& r : red.rows) EXPECT_EQ(red.abstraction().canonical(r.state), r.state);
   const RealStrategy real(red);
   ASSERT_TRUE(real.reduced());
   // RealStrategy: at every real state of the unreduced strategy, an action on real objects
@@ -93,10 +73,7 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
   EXPECT_NE(strategy_play_tree_dot(red).find(abs.state_name(abs.initial()).substr(0, 5)), std::string::npos);
   EXPECT_NE(strategy_to_dot(red).find("digraph strategy"), std::string::npos);
 
-  Diagnostics diags;
-  std::optional<rt::StrategyTable> t =
-      make_strategy_table(*c.compiled->scene, *c.compiled->costmap, *c.compiled->dfa, red, {}, diags);
-  ASSERT_TRUE(t) << diags.render(SourceMap{});
+  const rt::StrategyTable* t = c.table.get();
   EXPECT_EQ(t->orbit_of, (std::vector<std::uint32_t>{0, 0}));
   EXPECT_EQ(t->states[t->initial_state], to_runtime_state(abs.decode(abs.initial())));  // the real v0
   EXPECT_EQ(t->value, sol.value);
