@@ -98,6 +98,8 @@ struct GameStats {
   /// On-the-fly solver: bounds tried (B_1 < B_2 < ...), the last one proving the value, and
   /// (state, q, h) nodes it expanded in all; 0 for the exhaustive solver.
   std::vector<double> bounds;
+  /// The last run left nodes out (else it was the whole game and its value exact anyway).
+  bool last_pruned = false;
   std::uint64_t expanded = 0;
   /// Bytes of the solver's main arrays at their peak (pairs, edges, values).
   std::uint64_t bytes = 0;

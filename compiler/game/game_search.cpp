@@ -795,6 +795,14 @@ std::optional<GameSolution> solve_game_on_the_fly(const Abstraction& abs, const 
     bounds.push_back(bound);
     const double v = sol->value;
     if (last || v <= bound) break;  // proved: the pruned value is the value
+    if (search.min_pruned == kInf) {
+      // Nothing was left out: the value is exact. Lost: once more with every budget of every
+      // node kept, for the spoiling play.
+      if (v <= E) break;
+      last = true;
+      bound = kInf;
+      continue;
+    }
     if (bound >= E) {
       // Lost: the value exceeds E. Once more for the exact value and the spoiling play: with
       // the pruned value as the bound when it is finite (the value is at most that), else
@@ -803,18 +811,10 @@ std::optional<GameSolution> solve_game_on_the_fly(const Abstraction& abs, const 
       bound = v;
       continue;
     }
-    if (v <= kGrowth * bound) {
-      bound = v;  // the value is at most v: the next run proves it
-    } else if (search.min_pruned == kInf) {
-      // Nothing was left out: the value is +inf whatever the bound. Once more with every
-      // budget of every node, for the spoiling play.
-      last = true;
-      bound = kInf;
-    } else {
-      // At least one more node, and a tenth more: the kept part grows fast with B, so the
-      // last bound should overshoot the value by little.
-      bound = std::max(search.min_pruned, kGrowth * bound);
-    }
+    // At least one more node and a tenth more (the kept part grows fast with B, so the last
+    // bound should overshoot the value by little), never more than the pruned value, an
+    // upper bound on the value.
+    bound = std::min(v, std::max(search.min_pruned, kGrowth * bound));
   }
   sol->winning = sol->value <= E;
   search.export_pairs(*sol);
@@ -824,6 +824,7 @@ std::optional<GameSolution> solve_game_on_the_fly(const Abstraction& abs, const 
   if (!sol->winning) b.spoil();
   GameStats& st = sol->stats;
   st.bounds = std::move(bounds);
+  st.last_pruned = search.min_pruned < kInf;
   st.expanded = search.expanded;
   st.bytes = search.bytes;
   st.explore_seconds = explore;
