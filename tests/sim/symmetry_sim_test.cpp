@@ -1,73 +1,57 @@
 // A reduced strategy table end to end (docs/semantics.md "Symmetry"): tiny_symmetric.rscene
-// (two interchangeable boxes, v0 not canonical) is compiled unreduced; its solution, asked only
-// at canonical states and closed under canonical play, gives a reduced solution. The table
-// writer must store the orbits and the real v0, RealStrategy must map choices back to real
-// objects optimally, and the executive must play the canonical table in closed loop against
-// random and adversarial humans without a violation, with the unreduced E_p.
+// (two interchangeable boxes, v0 not canonical) compiled by the on-the-fly solver on canonical
+// states and, as the reference, by the exhaustive solver on the whole game. Both must give
+// the same E_p; the reduced table must store the orbits and the real v0; RealStrategy must
+// map the reduced choices back to real objects optimally (valued by the unreduced game); the
+// readable outputs must start from the real v0; and the executive must play the canonical
+// table in closed loop against random and adversarial humans without a violation.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <deque>
 #include <fstream>
-#include <set>
+#include <memory>
 #include <string>
-#include <tuple>
 
+#include "compiler/driver/pipeline.hpp"
 #include "compiler/emit/table.hpp"
 #include "compiler/game/game_emit.hpp"
 #include "compiler/game/real_strategy.hpp"
 #include "compiler/sim/sim.hpp"
 #include "rsc/symmetry.hpp"
-#include "tests/sim/compiled_scene.hpp"
 
 namespace rsc {
 namespace {
 
-// The canonical closure of the strategy of `sol` from canonical(v0).
-std::vector<StrategyRow> canonical_rows(const GameSolution& sol) {
-  const Abstraction& abs = sol.abstraction();
-  std::set<std::tuple<StateId, std::uint32_t, int>> seen;
-  std::deque<std::tuple<StateId, std::uint32_t, int>> todo{{abs.canonical(sol.start_state), sol.start_q, sol.human_moves}};
-  std::vector<StrategyRow> rows;
-  std::vector<HumanEdge> hedges;
-  while (!todo.empty()) {
-    const auto [s, q, h] = todo.front();
-    todo.pop_front();
-    if (!seen.insert({s, q, h}).second || sol.accepting(q)) continue;
-    if (std::optional<StrategyRow> row = sol.choice(s, q, h)) {
-      todo.emplace_back(abs.canonical(row->next), row->next_q, h);
-      rows.push_back(std::move(*row));
-    }
-    if (h > 0) {
-      abs.human_actions(s, hedges);
-      for (const HumanEdge& e : hedges) todo.emplace_back(abs.canonical(e.to), sol.step(q, e.to), h - 1);
-    }
-  }
-  std::sort(rows.begin(), rows.end(), [](const StrategyRow& a, const StrategyRow& b) {
-    return std::tie(a.state, a.q, a.h) < std::tie(b.state, b.q, b.h);
-  });
-  return rows;
+std::unique_ptr<Compiled> compile(GameOptions::Solver solver) {
+  Diagnostics diags;
+  SourceMap sources;
+  CompileOptions o;
+  o.threads = 1;
+  o.svg = false;
+  o.solver = solver;
+  std::unique_ptr<Compiled> c = compile_in_memory(std::string(RSC_SIM_TEST_DIR) + "/tiny_symmetric.rscene", o, diags, sources);
+  EXPECT_EQ(c->status, CompileResult::Status::Ok) << diags.render(sources);
+  return c;
 }
 
 TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
-  test::CompiledScene c = test::compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny_symmetric.rscene");
-  ASSERT_TRUE(c.table);
-  const GameSolution& sol = *c.compiled->solution;
+  const std::unique_ptr<Compiled> full = compile(GameOptions::Solver::Exhaustive);
+  const std::unique_ptr<Compiled> red = compile(GameOptions::Solver::Auto);  // interchangeable objects: on-the-fly, reduced
+  ASSERT_TRUE(full->solution && red->solution);
+  const GameSolution& sol = *full->solution;
+  const GameSolution& rsol = *red->solution;
   const Abstraction& abs = sol.abstraction();
   ASSERT_EQ(abs.orbit_of(), (std::vector<int>{0, 0}));
-  ASSERT_TRUE(abs.symmetric());
   ASSERT_NE(abs.canonical(abs.initial()), abs.initial());  // v0 is not canonical
-  EXPECT_TRUE(c.table->orbit_of.empty());                  // the unreduced solution's table: no orbits
+  ASSERT_TRUE(rsol.reduced());
+  EXPECT_FALSE(sol.reduced());
   EXPECT_FALSE(RealStrategy(sol).reduced());
+  EXPECT_EQ(rsol.value, sol.value);  // to the last bit
+  EXPECT_LT(rsol.rows.size(), sol.rows.size());
 
-  GameSolution red = sol;
-  red.rows = canonical_rows(sol);
-  ASSERT_FALSE(red.rows.empty());
-  EXPECT_LT(red.rows.size(), sol.rows.size());
-  const RealStrategy real(red);
+  // RealStrategy: at every real state of the unreduced strategy, the reduced strategy's
+  // action on real objects is optimal in the unreduced game (cost + value after = value).
+  const RealStrategy real(rsol);
   ASSERT_TRUE(real.reduced());
-  // RealStrategy: at every real state of the unreduced strategy, an action on real objects
-  // that is optimal (cost + value after = the node's value).
   std::size_t mapped = 0;
   for (const StrategyRow& r : sol.rows) {
     const std::optional<StrategyRow> m = real.choice(r.state, r.q, r.h);
@@ -75,31 +59,33 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
     EXPECT_EQ(m->state, r.state);
     EXPECT_NEAR(m->cost + sol.human_value(m->next, m->next_q, r.h), sol.robot_value(r.state, r.q, r.h), 1e-9)
         << abs.state_name(r.state) << ": " << abs.action_name(m->action);
+    EXPECT_EQ(real.human_value(r.state, r.q, r.h), sol.human_value(r.state, r.q, r.h));
     mapped += abs.canonical(r.state) != r.state ? 1 : 0;
   }
   EXPECT_GT(mapped, 0u);
 
   // The readable outputs play the reduced solution from the real v0 on real objects.
-  const std::string text = explain_strategy(red, 2);
+  const std::string text = explain_strategy(rsol, 2);
   EXPECT_NE(text.find("interchangeable objects: solved on canonical states"), std::string::npos) << text;
   EXPECT_NE(text.find("start: " + abs.state_name(abs.initial())), std::string::npos) << text;
   EXPECT_EQ(explain_strategy(sol, 2).find("interchangeable"), std::string::npos);
-  {  // the first robot action is the one the real state calls for
-    const std::optional<StrategyRow> first = real.choice(abs.initial(), sol.start_q, sol.human_moves);
+  {
+    const std::optional<StrategyRow> first = real.choice(abs.initial(), rsol.start_q, rsol.human_moves);
     ASSERT_TRUE(first);
     EXPECT_NE(text.find("robot " + abs.action_name(first->action) + " — " + abs.action_text(first->action)), std::string::npos)
         << text;
   }
-  EXPECT_NE(strategy_play_tree_dot(red).find(abs.state_name(abs.initial()).substr(0, 5)), std::string::npos);
-  EXPECT_NE(strategy_to_dot(red).find("digraph strategy"), std::string::npos);
+  EXPECT_NE(strategy_to_dot(rsol).find("digraph strategy"), std::string::npos);
 
+  // The tables: the reduced one has the orbits, the real v0 and canonical rows only.
   Diagnostics diags;
-  std::optional<rt::StrategyTable> t =
-      make_strategy_table(*c.compiled->scene, *c.compiled->costmap, *c.compiled->dfa, red, {}, diags);
-  ASSERT_TRUE(t) << diags.render(SourceMap{});
+  std::optional<rt::StrategyTable> ft = make_strategy_table(*full->scene, *full->costmap, *full->dfa, sol, {}, diags);
+  std::optional<rt::StrategyTable> t = make_strategy_table(*red->scene, *red->costmap, *red->dfa, rsol, {}, diags);
+  ASSERT_TRUE(ft && t) << diags.render(SourceMap{});
+  EXPECT_TRUE(ft->orbit_of.empty());
   EXPECT_EQ(t->orbit_of, (std::vector<std::uint32_t>{0, 0}));
-  EXPECT_EQ(t->states[t->initial_state], to_runtime_state(abs.decode(abs.initial())));  // the real v0
-  EXPECT_EQ(t->value, sol.value);
+  EXPECT_EQ(t->states[t->initial_state], to_runtime_state(abs.decode(abs.initial())));
+  EXPECT_EQ(t->value, ft->value);
   const rt::Symmetry sym(*t);
   for (const rt::Row& r : t->rows) EXPECT_TRUE(sym.is_canonical(t->states[r.state]));
   const rt::LoadResult back = rt::load_table(rt::write_table(*t));
@@ -115,7 +101,7 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
     o.runs = kind == HumanModel::Kind::Random ? 60 : 30;
     o.human.kind = kind;
     Diagnostics sd;
-    const std::optional<SimReport> rep = simulate(*c.compiled->scene, *c.compiled->world, table, &red, o, sd);
+    const std::optional<SimReport> rep = simulate(*red->scene, *red->world, table, &rsol, o, sd);
     ASSERT_TRUE(rep) << sd.render(SourceMap{});
     EXPECT_EQ(rep->violations, 0) << rep->text;
     EXPECT_EQ(rep->bound, sol.value);
