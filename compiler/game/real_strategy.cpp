@@ -16,12 +16,13 @@ std::optional<StrategyRow> RealStrategy::choice(StateId s, std::uint32_t q, int 
   const Abstraction& abs = sol_->abstraction();
   const StateId c = abs.canonical(s, perm_);
   std::optional<StrategyRow> row = sol_->choice(c, q, h);
-  if (!row || c == s) return row;
+  if (!row) return row;
   // The row names canonical objects: perm_[real] = canonical, so real = the i with perm_[i] = object.
   const auto it = std::find(perm_.begin(), perm_.end(), row->action.object);
   if (it == perm_.end()) return std::nullopt;
   row->action.object = static_cast<int>(it - perm_.begin());
   row->state = s;
+  // The solution's `next` is canonical too (even when s is): the real successor instead.
   abs.robot_actions(s, edges_);
   for (const RobotEdge& e : edges_)
     if (e.action == row->action) {

@@ -7,6 +7,7 @@
 // table in closed loop against random and adversarial humans without a violation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -53,6 +54,7 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
   const RealStrategy real(rsol);
   ASSERT_TRUE(real.reduced());
   std::size_t mapped = 0;
+  std::vector<RobotEdge> edges;
   for (const StrategyRow& r : sol.rows) {
     const std::optional<StrategyRow> m = real.choice(r.state, r.q, r.h);
     ASSERT_TRUE(m) << abs.state_name(r.state);
@@ -60,6 +62,11 @@ TEST(SymmetrySim, ReducedTablePlaysInClosedLoop) {
     EXPECT_NEAR(m->cost + sol.human_value(m->next, m->next_q, r.h), sol.robot_value(r.state, r.q, r.h), 1e-9)
         << abs.state_name(r.state) << ": " << abs.action_name(m->action);
     EXPECT_EQ(real.human_value(r.state, r.q, r.h), sol.human_value(r.state, r.q, r.h));
+    abs.robot_actions(r.state, edges);  // next is the real successor, not its canonical form
+    const auto e = std::find_if(edges.begin(), edges.end(), [&](const RobotEdge& x) { return x.action == m->action; });
+    ASSERT_NE(e, edges.end());
+    EXPECT_EQ(m->next, e->to) << abs.state_name(r.state) << ": " << abs.action_name(m->action);
+    EXPECT_EQ(m->cost, e->cost);
     mapped += abs.canonical(r.state) != r.state ? 1 : 0;
   }
   EXPECT_GT(mapped, 0u);
