@@ -584,8 +584,15 @@ class ViewBuilder {
     };
     PlayStep out = st;
     out.state = real_state_;
+    // The step's text names canonical objects and states: the real ones instead.
+    auto rename = [&](const std::string& from, const std::string& to) {
+      if (const std::size_t at = out.text.find(from); at != std::string::npos && from != to) out.text.replace(at, from.size(), to);
+    };
+    rename(abs_.state_name(st.state), abs_.state_name(real_state_));
     if (st.kind == PlayStep::Kind::HumanMove) {
       out.human.object = real_object(st.human.object);
+      rename(abs_.action_name(st.human), abs_.action_name(HumanEdge{out.human.object, st.human.target, 0, 0}));
+      rename(abs_.action_text(st.human), abs_.action_text(HumanEdge{out.human.object, st.human.target, 0, 0}));
       std::vector<HumanEdge> hedges;
       abs_.human_actions(real_state_, hedges);
       for (const HumanEdge& e : hedges)
@@ -593,6 +600,7 @@ class ViewBuilder {
       real_state_ = out.human.to;
     } else if (st.kind == PlayStep::Kind::Robot) {
       out.robot.object = real_object(st.robot.object);
+      rename(abs_.action_name(st.robot), abs_.action_name(out.robot));
       std::vector<RobotEdge> edges;
       abs_.robot_actions(real_state_, edges);
       for (const RobotEdge& e : edges)

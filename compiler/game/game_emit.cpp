@@ -477,7 +477,8 @@ std::string explain_strategy(const GameSolution& sol, const ExplainOptions& opts
          << ": " << (sol.winning ? "winning" : "NOT winning") << "\n";
   if (!sol.winning) {
     ex.out << "why: " << sol.reason << "\n";
-    ex.out << "spoiling play (the human's best answer to the robot's optimal strategy):\n";
+    ex.out << "spoiling play (the human's best answer to the robot's optimal strategy"
+           << (ex.real.reduced() ? "; in canonical states, docs/semantics.md \"Symmetry\"" : "") << "):\n";
     for (std::size_t i = 0; i < sol.spoil.size(); ++i) {
       ex.out << "  " << (i + 1) << ". " << sol.spoil[i].text << "\n";
     }
