@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
+#include <set>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -12,6 +14,8 @@
 #include <vector>
 
 #include "compiler/game/abstraction.hpp"
+#include "compiler/game/game.hpp"
+#include "compiler/game/real_strategy.hpp"
 #include "rsc/strategy_table.hpp"
 #include "rsc/symmetry.hpp"
 #include "tests/game/fixtures.hpp"
@@ -29,8 +33,9 @@ struct SymInstance {
 
 constexpr int kN = 4, kM = 4, kS = 2, kG = 2;
 
-SymInstance sym_instance(std::uint64_t seed, const std::vector<std::string>& atoms = {"at(box,l0)", "holding(box)",
-                                                                                      "at(odd,l1)"}) {
+SymInstance sym_instance(std::uint64_t seed,
+                         const std::vector<std::string>& atoms = {"at(box,l0)", "holding(box)", "at(odd,l1)"},
+                         double p_ok = 0.8, double p_hit = 0.15) {
   SymInstance in;
   in.scene = test::make_scene(kN, kM, kG, {0, -1, 2, -1}, {{"box"}, {"box"}, {"box"}, {"odd"}});
   for (const std::string& a : atoms) {
@@ -50,8 +55,8 @@ SymInstance sym_instance(std::uint64_t seed, const std::vector<std::string>& ato
   std::uniform_real_distribution<double> u(0, 1);
   for (std::uint32_t p = 0; p < P; ++p)
     for (int g = 0; g < kG; ++g) {
-      const std::uint8_t box_ok = u(rng) < 0.8 ? 1 : 0, odd_ok = u(rng) < 0.8 ? 1 : 0;
-      const std::uint8_t box_pl = u(rng) < 0.8 ? 1 : 0, odd_pl = u(rng) < 0.8 ? 1 : 0;
+      const std::uint8_t box_ok = u(rng) < p_ok ? 1 : 0, odd_ok = u(rng) < p_ok ? 1 : 0;
+      const std::uint8_t box_pl = u(rng) < p_ok ? 1 : 0, odd_pl = u(rng) < p_ok ? 1 : 0;
       for (int i = 0; i < kN; ++i) {
         const std::size_t idx = (static_cast<std::size_t>(i) * P + p) * kG + static_cast<std::size_t>(g);
         in.cm.grasp_ok[idx] = orbit[i] == 0 ? box_ok : odd_ok;
@@ -64,11 +69,11 @@ SymInstance sym_instance(std::uint64_t seed, const std::vector<std::string>& ato
     if (u(rng) < p_hit) m |= 0b1000;
     return m;
   };
-  for (auto& m : in.cm.end_hits) m = sym_mask(0.15);
+  for (auto& m : in.cm.end_hits) m = sym_mask(p_hit);
   // primitive_hits[i][...]: the same for the three boxes.
   const std::size_t per_object = static_cast<std::size_t>(P) * kG * P;
   for (std::size_t x = 0; x < per_object; ++x) {
-    const std::uint64_t box = sym_mask(0.1), odd = sym_mask(0.1);
+    const std::uint64_t box = sym_mask(p_hit * 2 / 3), odd = sym_mask(p_hit * 2 / 3);
     for (int i = 0; i < kN; ++i) in.cm.primitive_hits[static_cast<std::size_t>(i) * per_object + x] = orbit[i] == 0 ? box : odd;
   }
   in.dfa = test::eventually_dfa(atoms.front());
@@ -285,6 +290,72 @@ TEST(Symmetry, RuntimeCanonicalFormIsTheCompilers) {
     EXPECT_EQ(c, to_rt(cs)) << abs->state_name(s);
     EXPECT_EQ(std::vector<int>(rperm.begin(), rperm.end()), perm);
   }
+}
+
+// The reduced game (the on-the-fly solver on canonical states) against the unreduced one
+// (the exhaustive solver): the same E_p to the last bit for k = 0, 1, 2; every row is
+// canonical; and the reduced strategy played on real objects (RealStrategy) from the real v0,
+// against every human move, answers every node it reaches with the unreduced value of that
+// node (bit for bit) and an action that attains it.
+TEST(Symmetry, ReducedGameHasTheUnreducedValue) {
+  auto bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  int compared = 0, winning = 0;
+  std::size_t rows_reduced = 0, rows_full = 0, real_nodes = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    SymInstance in = sym_instance(seed, {"at(box,l0)", "at(box,l1)", "holding(box)"}, 0.95, 0.03);
+    // F(at(box,l0) & at(box,l1)): q0 -> q1 (accepting) on both.
+    in.dfa = test::make_dfa(in.dfa.atoms, 2, {0, 1},
+                            {{0, 0, {Cube{1, 0}, Cube{3, 1}}, "!(a&b)"}, {0, 1, {Cube{3, 3}}, "a&b"}, {1, 1, {Cube{0, 0}}, "true"}});
+    std::optional<Abstraction> abs = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(abs);
+    ASSERT_TRUE(abs->symmetric());
+    ASSERT_NE(abs->canonical(abs->initial()), abs->initial());
+    for (int k = 0; k <= 2; ++k) {
+      GameOptions o;
+      o.human_moves = k;
+      o.budget = 1e6;
+      Diagnostics d;
+      o.solver = GameOptions::Solver::Exhaustive;
+      const std::optional<GameSolution> full = solve_game(*abs, o, d);
+      o.solver = GameOptions::Solver::OnTheFly;
+      const std::optional<GameSolution> red = solve_game(*abs, o, d);
+      ASSERT_TRUE(full && red);
+      EXPECT_FALSE(full->reduced());
+      EXPECT_TRUE(red->reduced());
+      EXPECT_TRUE(bits(red->value, full->value)) << "seed " << seed << " k " << k << ": " << red->value << " vs " << full->value;
+      ++compared;
+      if (!red->winning) continue;
+      ++winning;
+      rows_reduced += red->rows.size();
+      rows_full += full->rows.size();
+      for (const StrategyRow& r : red->rows) EXPECT_EQ(abs->canonical(r.state), r.state);
+      const RealStrategy real(*red);
+      ASSERT_TRUE(real.reduced());
+      std::set<std::tuple<StateId, std::uint32_t, int>> seen;
+      std::vector<std::tuple<StateId, std::uint32_t, int>> todo{{abs->initial(), red->start_q, k}};  // HUMAN nodes
+      std::vector<HumanEdge> moves;
+      while (!todo.empty()) {
+        const auto [v, q, h] = todo.back();
+        todo.pop_back();
+        if (red->accepting(q) || !seen.insert({v, q, h}).second) continue;
+        const std::optional<StrategyRow> row = real.choice(v, q, h);
+        ASSERT_TRUE(row) << "seed " << seed << " k " << k << ": no choice in " << abs->state_name(v);
+        EXPECT_TRUE(bits(row->value, full->robot_value(v, q, h)))
+            << "seed " << seed << " k " << k << " " << abs->state_name(v) << ": " << row->value << " vs "
+            << full->robot_value(v, q, h);
+        EXPECT_TRUE(bits(row->value, row->cost + full->human_value(row->next, row->next_q, h))) << abs->state_name(v);
+        ++real_nodes;
+        todo.emplace_back(row->next, row->next_q, h);
+        if (h == 0) continue;
+        abs->human_actions(v, moves);
+        for (const HumanEdge& m : moves) todo.emplace_back(m.to, red->step(q, m.to), h - 1);
+      }
+    }
+  }
+  EXPECT_EQ(compared, 18);
+  EXPECT_GE(winning, 9);  // the checks below are not vacuous
+  EXPECT_LT(rows_reduced, rows_full);
+  EXPECT_GT(real_nodes, 300u);
 }
 
 // Anything that tells two boxes apart splits their orbit.
