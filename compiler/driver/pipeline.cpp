@@ -306,6 +306,7 @@ std::unique_ptr<Compiled> compile_attempt(const std::string& path, const Compile
     // Interchangeable objects (docs/semantics.md "Symmetry"), one orbit per line.
     while (!orbits.empty() && orbits.back() == '\n') orbits.pop_back();
     for (std::size_t at; (at = orbits.find('\n')) != std::string::npos;) orbits.replace(at, 1, "; ");
+    if (!c->abstraction->symmetric()) orbits += " (reduction off: --symmetry off)";
     c->stages.push_back({"symmetry", since(t0), orbits});
   }
   GameOptions gopts = GameOptions::from_scene(scene);
