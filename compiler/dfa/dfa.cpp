@@ -35,6 +35,14 @@ namespace rsc {
 // Dfa queries
 
 std::uint32_t Dfa::step(std::uint32_t q, std::uint64_t letter) const {
+  if (!trans.empty()) {
+    std::uint32_t n = trans[q];
+    while ((n & kDfaLeaf) == 0) {
+      const DfaNode& d = nodes[n];
+      n = ((letter >> d.var) & 1u) != 0 ? d.hi : d.lo;
+    }
+    return n & ~kDfaLeaf;
+  }
   for (std::uint32_t e = edge_begin[q]; e < edge_begin[q + 1]; ++e) {
     for (const Cube& c : edges[e].cubes) {
       if (c.matches(letter)) return edges[e].dst;
@@ -57,11 +65,41 @@ std::size_t Dfa::accepting_count() const {
 int Dfa::sink() const {
   for (std::uint32_t q = 0; q < num_states; ++q) {
     if (accepting[q] != 0) continue;
+    if (!trans.empty()) {
+      // The diagram is reduced: every letter leads back to q iff the root is the leaf q.
+      if (trans[q] == (kDfaLeaf | q)) return static_cast<int>(q);
+      continue;
+    }
     bool self = true;
     for (std::uint32_t e = edge_begin[q]; e < edge_begin[q + 1]; ++e) self = self && edges[e].dst == q;
     if (self) return static_cast<int>(q);
   }
   return -1;
+}
+
+std::uint64_t Dfa::edge_count() const {
+  if (trans.empty()) return edges.size();
+  // Distinct leaves of each state's diagram; `stamp` marks the nodes seen for state q.
+  std::vector<std::uint32_t> stamp(nodes.size(), 0xFFFFFFFFu);
+  std::vector<std::uint32_t> leaf_stamp(num_states, 0xFFFFFFFFu);
+  std::vector<std::uint32_t> stack;
+  std::uint64_t count = 0;
+  for (std::uint32_t q = 0; q < num_states; ++q) {
+    stack.assign(1, trans[q]);
+    while (!stack.empty()) {
+      const std::uint32_t n = stack.back();
+      stack.pop_back();
+      if ((n & kDfaLeaf) != 0) {
+        if (leaf_stamp[n & ~kDfaLeaf] != q) leaf_stamp[n & ~kDfaLeaf] = q, ++count;
+        continue;
+      }
+      if (stamp[n] == q) continue;
+      stamp[n] = q;
+      stack.push_back(nodes[n].hi);
+      stack.push_back(nodes[n].lo);
+    }
+  }
+  return count;
 }
 
 std::uint64_t Dfa::letter(const std::vector<std::string>& true_atoms) const {
@@ -177,20 +215,14 @@ constexpr std::uint32_t kInternal = 0x80000000u;
 
 struct SigTable {
   std::vector<Manager::Node> nodes;  // internal nodes; id = kInternal | index
-  std::unordered_map<bdd::Triple, std::uint32_t, bdd::TripleHash> unique;
+  bdd::UniqueTable<Manager::Node> unique;
   void clear() {
     nodes.clear();
     unique.clear();
   }
   std::uint32_t mk(std::uint32_t var, std::uint32_t lo, std::uint32_t hi) {
     if (lo == hi) return lo;
-    bdd::Triple k{var, lo, hi};
-    auto it = unique.find(k);
-    if (it != unique.end()) return it->second;
-    std::uint32_t id = kInternal | static_cast<std::uint32_t>(nodes.size());
-    nodes.push_back({var, lo, hi});
-    unique.emplace(k, id);
-    return id;
+    return unique.find_or_add(nodes, kInternal, var, lo, hi);
   }
 };
 
@@ -284,6 +316,55 @@ std::string guard_to_string(const std::vector<Cube>& cubes, const std::vector<st
   return out;
 }
 
+std::vector<DfaEdge> Dfa::edges_of(std::uint32_t q) const {
+  if (trans.empty()) {
+    return std::vector<DfaEdge>(edges.begin() + edge_begin[q], edges.begin() + edge_begin[q + 1]);
+  }
+  // Paths of the diagram, low branch first: cubes over the atoms, leaf = destination.
+  struct Path {
+    Cube cube;
+    std::uint32_t dst;
+  };
+  std::vector<Path> paths;
+  auto rec = [&](auto&& self, std::uint32_t n, Cube c) -> void {
+    if ((n & kDfaLeaf) != 0) {
+      paths.push_back({c, n & ~kDfaLeaf});
+      return;
+    }
+    const DfaNode& node = nodes[n];
+    const std::uint64_t bit = std::uint64_t{1} << node.var;
+    self(self, node.lo, Cube{c.care | bit, c.value});
+    self(self, node.hi, Cube{c.care | bit, c.value | bit});
+  };
+  rec(rec, trans[q], Cube{});
+  std::stable_sort(paths.begin(), paths.end(), [](const Path& a, const Path& b) { return a.dst < b.dst; });
+  std::vector<DfaEdge> out;
+  std::vector<Cube> others;
+  for (std::size_t i = 0; i < paths.size();) {
+    std::size_t j = i;
+    while (j < paths.size() && paths[j].dst == paths[i].dst) ++j;
+    DfaEdge e;
+    e.src = q;
+    e.dst = paths[i].dst;
+    e.cubes.reserve(j - i);
+    for (std::size_t k = i; k < j; ++k) e.cubes.push_back(paths[k].cube);
+    // The paths to one destination are exactly its letters: when they merge into one
+    // cube it is the whole guard; otherwise widen the cubes against the other edges.
+    merge_adjacent(e.cubes);
+    if (e.cubes.size() > 1) {
+      others.clear();
+      for (std::size_t k = 0; k < paths.size(); ++k) {
+        if (paths[k].dst != e.dst) others.push_back(paths[k].cube);
+      }
+      simplify_cover(e.cubes, others, static_cast<std::uint32_t>(atoms.size()));
+    }
+    e.guard = guard_to_string(e.cubes, atoms);
+    out.push_back(std::move(e));
+    i = j;
+  }
+  return out;
+}
+
 std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOptions& opts) {
   (void)fm;
   Dfa out;
@@ -296,6 +377,8 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
     diags.error({}, "the formula has " + std::to_string(atoms.size()) + " atoms; the DFA supports at most 64");
     return std::nullopt;
   }
+  // States and classes are tagged with kDfaLeaf / kInternal in the diagrams: below 2^31.
+  const std::size_t max_states = std::min<std::size_t>(opts.max_states, kDfaLeaf - 1);
   Progression P;
   P.num_atoms = static_cast<std::uint32_t>(atoms.size());
   for (std::uint32_t i = 0; i < P.num_atoms; ++i) P.atom_var.emplace(atoms[i], i);
@@ -306,7 +389,7 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
   std::vector<std::uint32_t> state_of_node;  // obligation-level BDD node -> state
   std::vector<std::uint8_t> seen_atom_node;  // atom-level BDD nodes already walked
   auto state_of = [&](std::uint32_t n) -> std::uint32_t& {
-    if (n >= state_of_node.size()) state_of_node.resize(n + 1, kUnset);
+    if (n >= state_of_node.size()) state_of_node.resize(std::max<std::size_t>(n + 1, state_of_node.size() * 3 / 2), kUnset);
     return state_of_node[n];
   };
   delta.push_back(P.prog(f.node()));
@@ -318,7 +401,7 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
       std::uint32_t n = walk.back();
       walk.pop_back();
       if (P.atom_level(n)) {
-        if (n >= seen_atom_node.size()) seen_atom_node.resize(n + 1, 0);
+        if (n >= seen_atom_node.size()) seen_atom_node.resize(std::max<std::size_t>(n + 1, seen_atom_node.size() * 3 / 2), 0);
         if (seen_atom_node[n] != 0) continue;
         seen_atom_node[n] = 1;
         const Manager::Node node = P.bdd.node(n);
@@ -327,8 +410,8 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
         continue;
       }
       if (state_of(n) != kUnset) continue;
-      if (delta.size() >= opts.max_states) {
-        diags.limit_error({}, "the DFA has more than " + std::to_string(opts.max_states) + " states; giving up");
+      if (delta.size() >= max_states) {
+        diags.limit_error({}, "the DFA has more than " + std::to_string(max_states) + " states; giving up");
         return std::nullopt;
       }
       if (P.bdd.size() > opts.max_bdd_nodes) {
@@ -343,6 +426,9 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
     }
   }
   const std::size_t n_states = delta.size();
+  // The exploration's own tables are done with; the refinement needs only the BDD nodes.
+  std::vector<std::uint8_t>().swap(seen_atom_node);
+  std::vector<std::uint32_t>().swap(P.step_memo);
   state_of(static_cast<std::uint32_t>(P.bdd.size()));  // size the table to every node
 
   // --- Moore refinement ---
@@ -369,66 +455,66 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
     sig_memo[n] = r;
     return r;
   };
+  std::vector<std::uint32_t> next(n_states);
   while (true) {
     sig.clear();
     sig_memo.assign(P.bdd.size(), kUnset);
-    std::unordered_map<std::uint64_t, std::uint32_t> next_id;
-    std::vector<std::uint32_t> next(n_states);
+    // New class = (old class, signature), numbered by first occurrence: a hash table of
+    // (old class, signature) pairs, as keys into `first`, the first state with that pair.
+    std::vector<std::uint32_t> first;
+    bdd::UniqueTable<Manager::Node> pairs;
+    std::vector<Manager::Node> pair_nodes;
     std::uint32_t count = 0;
     for (std::size_t s = 0; s < n_states; ++s) {
       root[s] = sig_of(sig_of, delta[s]);
-      std::uint64_t key = (static_cast<std::uint64_t>(cls[s]) << 32) | root[s];
-      auto [it, fresh] = next_id.emplace(key, count);
-      if (fresh) ++count;
-      next[s] = it->second;
+      const std::uint32_t id = pairs.find_or_add(pair_nodes, 1, 0, cls[s], root[s]);
+      if (id - 1 == count) ++count;
+      next[s] = id - 1;
     }
     const bool stable = count == num_classes;
-    cls = std::move(next);
+    cls.swap(next);
     num_classes = count;
     if (stable) break;
   }
   // With a stable partition numbered by first occurrence, the last signatures' leaves
-  // are exactly the final classes.
-
-  // --- transitions of the minimal DFA: paths of each class's signature ---
-  struct Path {
-    Cube cube;
-    std::uint32_t dst;
-  };
+  // are exactly the final classes; `sig` is the minimal DFA's transition diagram over them.
+  std::vector<std::uint32_t>().swap(sig_memo);
+  std::vector<std::uint32_t>().swap(state_of_node);
   std::vector<std::uint32_t> rep(num_classes, kUnset);
   for (std::size_t s = 0; s < n_states; ++s) {
     if (rep[cls[s]] == kUnset) rep[cls[s]] = static_cast<std::uint32_t>(s);
   }
-  // Paths of a signature, low branch first: cubes over the atoms, leaf = class.
-  std::vector<Path> paths;
-  auto paths_of = [&](std::uint32_t r) {
-    paths.clear();
-    auto rec = [&](auto&& self, std::uint32_t n, Cube c) -> void {
-      if ((n & kInternal) == 0) {
-        paths.push_back({c, n});
-        return;
-      }
-      const Manager::Node& node = sig.nodes[n & ~kInternal];
-      const std::uint64_t bit = std::uint64_t{1} << node.var;
-      self(self, node.lo, Cube{c.care | bit, c.value});
-      self(self, node.hi, Cube{c.care | bit, c.value | bit});
-    };
-    rec(rec, r, Cube{});
-  };
 
   // --- deterministic numbering: BFS from the initial class, successors by least letter ---
+  // The least letter first = the low branch first (atoms[0] is the root variable and the
+  // most significant bit), so a class's successors come in the order of the first
+  // occurrence of their leaves in a low-first walk of its diagram; a node met again within
+  // one walk brings no new leaf.
   std::vector<std::uint32_t> number(num_classes, kUnset);
   std::vector<std::uint32_t> order;
+  order.reserve(num_classes);
   number[cls[0]] = 0;
   order.push_back(cls[0]);
-  std::size_t total_paths = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    paths_of(root[rep[order[i]]]);
-    total_paths += paths.size();
-    for (const Path& p : paths) {
-      if (number[p.dst] == kUnset) {
-        number[p.dst] = static_cast<std::uint32_t>(order.size());
-        order.push_back(p.dst);
+  {
+    std::vector<std::uint32_t> stamp(sig.nodes.size(), kUnset);
+    std::vector<std::uint32_t> stack;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      stack.assign(1, root[rep[order[i]]]);
+      while (!stack.empty()) {
+        const std::uint32_t n = stack.back();
+        stack.pop_back();
+        if ((n & kInternal) == 0) {
+          if (number[n] == kUnset) {
+            number[n] = static_cast<std::uint32_t>(order.size());
+            order.push_back(n);
+          }
+          continue;
+        }
+        const std::uint32_t k = n & ~kInternal;
+        if (stamp[k] == i) continue;
+        stamp[k] = static_cast<std::uint32_t>(i);
+        stack.push_back(sig.nodes[k].hi);
+        stack.push_back(sig.nodes[k].lo);
       }
     }
   }
@@ -437,40 +523,25 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
   out.initial = 0;
   out.num_states = static_cast<std::uint32_t>(order.size());
   out.accepting.assign(out.num_states, 0);
-  out.edge_begin.assign(out.num_states + 1, 0);
-  out.edges.reserve(total_paths);
-  std::vector<Cube> others;
-  for (std::uint32_t q = 0; q < out.num_states; ++q) {
-    const std::uint32_t c = order[q];
-    out.accepting[q] = acc[rep[c]];
-    paths_of(root[rep[c]]);
-    for (Path& p : paths) p.dst = number[p.dst];
-    std::stable_sort(paths.begin(), paths.end(), [](const Path& a, const Path& b) { return a.dst < b.dst; });
-    out.edge_begin[q] = static_cast<std::uint32_t>(out.edges.size());
-    for (std::size_t i = 0; i < paths.size();) {
-      std::size_t j = i;
-      while (j < paths.size() && paths[j].dst == paths[i].dst) ++j;
-      DfaEdge e;
-      e.src = q;
-      e.dst = paths[i].dst;
-      e.cubes.reserve(j - i);
-      for (std::size_t k = i; k < j; ++k) e.cubes.push_back(paths[k].cube);
-      // The paths to one destination are exactly its letters: when they merge into one
-      // cube it is the whole guard; otherwise widen the cubes against the other edges.
-      merge_adjacent(e.cubes);
-      if (e.cubes.size() > 1) {
-        others.clear();
-        for (std::size_t k = 0; k < paths.size(); ++k) {
-          if (paths[k].dst != e.dst) others.push_back(paths[k].cube);
-        }
-        simplify_cover(e.cubes, others, P.num_atoms);
-      }
-      e.guard = guard_to_string(e.cubes, atoms);
-      out.edges.push_back(std::move(e));
-      i = j;
-    }
+  auto relabel = [&](std::uint32_t n) { return (n & kInternal) != 0 ? n & ~kInternal : kDfaLeaf | number[n]; };
+  out.nodes.resize(sig.nodes.size());
+  for (std::size_t k = 0; k < sig.nodes.size(); ++k) {
+    out.nodes[k] = DfaNode{sig.nodes[k].var, relabel(sig.nodes[k].lo), relabel(sig.nodes[k].hi)};
   }
-  out.edge_begin[out.num_states] = static_cast<std::uint32_t>(out.edges.size());
+  out.trans.resize(out.num_states);
+  for (std::uint32_t q = 0; q < out.num_states; ++q) {
+    out.accepting[q] = acc[rep[order[q]]];
+    out.trans[q] = relabel(root[rep[order[q]]]);
+  }
+  if (opts.explicit_edges) {
+    out.edge_begin.assign(out.num_states + 1, 0);
+    for (std::uint32_t q = 0; q < out.num_states; ++q) {
+      out.edge_begin[q] = static_cast<std::uint32_t>(out.edges.size());
+      std::vector<DfaEdge> es = out.edges_of(q);
+      for (DfaEdge& e : es) out.edges.push_back(std::move(e));
+    }
+    out.edge_begin[out.num_states] = static_cast<std::uint32_t>(out.edges.size());
+  }
   return out;
 }
 
