@@ -22,6 +22,8 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <unordered_map>
 
@@ -226,40 +228,98 @@ struct SigTable {
   }
 };
 
-// Cube cover of one edge, made small: expand each cube as long as it stays disjoint from
-// the other edges of the state, then drop cubes contained in another one.
-bool disjoint(const Cube& a, const Cube& b) { return ((a.value ^ b.value) & a.care & b.care) != 0; }
+// Cube cover of one edge, made small: expand each cube as long as it stays inside the
+// edge's letters (= disjoint from the other edges of the state), then drop cubes contained
+// in another one.
 bool contains(const Cube& big, const Cube& small) {
   return (big.care & ~small.care) == 0 && (small.value & big.care) == big.value;
 }
 
-// Merges cubes that differ in exactly one literal, until none do (exact: the union is kept).
-void merge_adjacent(std::vector<Cube>& cubes) {
-  bool changed = true;
-  while (changed && cubes.size() > 1) {
-    changed = false;
-    for (std::size_t i = 0; i < cubes.size() && !changed; ++i) {
-      for (std::size_t j = i + 1; j < cubes.size(); ++j) {
-        const std::uint64_t diff = cubes[i].value ^ cubes[j].value;
-        if (cubes[i].care == cubes[j].care && std::popcount(diff) == 1) {
-          cubes[i].care &= ~diff;
-          cubes[i].value &= ~diff;
-          cubes.erase(cubes.begin() + static_cast<std::ptrdiff_t>(j));
-          changed = true;
-          break;
-        }
-      }
-    }
-  }
+void merge_into(Cube& a, const Cube& b) {
+  const std::uint64_t diff = a.value ^ b.value;
+  a.care &= ~diff;
+  a.value &= ~diff;
 }
 
-void simplify_cover(std::vector<Cube>& cubes, const std::vector<Cube>& others, std::uint32_t num_atoms) {
+// Merges cubes that differ in exactly one literal, until none do (exact: the union is kept).
+// The merges are those of "merge the first adjacent pair (i < j, in that order) into i,
+// remove j, start again", without starting again: every pair (x, y) with x before the cube
+// `a` being scanned is known not to merge, except with a cube that has just changed. The
+// cubes are pairwise disjoint (paths of a decision diagram, and merging keeps that), so a
+// cube's adjacent cubes are found by looking up its one-literal flips in a hash table;
+// removed cubes keep their place (dead) until the end, so positions keep their order.
+void merge_adjacent(std::vector<Cube>& cubes) {
+  const std::size_t n = cubes.size();
+  if (n < 2) return;
+  struct KeyHash {
+    std::size_t operator()(const Cube& c) const noexcept {
+      return static_cast<std::size_t>(bdd::hash3(static_cast<std::uint32_t>(c.care), static_cast<std::uint32_t>(c.care >> 32),
+                                                 static_cast<std::uint32_t>(c.value ^ (c.value >> 32))));
+    }
+  };
+  struct KeyEq {
+    bool operator()(const Cube& a, const Cube& b) const noexcept { return a.care == b.care && a.value == b.value; }
+  };
+  std::unordered_map<Cube, std::size_t, KeyHash, KeyEq> at;
+  at.reserve(n * 2);
+  for (std::size_t i = 0; i < n; ++i) at.emplace(cubes[i], i);
+  std::vector<std::uint8_t> dead(n, 0);
+  // The first live cube adjacent to cubes[a] at a position in [lo, hi), or n.
+  auto first_adjacent = [&](std::size_t a, std::size_t lo, std::size_t hi) {
+    std::size_t best = n;
+    const Cube& c = cubes[a];
+    for (std::uint64_t rest = c.care; rest != 0; rest &= rest - 1) {
+      const std::uint64_t bit = rest & (~rest + 1);
+      auto it = at.find(Cube{c.care, c.value ^ bit});
+      if (it != at.end() && it->second >= lo && it->second < hi && it->second < best) best = it->second;
+    }
+    return best;
+  };
+  auto merge = [&](std::size_t into, std::size_t gone) {
+    at.erase(cubes[into]);
+    at.erase(cubes[gone]);
+    dead[gone] = 1;
+    merge_into(cubes[into], cubes[gone]);
+    at.emplace(cubes[into], into);
+  };
+  std::size_t a = 0;
+  while (a < n) {
+    if (dead[a] != 0) {
+      ++a;
+      continue;
+    }
+    const std::size_t b = first_adjacent(a, a + 1, n);
+    if (b == n) {
+      ++a;
+      continue;
+    }
+    merge(a, b);
+    // The widened cube a may now merge with an earlier cube x: then (x, a) is the first
+    // adjacent pair, since x's pairs with the unchanged cubes were found not to merge.
+    while (true) {
+      const std::size_t x = first_adjacent(a, 0, a);
+      if (x == n) break;
+      merge(x, a);
+      a = x;
+    }
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (dead[i] == 0) cubes[k++] = cubes[i];
+  }
+  cubes.resize(k);
+}
+
+// `inside(c)`: whether every letter of cube c belongs to the edge (no other edge has one).
+// Every cube of `cubes` is inside; a cube widened by dropping the literal on `bit` is inside
+// iff the cube with that literal flipped is, which is what is asked (a smaller cube).
+template <class Inside>
+void simplify_cover(std::vector<Cube>& cubes, const Inside& inside, std::uint32_t num_atoms) {
   for (Cube& c : cubes) {
     for (std::uint32_t i = 0; i < num_atoms; ++i) {
       const std::uint64_t bit = std::uint64_t{1} << i;
       if ((c.care & bit) == 0) continue;
-      Cube wider{c.care & ~bit, c.value & ~bit};
-      if (std::all_of(others.begin(), others.end(), [&](const Cube& o) { return disjoint(wider, o); })) c = wider;
+      if (inside(Cube{c.care, c.value ^ bit})) c = Cube{c.care & ~bit, c.value & ~bit};
     }
   }
   std::vector<Cube> kept;
@@ -316,30 +376,38 @@ std::string guard_to_string(const std::vector<Cube>& cubes, const std::vector<st
   return out;
 }
 
-std::vector<DfaEdge> Dfa::edges_of(std::uint32_t q) const {
-  if (trans.empty()) {
-    return std::vector<DfaEdge>(edges.begin() + edge_begin[q], edges.begin() + edge_begin[q + 1]);
-  }
-  // Paths of the diagram, low branch first: cubes over the atoms, leaf = destination.
+namespace {
+
+// Reused buffers of edges_from_diagram (one per caller, so build_dfa allocates them once).
+struct EdgeScratch {
   struct Path {
     Cube cube;
     std::uint32_t dst;
   };
   std::vector<Path> paths;
+  std::vector<std::uint32_t> stack;
+  std::vector<std::uint32_t> stamp;  // per diagram node: the query that last walked it
+  std::uint32_t query = 0;
+};
+
+// The explicit edges of q, from the transition diagram (docs/ltlf.md "Construction" 5).
+std::vector<DfaEdge> edges_from_diagram(const Dfa& d, std::uint32_t q, EdgeScratch& sc) {
+  // Paths of the diagram, low branch first: cubes over the atoms, leaf = destination.
+  std::vector<EdgeScratch::Path>& paths = sc.paths;
+  paths.clear();
   auto rec = [&](auto&& self, std::uint32_t n, Cube c) -> void {
     if ((n & kDfaLeaf) != 0) {
       paths.push_back({c, n & ~kDfaLeaf});
       return;
     }
-    const DfaNode& node = nodes[n];
+    const DfaNode& node = d.nodes[n];
     const std::uint64_t bit = std::uint64_t{1} << node.var;
     self(self, node.lo, Cube{c.care | bit, c.value});
     self(self, node.hi, Cube{c.care | bit, c.value | bit});
   };
-  rec(rec, trans[q], Cube{});
-  std::stable_sort(paths.begin(), paths.end(), [](const Path& a, const Path& b) { return a.dst < b.dst; });
+  rec(rec, d.trans[q], Cube{});
+  std::stable_sort(paths.begin(), paths.end(), [](const EdgeScratch::Path& a, const EdgeScratch::Path& b) { return a.dst < b.dst; });
   std::vector<DfaEdge> out;
-  std::vector<Cube> others;
   for (std::size_t i = 0; i < paths.size();) {
     std::size_t j = i;
     while (j < paths.size() && paths[j].dst == paths[i].dst) ++j;
@@ -352,17 +420,57 @@ std::vector<DfaEdge> Dfa::edges_of(std::uint32_t q) const {
     // cube it is the whole guard; otherwise widen the cubes against the other edges.
     merge_adjacent(e.cubes);
     if (e.cubes.size() > 1) {
-      others.clear();
-      for (std::size_t k = 0; k < paths.size(); ++k) {
-        if (paths[k].dst != e.dst) others.push_back(paths[k].cube);
-      }
-      simplify_cover(e.cubes, others, static_cast<std::uint32_t>(atoms.size()));
+      // A cube is disjoint from the other edges iff all its letters lead to e.dst, since the
+      // paths partition the letters: walk the part of the diagram the cube allows, each
+      // node once a query.
+      if (sc.stamp.size() != d.nodes.size()) sc.stamp.assign(d.nodes.size(), 0);
+      const std::uint32_t leaf = kDfaLeaf | e.dst;
+      auto inside = [&](const Cube& c) {
+        if (++sc.query == 0) {
+          std::fill(sc.stamp.begin(), sc.stamp.end(), 0);
+          sc.query = 1;
+        }
+        sc.stack.assign(1, d.trans[q]);
+        while (!sc.stack.empty()) {
+          const std::uint32_t n = sc.stack.back();
+          sc.stack.pop_back();
+          if ((n & kDfaLeaf) != 0) {
+            if (n != leaf) return false;
+            continue;
+          }
+          const DfaNode& node = d.nodes[n];
+          // No literal of c at or below this node: all of its (at least two, the diagram
+          // being reduced) distinct leaves are reachable.
+          if ((c.care >> node.var) == 0) return false;
+          if (sc.stamp[n] == sc.query) continue;
+          sc.stamp[n] = sc.query;
+          const std::uint64_t bit = std::uint64_t{1} << node.var;
+          if ((c.care & bit) == 0) {
+            sc.stack.push_back(node.hi);
+            sc.stack.push_back(node.lo);
+          } else {
+            sc.stack.push_back((c.value & bit) != 0 ? node.hi : node.lo);
+          }
+        }
+        return true;
+      };
+      simplify_cover(e.cubes, inside, static_cast<std::uint32_t>(d.atoms.size()));
     }
-    e.guard = guard_to_string(e.cubes, atoms);
+    e.guard = guard_to_string(e.cubes, d.atoms);
     out.push_back(std::move(e));
     i = j;
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<DfaEdge> Dfa::edges_of(std::uint32_t q) const {
+  if (trans.empty()) {
+    return std::vector<DfaEdge>(edges.begin() + edge_begin[q], edges.begin() + edge_begin[q + 1]);
+  }
+  EdgeScratch sc;
+  return edges_from_diagram(*this, q, sc);
 }
 
 std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, const DfaOptions& opts) {
@@ -472,6 +580,7 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
       next[s] = id - 1;
     }
     const bool stable = count == num_classes;
+    if (std::getenv("RSC_DFA_DEBUG")) std::fprintf(stderr, "round: %u classes, %zu sig nodes, %zu bdd nodes, %zu bdd bytes\n", count, sig.nodes.size(), P.bdd.size(), P.bdd.bytes());
     cls.swap(next);
     num_classes = count;
     if (stable) break;
@@ -495,8 +604,10 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
   order.reserve(num_classes);
   number[cls[0]] = 0;
   order.push_back(cls[0]);
+  // Once a node has been walked (in any class's walk), every leaf below it has a number, so
+  // each node is walked once in all: the numbering costs the diagram's size, not its paths.
   {
-    std::vector<std::uint32_t> stamp(sig.nodes.size(), kUnset);
+    std::vector<std::uint8_t> walked(sig.nodes.size(), 0);
     std::vector<std::uint32_t> stack;
     for (std::size_t i = 0; i < order.size(); ++i) {
       stack.assign(1, root[rep[order[i]]]);
@@ -511,8 +622,8 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
           continue;
         }
         const std::uint32_t k = n & ~kInternal;
-        if (stamp[k] == i) continue;
-        stamp[k] = static_cast<std::uint32_t>(i);
+        if (walked[k] != 0) continue;
+        walked[k] = 1;
         stack.push_back(sig.nodes[k].hi);
         stack.push_back(sig.nodes[k].lo);
       }
@@ -535,9 +646,11 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
   }
   if (opts.explicit_edges) {
     out.edge_begin.assign(out.num_states + 1, 0);
+    out.edges.reserve(out.edge_count());
+    EdgeScratch sc;
     for (std::uint32_t q = 0; q < out.num_states; ++q) {
       out.edge_begin[q] = static_cast<std::uint32_t>(out.edges.size());
-      std::vector<DfaEdge> es = out.edges_of(q);
+      std::vector<DfaEdge> es = edges_from_diagram(out, q, sc);
       for (DfaEdge& e : es) out.edges.push_back(std::move(e));
     }
     out.edge_begin[out.num_states] = static_cast<std::uint32_t>(out.edges.size());

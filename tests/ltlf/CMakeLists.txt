@@ -10,7 +10,7 @@ target_compile_definitions(test_ltlf PRIVATE RSC_LTLF_CASES="${RSC_LTLF_CASES_FI
 rsc_warnings(test_ltlf)
 gtest_discover_tests(test_ltlf)
 
-add_executable(test_dfa dfa_test.cpp)
+add_executable(test_dfa dfa_test.cpp dfa_scale_test.cpp)
 target_link_libraries(test_dfa PRIVATE rsc_dfa nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_dfa PRIVATE RSC_LTLF_CASES="${RSC_LTLF_CASES_FILE}")
 rsc_warnings(test_dfa)
