@@ -1,8 +1,10 @@
 // LTLf -> minimal DFA at scale (docs/ltlf.md "Performance"): for `F p1 & ... & F pn`
 // (n = 8 .. 16, 2^n states), `F(p1 & ... & pn)` and a G/U-heavy formula, prints the DFA
-// states, the wall time of parse + build, the peak RSS of the process that built it and the
-// peak RSS per DFA state. Each case runs in its own child process (fork, then wait4's
-// rusage), so the peak RSS is that case's alone. Not a test: it prints figures.
+// states, the wall time of parse + build, the CPU time (user + system) and peak RSS of the
+// process that built it, and the peak RSS per DFA state. Each case runs in its own child
+// process (fork, then wait4's rusage), so the peak RSS and CPU time are that case's alone.
+// The load average is printed first: on a shared machine the wall time follows it, the CPU
+// time does not. Not a test: it prints figures.
 // Usage: bench_dfa_scale [--explicit] [max_n]
 //   --explicit  also materialise the explicit edge list (DfaOptions::explicit_edges), as
 //               the JSON/DOT writers and the tests read it; without it the DFA keeps only
@@ -15,6 +17,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -58,10 +61,16 @@ struct Result {
   std::uint32_t states = 0;
   std::uint64_t edges = 0;
   double ms = 0;
+  double cpu_s = 0;  // user + system of the child up to the end of the build
   int ok = 0;
 };
 
 // Runs one case in a child; returns false if the child failed.
+double cpu_seconds(const rusage& ru) {
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
+}
+
 bool run_child(const Case& c, bool explicit_edges, Result& r, long& maxrss_kb) {
   int fd[2];
   if (pipe(fd) != 0) return false;
@@ -79,7 +88,10 @@ bool run_child(const Case& c, bool explicit_edges, Result& r, long& maxrss_kb) {
       opts.explicit_edges = explicit_edges;
       std::optional<rsc::Dfa> dfa = rsc::build_dfa(p.formula, fm, diags, opts);
       res.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (dfa) {
+      rusage self{};
+      getrusage(RUSAGE_SELF, &self);
+      res.cpu_s = cpu_seconds(self);
+      if (dfa) {  // edges counted after the clocks stop (its small tables add little to the peak)
         res.ok = 1;
         res.states = dfa->num_states;
         res.edges = dfa->edge_count();
@@ -119,8 +131,13 @@ int main(int argc, char** argv) {
   for (int n = 8; n <= max_n; n += 2) cases.push_back({"F p1 & ... & F p" + std::to_string(n), conj_of_eventualities(n)});
   cases.push_back({"F(p1 & ... & p" + std::to_string(max_n) + ")", eventually_conj(max_n)});
   cases.push_back({"G(r -> X(!r U g)) x 8, G(!(g & g')) x 7", g_u_heavy(8)});
-  std::printf("edges: %s\n", explicit_edges ? "explicit list materialised" : "shared transition diagram only");
-  std::printf("%-42s %8s %10s %10s %11s %10s\n", "formula", "states", "edges", "wall_ms", "peak_rss_MB", "B/state");
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) < 0) load[0] = -1;
+  std::printf("edges: %s; load average %.2f on %ld cores\n",
+              explicit_edges ? "explicit list materialised (DfaOptions::explicit_edges)" : "shared transition diagram only",
+              load[0], sysconf(_SC_NPROCESSORS_ONLN));
+  std::printf("%-42s %8s %10s %10s %8s %11s %10s\n", "formula", "states", "edges", "wall_ms", "cpu_s", "peak_rss_MB",
+              "B/state");
   int failures = 0;
   for (const Case& c : cases) {
     Result r;
@@ -130,8 +147,9 @@ int main(int argc, char** argv) {
       ++failures;
       continue;
     }
-    std::printf("%-42s %8u %10llu %10.1f %11.1f %10.0f\n", c.name.c_str(), r.states, static_cast<unsigned long long>(r.edges),
-                r.ms, static_cast<double>(kb) / 1024.0, static_cast<double>(kb) * 1024.0 / r.states);
+    std::printf("%-42s %8u %10llu %10.1f %8.2f %11.1f %10.0f\n", c.name.c_str(), r.states,
+                static_cast<unsigned long long>(r.edges), r.ms, r.cpu_s, static_cast<double>(kb) / 1024.0,
+                static_cast<double>(kb) * 1024.0 / r.states);
     std::fflush(stdout);
   }
   return failures == 0 ? 0 : 1;

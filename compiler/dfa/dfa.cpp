@@ -22,8 +22,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <unordered_map>
 
@@ -251,18 +249,37 @@ void merge_into(Cube& a, const Cube& b) {
 void merge_adjacent(std::vector<Cube>& cubes) {
   const std::size_t n = cubes.size();
   if (n < 2) return;
-  struct KeyHash {
-    std::size_t operator()(const Cube& c) const noexcept {
-      return static_cast<std::size_t>(bdd::hash3(static_cast<std::uint32_t>(c.care), static_cast<std::uint32_t>(c.care >> 32),
-                                                 static_cast<std::uint32_t>(c.value ^ (c.value >> 32))));
+  // Open addressing over (care, value) -> position; `kFree` slots end a probe, `kGone`
+  // (erased) ones do not. At most 2n insertions into 8n slots.
+  constexpr std::size_t kFree = static_cast<std::size_t>(-1), kGone = static_cast<std::size_t>(-2);
+  struct Slot {
+    Cube key;
+    std::size_t pos;
+  };
+  std::size_t cap = 16;
+  while (cap < 8 * n) cap *= 2;
+  std::vector<Slot> table(cap, Slot{Cube{}, kFree});
+  auto home = [&](const Cube& c) {
+    return static_cast<std::size_t>(bdd::hash3(static_cast<std::uint32_t>(c.care), static_cast<std::uint32_t>(c.care >> 32),
+                                               static_cast<std::uint32_t>(c.value ^ (c.value >> 32)))) &
+           (cap - 1);
+  };
+  auto find_slot = [&](const Cube& c) -> Slot* {
+    for (std::size_t i = home(c);; i = (i + 1) & (cap - 1)) {
+      Slot& s = table[i];
+      if (s.pos == kFree) return nullptr;
+      if (s.pos != kGone && s.key.care == c.care && s.key.value == c.value) return &s;
     }
   };
-  struct KeyEq {
-    bool operator()(const Cube& a, const Cube& b) const noexcept { return a.care == b.care && a.value == b.value; }
+  auto insert = [&](const Cube& c, std::size_t pos) {
+    std::size_t i = home(c);
+    while (table[i].pos != kFree && table[i].pos != kGone) i = (i + 1) & (cap - 1);
+    table[i] = Slot{c, pos};
   };
-  std::unordered_map<Cube, std::size_t, KeyHash, KeyEq> at;
-  at.reserve(n * 2);
-  for (std::size_t i = 0; i < n; ++i) at.emplace(cubes[i], i);
+  auto erase = [&](const Cube& c) {
+    if (Slot* s = find_slot(c)) s->pos = kGone;
+  };
+  for (std::size_t i = 0; i < n; ++i) insert(cubes[i], i);
   std::vector<std::uint8_t> dead(n, 0);
   // The first live cube adjacent to cubes[a] at a position in [lo, hi), or n.
   auto first_adjacent = [&](std::size_t a, std::size_t lo, std::size_t hi) {
@@ -270,17 +287,17 @@ void merge_adjacent(std::vector<Cube>& cubes) {
     const Cube& c = cubes[a];
     for (std::uint64_t rest = c.care; rest != 0; rest &= rest - 1) {
       const std::uint64_t bit = rest & (~rest + 1);
-      auto it = at.find(Cube{c.care, c.value ^ bit});
-      if (it != at.end() && it->second >= lo && it->second < hi && it->second < best) best = it->second;
+      const Slot* it = find_slot(Cube{c.care, c.value ^ bit});
+      if (it != nullptr && it->pos >= lo && it->pos < hi && it->pos < best) best = it->pos;
     }
     return best;
   };
   auto merge = [&](std::size_t into, std::size_t gone) {
-    at.erase(cubes[into]);
-    at.erase(cubes[gone]);
+    erase(cubes[into]);
+    erase(cubes[gone]);
     dead[gone] = 1;
     merge_into(cubes[into], cubes[gone]);
-    at.emplace(cubes[into], into);
+    insert(cubes[into], into);
   };
   std::size_t a = 0;
   while (a < n) {
@@ -580,7 +597,6 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
       next[s] = id - 1;
     }
     const bool stable = count == num_classes;
-    if (std::getenv("RSC_DFA_DEBUG")) std::fprintf(stderr, "round: %u classes, %zu sig nodes, %zu bdd nodes, %zu bdd bytes\n", count, sig.nodes.size(), P.bdd.size(), P.bdd.bytes());
     cls.swap(next);
     num_classes = count;
     if (stable) break;
