@@ -482,6 +482,20 @@ std::vector<DfaEdge> edges_from_diagram(const Dfa& d, std::uint32_t q, EdgeScrat
 
 }  // namespace
 
+void Dfa::materialise_edges() {
+  if (trans.empty() || edge_begin.size() == std::size_t{num_states} + 1) return;
+  edges.clear();
+  edges.reserve(edge_count());
+  edge_begin.assign(std::size_t{num_states} + 1, 0);
+  EdgeScratch sc;
+  for (std::uint32_t q = 0; q < num_states; ++q) {
+    edge_begin[q] = static_cast<std::uint32_t>(edges.size());
+    std::vector<DfaEdge> es = edges_from_diagram(*this, q, sc);
+    for (DfaEdge& e : es) edges.push_back(std::move(e));
+  }
+  edge_begin[num_states] = static_cast<std::uint32_t>(edges.size());
+}
+
 std::vector<DfaEdge> Dfa::edges_of(std::uint32_t q) const {
   if (trans.empty()) {
     return std::vector<DfaEdge>(edges.begin() + edge_begin[q], edges.begin() + edge_begin[q + 1]);
@@ -660,17 +674,7 @@ std::optional<Dfa> build_dfa(Formula f, FormulaManager& fm, Diagnostics& diags, 
     out.accepting[q] = acc[rep[order[q]]];
     out.trans[q] = relabel(root[rep[order[q]]]);
   }
-  if (opts.explicit_edges) {
-    out.edge_begin.assign(out.num_states + 1, 0);
-    out.edges.reserve(out.edge_count());
-    EdgeScratch sc;
-    for (std::uint32_t q = 0; q < out.num_states; ++q) {
-      out.edge_begin[q] = static_cast<std::uint32_t>(out.edges.size());
-      std::vector<DfaEdge> es = edges_from_diagram(out, q, sc);
-      for (DfaEdge& e : es) out.edges.push_back(std::move(e));
-    }
-    out.edge_begin[out.num_states] = static_cast<std::uint32_t>(out.edges.size());
-  }
+  if (opts.explicit_edges) out.materialise_edges();
   return out;
 }
 

@@ -64,6 +64,9 @@ struct Dfa {
   /// The number of edges, i.e. of (source, destination) pairs (counted on the diagram when
   /// the explicit list is absent).
   [[nodiscard]] std::uint64_t edge_count() const;
+  /// Fills `edges`/`edge_begin` from the diagram if they are absent (what build_dfa does
+  /// with DfaOptions::explicit_edges).
+  void materialise_edges();
   /// Whether the trace (one letter per step) is accepted.
   [[nodiscard]] bool accepts(const std::vector<std::uint64_t>& trace) const;
   [[nodiscard]] std::size_t accepting_count() const;

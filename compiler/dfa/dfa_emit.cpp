@@ -223,6 +223,15 @@ std::string wrap(const std::string& text, std::size_t width) {
   return out;
 }
 
+// The DFA with its explicit edge list: `d` itself, or a copy given one from its diagram
+// (a Dfa built with DfaOptions::explicit_edges off).
+const Dfa& with_edges(const Dfa& d, std::optional<Dfa>& copy) {
+  if (d.trans.empty() || d.edge_begin.size() == std::size_t{d.num_states} + 1) return d;
+  copy = d;
+  copy->materialise_edges();
+  return *copy;
+}
+
 }  // namespace
 
 std::vector<Cube> minimise_guard(const std::vector<Cube>& cubes) {
@@ -248,7 +257,9 @@ std::string readable_guard(const std::vector<Cube>& cubes, const std::vector<std
   return pos;
 }
 
-std::string dfa_to_json(const Dfa& dfa) {
+std::string dfa_to_json(const Dfa& given) {
+  std::optional<Dfa> copy;
+  const Dfa& dfa = with_edges(given, copy);
   std::string out = "{\"format\":\"rsc-dfa/1\",\"atoms\":[";
   for (std::size_t i = 0; i < dfa.atoms.size(); ++i) {
     if (i > 0) out += ',';
@@ -274,7 +285,9 @@ std::string dfa_to_json(const Dfa& dfa) {
   return out;
 }
 
-std::string dfa_to_dot(const Dfa& dfa, const std::string& title) {
+std::string dfa_to_dot(const Dfa& given, const std::string& title) {
+  std::optional<Dfa> copy;
+  const Dfa& dfa = with_edges(given, copy);
   constexpr std::size_t kWidth = 40;     // characters per label line
   constexpr std::size_t kMaxLines = 5;   // longer guards go to the table of edges
   constexpr std::size_t kOtherwise = 40; // a state's longest guard above this is "otherwise"

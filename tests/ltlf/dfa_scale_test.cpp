@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "compiler/dfa/dfa.hpp"
+#include "compiler/dfa/dfa_emit.hpp"
 #include "lang/ltlf.hpp"
 #include "test_util.hpp"
 
@@ -138,6 +139,58 @@ TEST(DfaScale, ConjunctionOfEventualitiesMeansEveryAtomOccurs) {
         EXPECT_EQ(dfa->edge_count(), n == 10 ? 59049u : n == 11 ? 177147u : 531441u);
       }
     }
+  }
+}
+
+// The two transition forms are the same automaton: without the explicit list, step, sink,
+// edges_of, the JSON and the DOT are those of the DFA built with it.
+TEST(DfaScale, DiagramAloneGivesTheSameAutomaton) {
+  for (const char* text : {"F p1 & F p2 & F p3 & F p4 & F p5 & F p6", "a U (b & !c)", "G(a -> F(b | c)) & F d",
+                           "F(a & X b) & G(c -> WX(!a U b))", "G(r1 -> X(!r1 U g1)) & G(r2 -> X(!r2 U g2)) & G(!(g1 & g2))",
+                           "X a -> WX a", "!(X a -> WX a)", "true"}) {
+    FormulaManager fm;
+    const Formula f = test::parse_ok(fm, text);
+    Diagnostics d1, d2;
+    DfaOptions lean;
+    lean.explicit_edges = false;
+    const std::optional<Dfa> full = build_dfa(f, fm, d1);
+    const std::optional<Dfa> diagram = build_dfa(f, fm, d2, lean);
+    ASSERT_TRUE(full && diagram) << text;
+    EXPECT_TRUE(diagram->edges.empty()) << text;
+    EXPECT_FALSE(diagram->trans.empty()) << text;
+    EXPECT_EQ(diagram->num_states, full->num_states) << text;
+    EXPECT_EQ(diagram->accepting, full->accepting) << text;
+    EXPECT_EQ(diagram->sink(), full->sink()) << text;
+    EXPECT_EQ(diagram->edge_count(), full->edges.size()) << text;
+    for (std::uint32_t q = 0; q < full->num_states; ++q) {
+      const std::vector<DfaEdge> es = diagram->edges_of(q);
+      ASSERT_EQ(es.size(), full->edge_begin[q + 1] - full->edge_begin[q]) << text;
+      for (std::size_t i = 0; i < es.size(); ++i) {
+        const DfaEdge& e = full->edges[full->edge_begin[q] + i];
+        EXPECT_EQ(es[i].src, e.src);
+        EXPECT_EQ(es[i].dst, e.dst);
+        EXPECT_EQ(es[i].guard, e.guard);
+        ASSERT_EQ(es[i].cubes.size(), e.cubes.size());
+        for (std::size_t k = 0; k < e.cubes.size(); ++k) {
+          EXPECT_EQ(es[i].cubes[k].care, e.cubes[k].care);
+          EXPECT_EQ(es[i].cubes[k].value, e.cubes[k].value);
+        }
+      }
+      // Every letter over the atoms: the diagram's step is the explicit edges' step.
+      if (full->atoms.size() <= 8) {
+        for (std::uint64_t l = 0; l < (std::uint64_t{1} << full->atoms.size()); ++l) {
+          std::uint32_t by_edges = full->num_states;
+          for (std::uint32_t e = full->edge_begin[q]; e < full->edge_begin[q + 1]; ++e) {
+            for (const Cube& c : full->edges[e].cubes) {
+              if (c.matches(l)) by_edges = full->edges[e].dst;
+            }
+          }
+          EXPECT_EQ(diagram->step(q, l), by_edges) << text << " state " << q << " letter " << l;
+        }
+      }
+    }
+    EXPECT_EQ(dfa_to_json(*diagram), dfa_to_json(*full)) << text;
+    EXPECT_EQ(dfa_to_dot(*diagram, "t"), dfa_to_dot(*full, "t")) << text;
   }
 }
 
