@@ -79,8 +79,9 @@ struct Dfa {
 struct DfaOptions {
   std::size_t max_states = 1u << 20;  ///< refuse beyond this (error in diags); at most 2^31
   /// Refuse when the construction's BDD exceeds this many nodes (bounds time and memory:
-  /// about 50 bytes a node with its tables, docs/ltlf.md "Performance"); the 3376-state row
-  /// of cases.tsv needs about 42 thousand, `F p1 & ... & F p16` about 1.1 million.
+  /// 50-64 bytes a node with its tables, docs/ltlf.md "Performance"); the 3376-state row
+  /// of cases.tsv needs about 42 thousand, `F p1 & ... & F p16` about 590 thousand. Neither
+  /// limit counts the explicit edge list (see explicit_edges).
   std::size_t max_bdd_nodes = 1u << 22;
   /// Also build the explicit edge list (Dfa::edges, with guard texts). Off: only the shared
   /// transition diagram (Dfa::step and Dfa::edges_of still work), which is what keeps large
