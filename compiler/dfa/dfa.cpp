@@ -18,6 +18,10 @@
 //    diagram over the atoms whose leaves are the classes of its successors (hash-consed,
 //    so equal signatures have equal ids): the refinement works on the joint partition of
 //    the letters without enumerating them.
+//  * Output: the stable round's signatures, leaves renumbered breadth-first, are the
+//    minimal DFA's shared transition diagram (Dfa::nodes/trans); the explicit edges with
+//    their guards are derived from it per state (edges_from_diagram), by default for every
+//    state (docs/ltlf.md "The DFA", "At scale").
 #include "compiler/dfa/dfa.hpp"
 
 #include <algorithm>
