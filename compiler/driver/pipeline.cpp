@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -396,7 +397,19 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
 
   out.add(stem + ".costmap.json", costmap_to_json(costmap, scene));
   std::string cm_dot = costmap_to_dot(costmap, scene);
-  if (opts.svg) add_svg(out, stem + ".costmap.svg", cm_dot, diags);
+  if (opts.svg) {
+    // The picture draws at most max_costmap_svg_edges pairs; the DOT file keeps them all.
+    std::size_t dropped = 0;
+    std::string svg_dot = costmap_to_dot(costmap, scene, opts.max_costmap_svg_edges, &dropped);
+    if (add_svg(out, stem + ".costmap.svg", dropped > 0 ? svg_dot : cm_dot, diags) && dropped > 0)
+      diags.note({stem + ".costmap.svg", 0, 0},
+                 "draws " + std::to_string(opts.max_costmap_svg_edges) + " of the " +
+                     std::to_string(opts.max_costmap_svg_edges + dropped) +
+                     " position pairs (home's and the cheapest), as its note says: a complete graph of that many "
+                     "labelled edges is neither readable nor quick to lay out",
+                 stem + ".costmap.dot and " + stem + ".costmap.json hold every pair (docs/architecture.md, \"Outputs\")");
+  }
+ 
   out.add(stem + ".costmap.dot", std::move(cm_dot));
   std::string costmap_text = costmap_report(costmap, scene, &c->costmap_stats);
   std::string density_text;
@@ -477,24 +490,41 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     return res;
   }
   out.add(stem + ".rstrat", rt::write_table(*table));
-  out.add(stem + ".strategy.json", strategy_to_json(sol));
+  if (!out.stream(stem + ".strategy.json", [&](std::ostream& o) { write_strategy_json(sol, o); }, diags)) {
+    res.status = CompileResult::Status::OutputError;
+    return res;
+  }
   if (opts.abstraction_json) {
-    Diagnostics adiags;
-    auto aj = abstraction_to_json(*c->abstraction, adiags, opts.max_abstraction_json_states, opts.force_abstraction_json);
-    if (aj) {
-      out.add(stem + ".abstraction.json", std::move(*aj));
-    } else {
-      for (Diagnostic d : adiags.items()) {
-        d.severity = Severity::Warning;
-        d.hint = "`rsc compile --force-abstraction-json` writes it however large (CompileOptions::force_abstraction_json); "
-                 "`--no-abstraction-json` skips it";
-        diags.add(std::move(d));
+    // Streamed (its size grows with the states, about 2 KB each), and left out by default
+    // above max_abstraction_json_states: the search stops there, so the check is cheap.
+    const Abstraction& abs = *c->abstraction;
+    const std::optional<std::vector<StateId>> states = reachable_states(
+        abs, opts.force_abstraction_json ? std::numeric_limits<std::uint64_t>::max() : opts.max_abstraction_json_states);
+    if (states) {
+      if (!out.stream(stem + ".abstraction.json", [&](std::ostream& o) { write_abstraction_json(abs, *states, o); },
+                      diags)) {
+        res.status = CompileResult::Status::OutputError;
+        return res;
       }
+    } else {
+      diags.note({stem + ".abstraction.json", 0, 0},
+                 "not written: more than " + std::to_string(opts.max_abstraction_json_states) +
+                     " abstract states are reachable, the limit for this listing of every state and action (about 2 KB "
+                     "a state)",
+                 "`rsc compile --force-abstraction-json` writes it however large (CompileOptions::force_abstraction_json); "
+                 "`--no-abstraction-json` leaves it out without this note");
     }
   }
   out.add(stem + ".dfa.json", dfa_to_json(*c->dfa));
   std::string dfa_dot = dfa_to_dot(*c->dfa, scene.name + " task");
-  std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes);
+  bool strat_dot_cut = false;
+  std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes, &strat_dot_cut);
+  if (strat_dot_cut)
+    diags.note({stem + ".strategy.dot", 0, 0},
+               "holds the first " + std::to_string(opts.max_dot_nodes) +
+                   " nodes of the reachable strategy graph (breadth-first from the start), as its `truncated` note "
+                   "node says",
+               stem + ".strategy.json holds every row; " + stem + ".strategy.svg draws the play tree");
   if (opts.svg) {
     add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
     // The picture is the play tree (nominal play, worst deviations, answers), which people

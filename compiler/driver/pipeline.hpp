@@ -45,6 +45,7 @@ struct CompileOptions {
   std::uint64_t max_game_nodes = GameOptions{}.max_game_nodes;  ///< the game's resource limit
   bool svg = true;                  ///< render SVGs next to the DOT files
   std::size_t max_dot_nodes = 2000; ///< nodes of the strategy graph in NAME.strategy.dot
+  std::size_t max_costmap_svg_edges = 100;  ///< position pairs drawn in NAME.costmap.svg (NAME.costmap.dot has all)
   std::size_t max_svg_nodes = 120;  ///< node budget of the play tree drawn in NAME.strategy.svg (and NAME.play.dot)
   int play_deviations = 1;          ///< play tree: worst human moves drawn at each step
   int play_depth = 2;               ///< play tree: robot steps drawn after each deviation

@@ -26,13 +26,31 @@ std::string safe_stem(const std::string& name) {
   return out;
 }
 
-void OutputSet::add(const std::string& file, std::string content) {
+namespace {
+
+void check_name(const std::string& file) {
   if (file.empty() || file.find('/') != std::string::npos || file == "." || file == "..")
     throw std::invalid_argument("output name must be a plain file name: " + file);
-  files_.emplace_back(file, std::move(content));
 }
 
-bool OutputSet::commit(Diagnostics& diags) const {
+}  // namespace
+
+OutputSet::~OutputSet() {
+  std::error_code ec;
+  for (const File& f : files_)
+    if (!f.streamed.empty()) fs::remove(f.streamed, ec);
+}
+
+void OutputSet::add(const std::string& file, std::string content) {
+  check_name(file);
+  files_.push_back({file, std::move(content), {}});
+}
+
+std::string OutputSet::tmp_path(const std::string& name) const {
+  return (fs::path(dir_) / ("." + name + ".tmp." + std::to_string(::getpid()))).string();
+}
+
+bool OutputSet::make_dir(Diagnostics& diags) const {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) {
@@ -40,12 +58,39 @@ bool OutputSet::commit(Diagnostics& diags) const {
                 "choose another directory with -o");
     return false;
   }
-  for (const auto& [name, content] : files_) {
-    fs::path final_path = fs::path(dir_) / name;
-    fs::path tmp = fs::path(dir_) / ("." + name + ".tmp." + std::to_string(::getpid()));
-    {
+  return true;
+}
+
+bool OutputSet::stream(const std::string& file, const std::function<void(std::ostream&)>& write, Diagnostics& diags) {
+  check_name(file);
+  if (!make_dir(diags)) return false;
+  const std::string tmp = tmp_path(file);
+  std::error_code ec;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (out) write(out);
+    out.flush();
+    if (!out) {
+      diags.error({(fs::path(dir_) / file).string(), 0, 0}, "cannot write the output file",
+                  "check free space and permissions");
+      out.close();
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  files_.push_back({file, {}, tmp});
+  return true;
+}
+
+bool OutputSet::commit(Diagnostics& diags) {
+  if (!make_dir(diags)) return false;
+  std::error_code ec;
+  for (File& f : files_) {
+    fs::path final_path = fs::path(dir_) / f.name;
+    fs::path tmp = f.streamed.empty() ? fs::path(tmp_path(f.name)) : fs::path(f.streamed);
+    if (f.streamed.empty()) {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      out.write(content.data(), static_cast<std::streamsize>(content.size()));
+      out.write(f.content.data(), static_cast<std::streamsize>(f.content.size()));
       out.flush();
       if (!out) {
         diags.error({final_path.string(), 0, 0}, "cannot write the output file", "check free space and permissions");
@@ -59,13 +104,14 @@ bool OutputSet::commit(Diagnostics& diags) const {
       fs::remove(tmp, ec);
       return false;
     }
+    f.streamed.clear();  // renamed: nothing to remove
   }
   return true;
 }
 
 std::vector<std::string> OutputSet::paths() const {
   std::vector<std::string> out;
-  for (const auto& f : files_) out.push_back((fs::path(dir_) / f.first).string());
+  for (const File& f : files_) out.push_back((fs::path(dir_) / f.name).string());
   return out;
 }
 

@@ -2,7 +2,10 @@
 #include "compiler/game/game_emit.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <deque>
 #include <functional>
 #include <map>
@@ -10,6 +13,8 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace rsc {
 
@@ -17,114 +22,303 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json num_or_null(double v) {
-  if (v == kInfinity || v != v) return nullptr;
-  return v;
-}
+// A JSON writer that streams the layout of nlohmann's dump(1) (one space per level, every
+// array element and object member on its own line, "[]" and "{}" when empty), so that a
+// streamed file has exactly the bytes the in-memory document would have had, without the
+// document: strings and doubles are formatted by nlohmann itself, integers by to_chars.
+class JsonStream {
+ public:
+  explicit JsonStream(std::ostream& out) : out_(out) {}
 
+  void begin_object() { open('{'); }
+  void end_object() { close('}'); }
+  void begin_array() { open('['); }
+  void end_array() { close(']'); }
+  /// The next member's key (inside an object).
+  void key(std::string_view k) {
+    item();
+    string_text(k);
+    buf_ += ": ";
+    after_key_ = true;
+  }
+  void value(std::string_view v) {
+    item();
+    string_text(v);
+  }
+  void value(const char* v) { value(std::string_view(v)); }
+  void value(std::uint64_t v) {
+    item();
+    char tmp[24];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    buf_.append(tmp, r.ptr);
+  }
+  void value(int v) {
+    item();
+    char tmp[16];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    buf_.append(tmp, r.ptr);
+  }
+  void value(bool v) {
+    item();
+    buf_ += v ? "true" : "false";
+  }
+  void null() {
+    item();
+    buf_ += "null";
+  }
+  /// A double as nlohmann writes it (null when not finite); repeated values are cached.
+  void value(double v) {
+    item();
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    auto it = numbers_.find(bits);
+    if (it == numbers_.end()) it = numbers_.emplace(bits, Json(v).dump()).first;
+    buf_ += it->second;
+  }
+  void string_array(const std::vector<std::string>& xs) {
+    begin_array();
+    for (const std::string& x : xs) value(x);
+    end_array();
+  }
+  /// Writes what is buffered; call at the end.
+  void flush() {
+    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+
+ private:
+  void open(char c) {
+    item();
+    buf_ += c;
+    ++depth_;
+    first_ = true;
+  }
+  void close(char c) {
+    --depth_;
+    if (!first_) {  // not empty: the closing bracket on its own line
+      buf_ += '\n';
+      buf_.append(static_cast<std::size_t>(depth_), ' ');
+    }
+    buf_ += c;
+    first_ = false;
+    spill();
+  }
+  // Before a value or a key: the separator and indentation (none after a key).
+  void item() {
+    if (after_key_) {
+      after_key_ = false;
+      return;
+    }
+    if (depth_ == 0) return;
+    if (!first_) buf_ += ',';
+    buf_ += '\n';
+    buf_.append(static_cast<std::size_t>(depth_), ' ');
+    first_ = false;
+  }
+  void string_text(std::string_view v) {
+    // Printable ASCII without '"' and '\\' is written as is; anything else goes through
+    // nlohmann (its escapes, its UTF-8 check).
+    bool plain = true;
+    for (char ch : v) plain = plain && ch >= 0x20 && ch != '"' && ch != '\\' && static_cast<unsigned char>(ch) < 0x80;
+    if (plain) {
+      buf_ += '"';
+      buf_ += v;
+      buf_ += '"';
+    } else {
+      buf_ += Json(std::string(v)).dump();
+    }
+    first_ = false;
+  }
+  void spill() {
+    if (buf_.size() >= (1u << 20)) flush();
+  }
+
+  std::ostream& out_;
+  std::string buf_;
+  int depth_ = 0;
+  bool first_ = true;
+  bool after_key_ = false;
+  std::unordered_map<std::uint64_t, std::string> numbers_;
+};
 
 }  // namespace
 
-std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags, std::uint64_t max_states,
-                                               bool force) {
-  // States reachable from v0 by robot and human actions.
-  std::set<StateId> seen{abs.initial()};
-  std::deque<StateId> queue{abs.initial()};
+std::optional<std::vector<StateId>> reachable_states(const Abstraction& abs, std::uint64_t max_states) {
+  // Breadth-first over robot and human actions; sorted by id at the end.
+  std::unordered_set<StateId> seen{abs.initial()};
+  std::vector<StateId> order{abs.initial()};
   std::vector<RobotEdge> redges;
   std::vector<HumanEdge> hedges;
-  while (!queue.empty()) {
-    const StateId s = queue.front();
-    queue.pop_front();
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const StateId s = order[i];
     abs.robot_actions(s, redges);
     abs.human_actions(s, hedges);
-    for (const RobotEdge& e : redges) {
-      if (seen.insert(e.to).second) queue.push_back(e.to);
-    }
-    for (const HumanEdge& e : hedges) {
-      if (seen.insert(e.to).second) queue.push_back(e.to);
-    }
-    if (!force && seen.size() > max_states) {
-      diags.error({}, "abstraction.json: more than " + std::to_string(max_states) + " reachable states; not written",
-                  "pass the flag that forces it, or reduce objects/locations");
-      return std::nullopt;
-    }
+    for (const RobotEdge& e : redges)
+      if (seen.insert(e.to).second) order.push_back(e.to);
+    for (const HumanEdge& e : hedges)
+      if (seen.insert(e.to).second) order.push_back(e.to);
+    if (order.size() > max_states) return std::nullopt;
   }
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
+void write_abstraction_json(const Abstraction& abs, const std::vector<StateId>& states, std::ostream& out) {
   const Scene& sc = abs.scene();
-  Json j;
-  j["format"] = "rsc-abstraction/1";
-  Json objects = Json::array();
-  for (const Object& o : sc.objects) objects.push_back(o.name);
-  j["objects"] = objects;
-  Json classes = Json::object();
+  JsonStream j(out);
+  j.begin_object();
+  j.key("format");
+  j.value("rsc-abstraction/1");
+  j.key("objects");
+  j.begin_array();
+  for (const Object& o : sc.objects) j.value(o.name);
+  j.end_array();
+  j.key("classes");
+  j.begin_object();
   std::set<std::string> class_names;
   for (const Object& o : sc.objects) class_names.insert(o.classes.begin(), o.classes.end());
   for (const std::string& c : class_names) {
-    Json members = Json::array();
-    for (const Object& o : sc.objects) {
-      if (std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) members.push_back(o.name);
-    }
-    classes[c] = members;
+    j.key(c);
+    j.begin_array();
+    for (const Object& o : sc.objects)
+      if (std::find(o.classes.begin(), o.classes.end(), c) != o.classes.end()) j.value(o.name);
+    j.end_array();
   }
-  j["classes"] = classes;
-  Json locs = Json::array();
-  for (const Location& l : sc.locations) locs.push_back(l.name);
-  j["locations"] = locs;
-  Json grasps = Json::array();
-  for (const Grasp& g : sc.grasps) grasps.push_back(g.name);
-  j["grasps"] = grasps;
-  j["initial"] = abs.initial();
-  Json states = Json::array();
-  Json ra = Json::array();
-  Json ha = Json::array();
-  for (StateId s : seen) {
+  j.end_object();
+  j.key("locations");
+  j.begin_array();
+  for (const Location& l : sc.locations) j.value(l.name);
+  j.end_array();
+  j.key("grasps");
+  j.begin_array();
+  for (const Grasp& g : sc.grasps) j.value(g.name);
+  j.end_array();
+  j.key("initial");
+  j.value(std::uint64_t{abs.initial()});
+  // Three passes over the states (states, robot actions, human actions): the actions are
+  // recomputed rather than kept, so memory stays that of the state list.
+  j.key("states");
+  j.begin_array();
+  std::vector<std::string> names(abs.num_locations() + 1 + abs.num_grasps());
+  for (std::size_t v = 0; v < names.size(); ++v) names[v] = abs.loc_name(static_cast<int>(v));
+  for (StateId s : states) {
     const AbsState a = abs.decode(s);
-    Json st;
-    st["id"] = s;
-    Json loc = Json::array();
-    for (int v : a.loc) loc.push_back(abs.loc_name(v));
-    st["loc"] = loc;
-    st["ee"] = abs.ee_name(a.ee);
-    st["labels"] = abs.label_atoms(s);
-    states.push_back(st);
+    j.begin_object();
+    j.key("id");
+    j.value(std::uint64_t{s});
+    j.key("loc");
+    j.begin_array();
+    for (int v : a.loc) j.value(names[static_cast<std::size_t>(v)]);
+    j.end_array();
+    j.key("ee");
+    j.value(abs.ee_name(a.ee));
+    j.key("labels");
+    j.string_array(abs.label_atoms(s));
+    j.end_object();
+  }
+  j.end_array();
+  std::vector<RobotEdge> redges;
+  j.key("robot_actions");
+  j.begin_array();
+  for (StateId s : states) {
     abs.robot_actions(s, redges);
     for (const RobotEdge& e : redges) {
-      ra.push_back(Json{{"from", s}, {"to", e.to}, {"action", abs.action_name(e.action)}, {"cost", e.cost}});
-    }
-    abs.human_actions(s, hedges);
-    for (const HumanEdge& e : hedges) {
-      ha.push_back(Json{{"from", s}, {"to", e.to}, {"action", abs.action_name(e)}});
+      j.begin_object();
+      j.key("from");
+      j.value(std::uint64_t{s});
+      j.key("to");
+      j.value(std::uint64_t{e.to});
+      j.key("action");
+      j.value(abs.action_name(e.action));
+      j.key("cost");
+      j.value(e.cost);
+      j.end_object();
     }
   }
-  j["states"] = states;
-  j["robot_actions"] = ra;
-  j["human_actions"] = ha;
-  return j.dump(1) + "\n";
+  j.end_array();
+  std::vector<HumanEdge> hedges;
+  j.key("human_actions");
+  j.begin_array();
+  for (StateId s : states) {
+    abs.human_actions(s, hedges);
+    for (const HumanEdge& e : hedges) {
+      j.begin_object();
+      j.key("from");
+      j.value(std::uint64_t{s});
+      j.key("to");
+      j.value(std::uint64_t{e.to});
+      j.key("action");
+      j.value(abs.action_name(e));
+      j.end_object();
+    }
+  }
+  j.end_array();
+  j.end_object();
+  j.flush();
+  out << "\n";
+}
+
+std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags, std::uint64_t max_states,
+                                               bool force) {
+  const auto states = reachable_states(abs, force ? std::numeric_limits<std::uint64_t>::max() : max_states);
+  if (!states) {
+    diags.error({}, "abstraction.json: more than " + std::to_string(max_states) + " reachable states; not written",
+                "pass the flag that forces it, or reduce objects/locations");
+    return std::nullopt;
+  }
+  std::ostringstream out;
+  write_abstraction_json(abs, *states, out);
+  return out.str();
+}
+
+void write_strategy_json(const GameSolution& sol, std::ostream& out) {
+  const Abstraction& abs = sol.abstraction();
+  JsonStream j(out);
+  j.begin_object();
+  j.key("format");
+  j.value("rsc-strategy/1");
+  j.key("value");
+  j.value(sol.value);  // null when infinite
+  j.key("budget");
+  j.value(sol.budget);
+  j.key("winning");
+  j.value(sol.winning);
+  j.key("human_moves");
+  j.value(sol.human_moves);
+  j.key("rows");
+  j.begin_array();
+  std::map<RobotAction, std::string> action_names;
+  for (const StrategyRow& r : sol.rows) {
+    auto it = action_names.find(r.action);
+    if (it == action_names.end()) it = action_names.emplace(r.action, abs.action_name(r.action)).first;
+    j.begin_object();
+    j.key("state");
+    j.value(std::uint64_t{r.state});
+    j.key("q");
+    j.value(std::uint64_t{r.q});
+    j.key("h");
+    j.value(r.h);
+    j.key("action");
+    j.value(it->second);
+    j.key("cost");
+    j.value(r.cost);
+    j.key("value");
+    j.value(r.value);
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  j.flush();
+  out << "\n";
 }
 
 std::string strategy_to_json(const GameSolution& sol) {
-  const Abstraction& abs = sol.abstraction();
-  Json j;
-  j["format"] = "rsc-strategy/1";
-  j["value"] = num_or_null(sol.value);
-  j["budget"] = sol.budget;
-  j["winning"] = sol.winning;
-  j["human_moves"] = sol.human_moves;
-  Json rows = Json::array();
-  for (const StrategyRow& r : sol.rows) {
-    Json row;
-    row["state"] = r.state;
-    row["q"] = r.q;
-    row["h"] = r.h;
-    row["action"] = abs.action_name(r.action);
-    row["cost"] = r.cost;
-    row["value"] = num_or_null(r.value);
-    rows.push_back(row);
-  }
-  j["rows"] = rows;
-  return j.dump(1) + "\n";
+  std::ostringstream out;
+  write_strategy_json(sol, out);
+  return out.str();
 }
 
-std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
+std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes, bool* truncated_out) {
   const Abstraction& abs = sol.abstraction();
   struct Node {
     StateId s;
@@ -198,6 +392,7 @@ std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes) {
       << (sol.winning ? ", winning" : ", NOT winning") << "\";\n";
   out << nodes.str() << edges.str();
   if (truncated) out << "  truncated [shape=note, label=\"truncated at " << max_nodes << " nodes\"];\n";
+  if (truncated_out != nullptr) *truncated_out = truncated;
   out << "}\n";
   return out.str();
 }

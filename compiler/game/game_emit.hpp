@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <string>
+#include <vector>
 
 #include "compiler/game/abstraction.hpp"
 #include "compiler/game/game.hpp"
@@ -13,24 +15,37 @@
 
 namespace rsc {
 
-/// Default cap of abstraction_to_json: reachable states written at most unless forced.
-inline constexpr std::uint64_t kMaxAbstractionJsonStates = 100'000;
+/// Default cap of NAME.abstraction.json: above this many reachable states `rsc compile`
+/// leaves the file out unless forced (`--force-abstraction-json`; docs/architecture.md).
+inline constexpr std::uint64_t kMaxAbstractionJsonStates = 10'000;
 
-/// rsc-abstraction/1 of the states reachable from v0 (robot and human actions), sorted by
-/// state id (the mixed-radix code). Refuses (nullopt + error) above `max_states` states
-/// unless `force`.
+/// The states reachable from v0 by robot and human actions, sorted by id (the mixed-radix
+/// code); nullopt as soon as more than `max_states` are found (the search stops there).
+std::optional<std::vector<StateId>> reachable_states(const Abstraction& abs,
+                                                     std::uint64_t max_states = UINT64_MAX);
+
+/// Streams rsc-abstraction/1 of `states` (reachable_states) to `out`: the states, then
+/// every robot and every human action from them. Memory is that of `states`, whatever the
+/// size of the file; the bytes are those of the in-memory document (abstraction_to_json).
+void write_abstraction_json(const Abstraction& abs, const std::vector<StateId>& states, std::ostream& out);
+
+/// rsc-abstraction/1 of the states reachable from v0 in memory (write_abstraction_json).
+/// Refuses (nullopt + error) above `max_states` states unless `force`.
 std::optional<std::string> abstraction_to_json(const Abstraction& abs, Diagnostics& diags,
                                                std::uint64_t max_states = kMaxAbstractionJsonStates,
                                                bool force = false);
 
 /// rsc-strategy/1 exactly as docs/semantics.md: format, value (null when infinite), budget,
 /// winning, human_moves, rows {state, q, h, action, cost, value} (value null when infinite).
+/// Streamed: no in-memory document.
+void write_strategy_json(const GameSolution& sol, std::ostream& out);
 std::string strategy_to_json(const GameSolution& sol);
 
 /// The reachable part of the strategy graph: ROBOT nodes (boxes) and HUMAN nodes
 /// (ellipses) with readable labels and values; robot edges solid with action and cost,
-/// human edges dashed ("pass" dotted). At most `max_nodes` nodes (then a note node).
-std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes = 2000);
+/// human edges dashed ("pass" dotted). At most `max_nodes` nodes (then a note node, and
+/// `*truncated` set when given).
+std::string strategy_to_dot(const GameSolution& sol, std::size_t max_nodes = 2000, bool* truncated = nullptr);
 
 /// What the strategy SVG draws (strategy_play_tree_dot).
 struct PlayTreeOptions {

@@ -129,7 +129,8 @@ std::string costmap_to_json(const Costmap& cm, const Scene& scene) {
   return o;
 }
 
-std::string costmap_to_dot(const Costmap& cm, const Scene& scene) {
+std::string costmap_to_dot(const Costmap& cm, const Scene& scene, std::size_t max_edges, std::size_t* dropped) {
+  if (dropped != nullptr) *dropped = 0;
   // Nodes: home and every position; an edge between two nodes carries the cheapest
   // unconditional free-hand cost over their grasps, and the cheapest conditional rule
   // below it with its condition. Both directions are the same (witnesses are reversed).
@@ -142,6 +143,12 @@ std::string costmap_to_dot(const Costmap& cm, const Scene& scene) {
     o += "  p" + std::to_string(p) + " [label=" + dot_quote(position_name(cm, &scene, p)) +
          (cm.is_else(p) ? ", style=dashed" : "") + "];\n";
   if (cm.roadmaps.empty() || cm.rules.empty()) return o + "}\n";
+  struct Edge {
+    bool home;    // an edge of home
+    double cost;  // least cost, unconditional or not
+    std::string line;
+  };
+  std::vector<Edge> edges;
   auto node = [](int p) {
     std::string n = p < 0 ? "home" : "p";
     if (p >= 0) n += std::to_string(p);
@@ -178,15 +185,38 @@ std::string costmap_to_dot(const Costmap& cm, const Scene& scene) {
         label += " if free: ";
         label += cond_text(cm, &scene, cond);
       }
-      o += "  ";
-      o += node(pa);
-      o += " -- ";
-      o += node(pb);
-      o += " [label=";
-      o += dot_quote(label);
-      o += std::isfinite(uncond) ? "" : ", style=dashed";
-      o += "];\n";
+      std::string line = "  ";
+      line += node(pa);
+      line += " -- ";
+      line += node(pb);
+      line += " [label=";
+      line += dot_quote(label);
+      line += std::isfinite(uncond) ? "" : ", style=dashed";
+      line += "];\n";
+      edges.push_back({pa < 0, std::min(uncond, cond_cost), std::move(line)});
     }
+  // A complete graph of labelled edges is neither readable nor quick to lay out beyond a
+  // hundred or so edges: then home's edges and the cheapest others, in their order.
+  std::vector<char> keep(edges.size(), 1);
+  if (edges.size() > max_edges) {
+    std::vector<std::size_t> order(edges.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (edges[a].home != edges[b].home) return edges[a].home;
+      return edges[a].cost < edges[b].cost;
+    });
+    for (std::size_t i = max_edges; i < order.size(); ++i) keep[order[i]] = 0;
+  }
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (keep[i] != 0) o += edges[i].line;
+  if (edges.size() > max_edges) {
+    if (dropped != nullptr) *dropped = edges.size() - max_edges;
+    o += "  cut [shape=note, label=" +
+         dot_quote(std::to_string(max_edges) + " of " + std::to_string(edges.size()) +
+                   " position pairs drawn: home's and the cheapest; " + scene.name +
+                   ".costmap.dot and .costmap.json hold all") +
+         "];\n";
+  }
   return o + "}\n";
 }
 

@@ -92,8 +92,12 @@ std::optional<Costmap> build_costmap(const Scene& scene, const World& world, Dia
 
 /// DOT graph: positions (and home) as nodes; on each edge the cheapest unconditional
 /// free-hand cost between the two positions (over their grasps), and the conditions of
-/// cheaper conditional rules as labels.
-[[nodiscard]] std::string costmap_to_dot(const Costmap& cm, const Scene& scene);
+/// cheaper conditional rules as labels. With more than `max_edges` edges only `max_edges`
+/// are drawn — every edge of home, then the cheapest (by their least cost) — and a note
+/// node says how many of how many; `dropped` (if given) receives the number left out.
+[[nodiscard]] std::string costmap_to_dot(const Costmap& cm, const Scene& scene,
+                                         std::size_t max_edges = static_cast<std::size_t>(-1),
+                                         std::size_t* dropped = nullptr);
 
 /// Human-readable summary: per roadmap milestones, edges, collision checks, seconds;
 /// unreachable endpoints; rule counts.
