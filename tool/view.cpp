@@ -147,8 +147,12 @@ struct NodeKey {
 /// Builds the rsc-view/1 document.
 class ViewBuilder {
  public:
-  ViewBuilder(const Compiled& c) : c_(c), sc_(*c.scene), w_(*c.world), cm_(*c.costmap), sol_(*c.solution),
-                                   abs_(sol_.abstraction()) {}
+  ViewBuilder(const Compiled& c, std::size_t max_nodes)
+      : c_(c), sc_(*c.scene), w_(*c.world), cm_(*c.costmap), sol_(*c.solution), abs_(sol_.abstraction()),
+        max_nodes_(max_nodes) {}
+
+  /// When the play graph was cut (max_nodes): what was cut, in words; else empty.
+  [[nodiscard]] const std::string& cut_note() const { return cut_note_; }
 
   std::optional<Json> build(std::string* error) {
     Json j;
@@ -426,6 +430,8 @@ class ViewBuilder {
   // The play graph: every HUMAN node (s, q, h) reachable from the start when the robot
   // follows the strategy and the human plays any allowed move or passes. A node holds its
   // values, the robot's answer if the human passes, and the node after each human move.
+  // Breadth-first; once max_nodes_ nodes exist the nodes still to expand keep their values
+  // but not their successors ("cut": true), and the document says so ("truncated").
   void play_graph(Json& j) {
     std::map<NodeKey, int> ids;
     std::deque<NodeKey> queue;
@@ -442,6 +448,7 @@ class ViewBuilder {
     get({sol_.start_state, sol_.start_q, sol_.human_moves});
     std::vector<Json> nodes;
     std::vector<HumanEdge> hedges;
+    std::size_t cut = 0;
     while (!queue.empty()) {
       const NodeKey k = queue.front();
       queue.pop_front();
@@ -454,7 +461,10 @@ class ViewBuilder {
       n["rv"] = num_or_null(sol_.robot_value(k.s, k.q, k.h));
       const bool acc = sol_.accepting(k.q);
       n["acc"] = acc;
-      if (!acc) {
+      if (!acc && keys.size() >= max_nodes_) {
+        n["cut"] = true;
+        ++cut;
+      } else if (!acc) {
         if (const std::optional<StrategyRow> row = sol_.choice(k.s, k.q, k.h)) {
           n["a"] = action_index(row->action);
           n["c"] = row->cost;
@@ -476,6 +486,12 @@ class ViewBuilder {
     }
     j["states"] = states_;
     j["actions"] = actions_;
+    if (cut > 0) {
+      cut_note_ = "the play graph is cut at " + std::to_string(max_nodes_) + " nodes (breadth-first from the start): " +
+                  std::to_string(cut) + " of its " + std::to_string(nodes.size()) +
+                  " nodes keep their values but not the robot's answer or the human's moves";
+      j["truncated"] = Json{{"max_nodes", max_nodes_}, {"nodes", nodes.size()}, {"cut", cut}, {"text", cut_note_}};
+    }
     j["nodes"] = nodes;
     j["paths"] = paths_;
     Json spoil = Json::array();
@@ -574,6 +590,8 @@ class ViewBuilder {
   Json actions_ = Json::array();
   std::map<std::string, int> path_ids_;
   Json paths_ = Json::array();
+  std::size_t max_nodes_;
+  std::string cut_note_;
 };
 
 std::string template_path() {
@@ -629,14 +647,16 @@ bool check_runs(const Compiled& c, const std::string& path, const std::string& t
   return true;
 }
 
-std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json) {
+std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json, std::size_t max_nodes,
+                           std::string* cut_note) {
   if (!c.scene || !c.world || !c.costmap || !c.solution) {
     if (error != nullptr) *error = "the scene was not compiled up to the game";
     return {};
   }
-  ViewBuilder b(c);
+  ViewBuilder b(c, max_nodes);
   std::optional<Json> j = b.build(error);
   if (!j) return {};
+  if (cut_note != nullptr) *cut_note = b.cut_note();
   if (!runs_json.empty()) {
     try {
       (*j)["runs"] = Json::parse(runs_json);
@@ -696,6 +716,10 @@ void add_view_options(CLI::App& cmd, ViewArgs& a) {
                  "A run record of `rsc simulate` (NAME.runs.json) to replay in the page (default: OUT/sim/NAME.runs.json "
                  "when it exists)");
   add_override_options(cmd, a.overrides, " (as given to rsc compile)");
+  cmd.add_option("--max-nodes", a.max_nodes,
+                 "Play graph nodes the page holds (default " + std::to_string(kMaxViewNodes) +
+                     "); beyond, nodes keep their values but not their moves")
+      ->check(CLI::PositiveNumber);
   cmd.add_flag("-q,--quiet", a.quiet, "No progress");
 }
 
@@ -779,11 +803,17 @@ int cmd_view(const ViewArgs& a) {
     if (!ok) return code(Exit::Input);
     if (!a.quiet) std::printf("  runs from %s\n", runs_path.c_str());
   }
-  std::string err;
-  const std::string data = view_data_json(*c, &err, runs_text);
+  std::string err, cut_note;
+  const std::string data = view_data_json(*c, &err, runs_text, a.max_nodes, &cut_note);
   if (data.empty()) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
     return code(Exit::Input);
+  }
+  if (!cut_note.empty()) {
+    Diagnostics nd;
+    nd.note({stem + ".html", 0, 0}, cut_note + "; the page says so where a play reaches such a node",
+            "`rsc view --max-nodes N` raises the limit (a node costs about 400 bytes of the page)");
+    print_diags(nd, SourceMap{});
   }
   auto page = view_page(data, c->scene->name, &err);
   if (!page) {

@@ -4,6 +4,7 @@
 // with values, the witness motions, the DFA and the cost map.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -16,6 +17,9 @@ class Diagnostics;
 
 namespace rsc::tool {
 
+/// Default of `rsc view --max-nodes`: play graph nodes a page holds (about 10 MB of page).
+inline constexpr std::size_t kMaxViewNodes = 25'000;
+
 struct ViewArgs {
   std::string input;  ///< a compile output directory (then --scene) or a .rscene
   std::string scene;  ///< the scene a directory was compiled from
@@ -24,6 +28,7 @@ struct ViewArgs {
   /// when it exists.
   std::string runs;
   SceneOverrides overrides;  ///< as given to `rsc compile`
+  std::size_t max_nodes = kMaxViewNodes;  ///< play graph nodes in the page (then cut, and said)
   bool quiet = false;
 };
 void add_view_options(CLI::App& cmd, ViewArgs& args);
@@ -32,7 +37,11 @@ int cmd_view(const ViewArgs& args);
 /// The viewer's data (rsc-view/1 JSON) of a compiled scene; empty when the compile did not
 /// reach the game. `error` receives a reason for a failure (unreadable mesh). `runs_json`,
 /// when not empty, is a run record (rsc-runs/1, checked by check_runs) put in as `runs`.
-std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json = {});
+/// The play graph holds at most about `max_nodes` nodes: the nodes breadth-first beyond keep
+/// their values but not their successors ("cut"), the document gets a `truncated` member and
+/// `cut_note` (if given) the same words; empty when nothing was cut.
+std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json = {},
+                           std::size_t max_nodes = kMaxViewNodes, std::string* cut_note = nullptr);
 
 /// Checks that `text` (file `path`) is a run record of the compiled scene `c`: JSON, format
 /// rsc-runs/1, the scene's name, objects and joints. Problems go to `diags`, located in the

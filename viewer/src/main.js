@@ -374,6 +374,9 @@ function render() {
   if (n.acc) {
     turn.textContent = `task complete: total cost ${fmt(cur.spent)}`;
     turn.className = 'done';
+  } else if (n.cut) {
+    turn.textContent = `not in this page: ${D.truncated.text} (rsc view --max-nodes raises the limit)`;
+    turn.className = 'fail';
   } else if (n.a === undefined) {
     turn.textContent = 'the robot has no action that guarantees the task from here';
     turn.className = 'fail';
