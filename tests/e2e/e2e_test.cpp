@@ -742,3 +742,43 @@ TEST(Simulate, RunRecordReplaysInTheViewer) {
   EXPECT_NE(other.out.find("is of scene `tiny`, not `hop`"), std::string::npos) << other.out;
   fs::remove_all(dir);
 }
+
+// Outputs that scale (docs/architecture.md "Outputs"): a scene with more reachable states
+// than the default limit compiles with every output but NAME.abstraction.json, and the
+// compile says why and names the option that forces it.
+TEST(Compile, LargeAbstractionJsonIsSkippedAndSaysWhy) {
+  const fs::path dir = temp_dir("pallet4");
+  CmdResult r = run_rsc("compile " + std::string(RSC_E2E_SCENES) + "/pallet4.rscene --no-svg -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("pallet4.abstraction.json: note: not written: more than 10000 abstract states are reachable"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("hint: `rsc compile --force-abstraction-json` writes it however large"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "pallet4.abstraction.json"));
+  EXPECT_TRUE(fs::exists(dir / "pallet4.rstrat"));
+  EXPECT_TRUE(fs::exists(dir / "pallet4.strategy.json"));
+  EXPECT_EQ(r.out.find("wrote " + (dir / "pallet4.abstraction.json").string()), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
+// A page whose play graph is cut says so: `rsc view` prints a note with the option that
+// raises the limit, and the data holds `truncated` and the cut nodes.
+TEST(View, CutPlayGraphSaysSo) {
+  const fs::path dir = temp_dir("view_cut");
+  CmdResult r = run_rsc("view " + kTiny + " -q --max-nodes 5 -o " + dir.string());
+  if (r.code == 8) GTEST_SKIP() << "the viewer is not built: " << r.out;
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("tiny.html: note: the play graph is cut at 5 nodes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--max-nodes"), std::string::npos) << r.out;
+  const std::string page = slurp(dir / "tiny.html");
+  EXPECT_NE(page.find("\"truncated\":{\"max_nodes\":5,"), std::string::npos);
+  EXPECT_NE(page.find("\"cut\":true"), std::string::npos);
+  // Uncut (the default limit), the page holds neither.
+  CmdResult full = run_rsc("view " + kTiny + " -q -o " + dir.string());
+  ASSERT_EQ(full.code, 0) << full.out;
+  EXPECT_EQ(full.out.find("cut"), std::string::npos) << full.out;
+  const std::string whole = slurp(dir / "tiny.html");
+  EXPECT_EQ(whole.find("\"truncated\":{"), std::string::npos);
+  EXPECT_EQ(whole.find("\"cut\":true"), std::string::npos);
+  fs::remove_all(dir);
+}
