@@ -275,7 +275,9 @@ int main(int argc, char** argv) {
   comp->add_flag("--allow-losing", ca.allow_losing, "Write the table even when no winning strategy exists (marked)");
   comp->add_flag("--no-svg", ca.no_svg, "Do not render SVGs");
   comp->add_flag("--no-abstraction-json", ca.no_abstraction_json, "Do not write NAME.abstraction.json");
-  comp->add_flag("--force-abstraction-json", ca.force_abstraction_json, "Write NAME.abstraction.json however large");
+  comp->add_flag("--force-abstraction-json", ca.force_abstraction_json,
+                 "Write NAME.abstraction.json however large (by default it is left out above " +
+                     std::to_string(kMaxAbstractionJsonStates) + " reachable states, with a note)");
   comp->add_option("--max-states", ca.max_states,
                    "Refuse games estimated above this many nodes (default " + std::to_string(ca.max_states) +
                        ", about 45 bytes each)")

@@ -495,7 +495,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     return res;
   }
   if (opts.abstraction_json) {
-    // Streamed (its size grows with the states, about 2 KB each), and left out by default
+    // Streamed (its size grows with the states, 2 to 3 KB each), and left out by default
     // above max_abstraction_json_states: the search stops there, so the check is cheap.
     const Abstraction& abs = *c->abstraction;
     const std::optional<std::vector<StateId>> states = reachable_states(
@@ -509,7 +509,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     } else {
       diags.note({stem + ".abstraction.json", 0, 0},
                  "not written: more than " + std::to_string(opts.max_abstraction_json_states) +
-                     " abstract states are reachable, the limit for this listing of every state and action (about 2 KB "
+                     " abstract states are reachable, the limit for this listing of every state and action (2 to 3 KB "
                      "a state)",
                  "`rsc compile --force-abstraction-json` writes it however large (CompileOptions::force_abstraction_json); "
                  "`--no-abstraction-json` leaves it out without this note");
