@@ -436,6 +436,27 @@ try {
     }
     await page.close();
   }
+  // A page whose play graph is cut (rsc view --max-nodes, docs/viewer.md): the nominal
+  // autoplay stops at the first cut node and the page says why, without errors.
+  if (scenes.length > 0) {
+    const sc = scenes[0];
+    console.log(`${sc.name}, play graph cut at 3 nodes:`);
+    const dir = join(resolve(args.work), `${sc.name}-cut`);
+    mkdirSync(dir, { recursive: true });
+    run(args.rsc, ['view', sc.scene, '-o', dir, '-q', '--max-nodes', '3']);
+    const { page, errors } = await openPage(pathToFileURL(join(dir, `${sc.name}.html`)).href);
+    const data = await page.evaluate(() => window.rscView.data.truncated);
+    check(data && data.max_nodes === 3 && data.cut > 0, `the data says what was cut: "${data && data.text}"`);
+    await page.evaluate(() => window.rscView.setSpeed(0));
+    await page.evaluate(() => window.rscView.autoplay(false));
+    await page.waitForFunction(() => document.body.dataset.autoplay === 'done', { timeout: 60000 });
+    const node = await page.evaluate(() => window.rscView.node());
+    const turn = await page.$eval('#turn', (e) => e.textContent);
+    check(node.cut === true && turn.startsWith('not in this page: the play graph is cut at 3 nodes'),
+      `autoplay stops at a cut node and the page says so: "${turn}"`);
+    check(errors.length === 0, `no console errors${errors.length ? `: ${errors.slice(0, 3).join(' | ')}` : ''}`);
+    await page.close();
+  }
 } finally {
   await browser.close();
 }
