@@ -407,9 +407,8 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
                      std::to_string(opts.max_costmap_svg_edges + dropped) +
                      " position pairs (home's and the cheapest), as its note says: a complete graph of that many "
                      "labelled edges is neither readable nor quick to lay out",
-                 stem + ".costmap.dot and " + stem + ".costmap.json hold every pair (docs/architecture.md, \"Outputs\")");
+                 stem + ".costmap.dot and " + stem + ".costmap.json hold every pair (docs/architecture.md, \"Outputs that scale\")");
   }
- 
   out.add(stem + ".costmap.dot", std::move(cm_dot));
   std::string costmap_text = costmap_report(costmap, scene, &c->costmap_stats);
   std::string density_text;
