@@ -153,6 +153,8 @@ class ViewBuilder {
 
   /// When the play graph was cut (max_nodes): what was cut, in words; else empty.
   [[nodiscard]] const std::string& cut_note() const { return cut_note_; }
+  /// When the automaton was not drawn (kMaxDfaPictureStates): why, in words; else empty.
+  [[nodiscard]] const std::string& dfa_note() const { return dfa_note_; }
 
   std::optional<Json> build(std::string* error) {
     Json j;
@@ -253,8 +255,12 @@ class ViewBuilder {
     return w;
   }
 
+  // Above kMaxDfaPictureStates the picture is a note (an SVG of one line) and the guards are
+  // the automaton's cubes as text (guard_to_string), not their minimal forms: both grow much
+  // faster than the automaton (docs/viewer.md).
   Json dfa_json() {
     const Dfa& d = *c_.dfa;
+    const bool picture = d.num_states <= kMaxDfaPictureStates;
     Json j;
     j["atoms"] = d.atoms;
     j["initial"] = d.initial;
@@ -265,9 +271,18 @@ class ViewBuilder {
     j["sink"] = d.sink();
     Json edges = Json::array();
     for (const DfaEdge& e : d.edges) {
-      edges.push_back(Json{{"src", e.src}, {"dst", e.dst}, {"guard", readable_guard(e.cubes, d.atoms)}});
+      edges.push_back(Json{{"src", e.src}, {"dst", e.dst},
+                           {"guard", picture ? readable_guard(e.cubes, d.atoms) : guard_to_string(e.cubes, d.atoms)}});
     }
     j["edges"] = edges;
+    if (!picture) {
+      dfa_note_ = "the task automaton has " + std::to_string(d.num_states) + " states, more than the " +
+                  std::to_string(kMaxDfaPictureStates) + " drawn: its panel lists the edges with unminimised guards";
+      j["svg"] = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"420\" height=\"40\"><text x=\"4\" y=\"24\" "
+                 "font-family=\"Helvetica\" font-size=\"12\">not drawn: " + std::to_string(d.num_states) +
+                 " states (more than " + std::to_string(kMaxDfaPictureStates) + ")</text></svg>";
+      return j;
+    }
     std::string err;
     auto svg = render_svg(dfa_to_dot(d, sc_.name + " task"), &err);
     j["svg"] = svg ? *svg : std::string();
@@ -592,6 +607,7 @@ class ViewBuilder {
   Json paths_ = Json::array();
   std::size_t max_nodes_;
   std::string cut_note_;
+  std::string dfa_note_;
 };
 
 std::string template_path() {
@@ -648,7 +664,7 @@ bool check_runs(const Compiled& c, const std::string& path, const std::string& t
 }
 
 std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json, std::size_t max_nodes,
-                           std::string* cut_note) {
+                           std::string* cut_note, std::string* dfa_note) {
   if (!c.scene || !c.world || !c.costmap || !c.solution) {
     if (error != nullptr) *error = "the scene was not compiled up to the game";
     return {};
@@ -657,6 +673,7 @@ std::string view_data_json(const Compiled& c, std::string* error, const std::str
   std::optional<Json> j = b.build(error);
   if (!j) return {};
   if (cut_note != nullptr) *cut_note = b.cut_note();
+  if (dfa_note != nullptr) *dfa_note = b.dfa_note();
   if (!runs_json.empty()) {
     try {
       (*j)["runs"] = Json::parse(runs_json);
@@ -803,18 +820,20 @@ int cmd_view(const ViewArgs& a) {
     if (!ok) return code(Exit::Input);
     if (!a.quiet) std::printf("  runs from %s\n", runs_path.c_str());
   }
-  std::string err, cut_note;
-  const std::string data = view_data_json(*c, &err, runs_text, a.max_nodes, &cut_note);
+  std::string err, cut_note, dfa_note;
+  const std::string data = view_data_json(*c, &err, runs_text, a.max_nodes, &cut_note, &dfa_note);
   if (data.empty()) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
     return code(Exit::Input);
   }
-  if (!cut_note.empty()) {
-    Diagnostics nd;
+  Diagnostics nd;
+  if (!cut_note.empty())
     nd.note({stem + ".html", 0, 0}, cut_note + "; the page says so where a play reaches such a node",
             "`rsc view --max-nodes N` raises the limit (a node costs about 400 bytes of the page)");
-    print_diags(nd, SourceMap{});
-  }
+  if (!dfa_note.empty())
+    nd.note({stem + ".html", 0, 0}, dfa_note,
+            "`rsc dfa --scene " + scene_path + " --format svg -o FILE` draws the automaton however large");
+  print_diags(nd, SourceMap{});
   auto page = view_page(data, c->scene->name, &err);
   if (!page) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());

@@ -39,9 +39,12 @@ int cmd_view(const ViewArgs& args);
 /// when not empty, is a run record (rsc-runs/1, checked by check_runs) put in as `runs`.
 /// The play graph holds at most about `max_nodes` nodes: the nodes breadth-first beyond keep
 /// their values but not their successors ("cut"), the document gets a `truncated` member and
-/// `cut_note` (if given) the same words; empty when nothing was cut.
+/// `cut_note` (if given) the same words; empty when nothing was cut. An automaton of more
+/// than kMaxDfaPictureStates states is not drawn (a one-line SVG says so) and its guards are
+/// its cubes as text; `dfa_note` (if given) says so.
 std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json = {},
-                           std::size_t max_nodes = kMaxViewNodes, std::string* cut_note = nullptr);
+                           std::size_t max_nodes = kMaxViewNodes, std::string* cut_note = nullptr,
+                           std::string* dfa_note = nullptr);
 
 /// Checks that `text` (file `path`) is a run record of the compiled scene `c`: JSON, format
 /// rsc-runs/1, the scene's name, objects and joints. Problems go to `diags`, located in the

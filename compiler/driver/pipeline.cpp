@@ -515,7 +515,19 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     }
   }
   out.add(stem + ".dfa.json", dfa_to_json(*c->dfa));
-  std::string dfa_dot = dfa_to_dot(*c->dfa, scene.name + " task");
+  // The automaton's picture: its readable guards and layout grow much faster than the
+  // automaton (256 states: 7 s for the DOT text, minutes for the layout), so above
+  // max_dfa_picture_states only NAME.dfa.json is written.
+  const bool dfa_picture = c->dfa->num_states <= opts.max_dfa_picture_states;
+  std::string dfa_dot = dfa_picture ? dfa_to_dot(*c->dfa, scene.name + " task") : std::string();
+  if (!dfa_picture)
+    diags.note({stem + ".dfa.dot", 0, 0},
+               std::string("not written, nor ") + stem + ".dfa.svg: the task automaton has " +
+                   std::to_string(c->dfa->num_states) + " states, more than the " +
+                   std::to_string(opts.max_dfa_picture_states) +
+                   " a picture is drawn for (its guards and layout would take longer than the compile)",
+               stem + ".dfa.json holds the automaton; `rsc dfa --scene " + path +
+                   " --format svg -o FILE` draws it however large");
   bool strat_dot_cut = false;
   std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes, &strat_dot_cut);
   if (strat_dot_cut)
@@ -525,7 +537,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
                    "node says",
                stem + ".strategy.json holds every row; " + stem + ".strategy.svg draws the play tree");
   if (opts.svg) {
-    add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
+    if (dfa_picture) add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
     // The picture is the play tree (nominal play, worst deviations, answers), which people
     // can follow; NAME.strategy.dot keeps the raw graph up to its cap, NAME.play.dot is the
     // picture's source.
@@ -540,7 +552,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     const std::optional<SceneSvgMotion> motion = nominal_motion(sol, *c->costmap, opts.scene_svg_step);
     out.add(stem + ".scene.svg", scene_to_svg(*c->world, motion ? &*motion : nullptr));
   }
-  out.add(stem + ".dfa.dot", std::move(dfa_dot));
+  if (dfa_picture) out.add(stem + ".dfa.dot", std::move(dfa_dot));
   out.add(stem + ".strategy.dot", std::move(strat_dot));
   res.stages.push_back({"emit", since(t_emit) - density_seconds, std::to_string(table->rows.size()) + " table rows, " +
                                                 std::to_string(table->paths.size()) + " witness paths"});

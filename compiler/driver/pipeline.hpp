@@ -25,6 +25,10 @@
 
 namespace rsc {
 
+/// Task automata drawn (NAME.dfa.dot, NAME.dfa.svg, the viewer's DFA picture) up to this many
+/// states: six eventualities `F a1 & ... & F a6` give 64.
+inline constexpr std::uint32_t kMaxDfaPictureStates = 64;
+
 /// Where `compile_in_memory` / `compile_scene` stop: after the costmap stage (outputs:
 /// the costmap files and the report), or after the whole pipeline.
 enum class StopAfter : std::uint8_t { Costmap, All };
@@ -45,6 +49,7 @@ struct CompileOptions {
   std::uint64_t max_game_nodes = GameOptions{}.max_game_nodes;  ///< the game's resource limit
   bool svg = true;                  ///< render SVGs next to the DOT files
   std::size_t max_dot_nodes = 2000; ///< nodes of the strategy graph in NAME.strategy.dot
+  std::uint32_t max_dfa_picture_states = kMaxDfaPictureStates;  ///< NAME.dfa.dot/.svg only up to this many DFA states
   std::size_t max_costmap_svg_edges = 100;  ///< position pairs drawn in NAME.costmap.svg (NAME.costmap.dot has all)
   std::size_t max_svg_nodes = 120;  ///< node budget of the play tree drawn in NAME.strategy.svg (and NAME.play.dot)
   int play_deviations = 1;          ///< play tree: worst human moves drawn at each step

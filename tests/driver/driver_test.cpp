@@ -484,6 +484,28 @@ TEST(Outputs, LargeAbstractionJsonIsSkippedUnlessForced) {
   std::filesystem::remove_all(fdir);
 }
 
+// Above max_dfa_picture_states the automaton's DOT and SVG are left out with a note naming
+// the command that draws it; its JSON is written.
+TEST(Outputs, LargeAutomatonIsNotDrawn) {
+  CompileOptions opts;
+  opts.out_dir = temp_out("dfa_picture").string();
+  opts.threads = 2;
+  opts.max_dfa_picture_states = 1;
+  Diagnostics diags;
+  SourceMap sources;
+  CompileResult r = compile_scene(kTiny, opts, diags, sources);
+  ASSERT_EQ(r.status, CompileResult::Status::Ok) << diags.render(sources);
+  EXPECT_TRUE(has_note(diags, "tiny.dfa.dot", "not written, nor tiny.dfa.svg: the task automaton has", "rsc dfa --scene"))
+      << diags.render(sources);
+  const std::filesystem::path dir(opts.out_dir);
+  EXPECT_FALSE(std::filesystem::exists(dir / "tiny.dfa.dot"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "tiny.dfa.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "tiny.dfa.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "tiny.strategy.svg"));
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(CompileOptions{}.max_dfa_picture_states, kMaxDfaPictureStates);
+}
+
 // A streamed output that cannot be written is an error naming the file, and nothing is left.
 TEST(Outputs, StreamedFileThatCannotBeWrittenIsAnError) {
   const std::filesystem::path dir = temp_out("stream_fail");

@@ -782,3 +782,27 @@ TEST(View, CutPlayGraphSaysSo) {
   EXPECT_EQ(whole.find("\"cut\":true"), std::string::npos);
   fs::remove_all(dir);
 }
+
+// An automaton of more states than are drawn (kMaxDfaPictureStates = 64; seven
+// eventualities give 128): the compile and the page leave its picture out and say so.
+TEST(View, LargeAutomatonIsNotDrawn) {
+  SceneVariant v("tiny", "\"F(at(w1, support_1) & at(w2, support_2))\"",
+                 "\"F at(w1, support_1) & F at(w1, support_2) & F at(w1, table_1) & F at(w2, support_1) & "
+                 "F at(w2, support_2) & F at(w2, table_1) & F at(white, support_1)\"");
+  const fs::path dir = temp_dir("dfa_picture");
+  CmdResult c = run_rsc("compile " + v.path.string() + " -o " + dir.string());
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_NE(c.out.find("tiny.dfa.dot: note: not written, nor tiny.dfa.svg: the task automaton has 128 states"),
+            std::string::npos)
+      << c.out;
+  EXPECT_FALSE(fs::exists(dir / "tiny.dfa.svg"));
+  EXPECT_TRUE(fs::exists(dir / "tiny.dfa.json"));
+  CmdResult r = run_rsc("view " + dir.string() + " --scene " + v.path.string() + " -q");
+  if (r.code == 8) GTEST_SKIP() << "the viewer is not built: " << r.out;
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("tiny.html: note: the task automaton has 128 states, more than the 64 drawn"), std::string::npos)
+      << r.out;
+  const std::string page = slurp(dir / "tiny.html");
+  EXPECT_NE(page.find("not drawn: 128 states (more than 64)"), std::string::npos);
+  fs::remove_all(dir);
+}
