@@ -148,8 +148,14 @@ struct NodeKey {
 /// Builds the rsc-view/1 document.
 class ViewBuilder {
  public:
-  ViewBuilder(const Compiled& c) : c_(c), sc_(*c.scene), w_(*c.world), cm_(*c.costmap), sol_(*c.solution),
-                                   abs_(sol_.abstraction()), real_(sol_) {}
+  ViewBuilder(const Compiled& c, std::size_t max_nodes)
+      : c_(c), sc_(*c.scene), w_(*c.world), cm_(*c.costmap), sol_(*c.solution), abs_(sol_.abstraction()),
+        real_(sol_), max_nodes_(max_nodes) {}
+
+  /// When the play graph was cut (max_nodes): what was cut, in words; else empty.
+  [[nodiscard]] const std::string& cut_note() const { return cut_note_; }
+  /// When the automaton was not drawn (kMaxDfaPictureStates): why, in words; else empty.
+  [[nodiscard]] const std::string& dfa_note() const { return dfa_note_; }
 
   std::optional<Json> build(std::string* error) {
     Json j;
@@ -250,8 +256,12 @@ class ViewBuilder {
     return w;
   }
 
+  // Above kMaxDfaPictureStates the picture is a note (an SVG of one line) and the guards are
+  // the automaton's cubes as text (guard_to_string), not their minimal forms: both grow much
+  // faster than the automaton (docs/viewer.md).
   Json dfa_json() {
     const Dfa& d = *c_.dfa;
+    const bool picture = d.num_states <= kMaxDfaPictureStates;
     Json j;
     j["atoms"] = d.atoms;
     j["initial"] = d.initial;
@@ -262,9 +272,18 @@ class ViewBuilder {
     j["sink"] = d.sink();
     Json edges = Json::array();
     for (const DfaEdge& e : d.edges) {
-      edges.push_back(Json{{"src", e.src}, {"dst", e.dst}, {"guard", readable_guard(e.cubes, d.atoms)}});
+      edges.push_back(Json{{"src", e.src}, {"dst", e.dst},
+                           {"guard", picture ? readable_guard(e.cubes, d.atoms) : guard_to_string(e.cubes, d.atoms)}});
     }
     j["edges"] = edges;
+    if (!picture) {
+      dfa_note_ = "the task automaton has " + std::to_string(d.num_states) + " states, more than the " +
+                  std::to_string(kMaxDfaPictureStates) + " drawn: its panel lists the edges with unminimised guards";
+      j["svg"] = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"420\" height=\"40\"><text x=\"4\" y=\"24\" "
+                 "font-family=\"Helvetica\" font-size=\"12\">not drawn: " + std::to_string(d.num_states) +
+                 " states (more than " + std::to_string(kMaxDfaPictureStates) + ")</text></svg>";
+      return j;
+    }
     std::string err;
     auto svg = render_svg(dfa_to_dot(d, sc_.name + " task"), &err);
     j["svg"] = svg ? *svg : std::string();
@@ -430,6 +449,8 @@ class ViewBuilder {
   // States are real: for a game solved on canonical states (docs/semantics.md "Symmetry")
   // RealStrategy maps every choice back to the real objects, so that a box keeps its
   // identity along a play.
+  // Breadth-first; once max_nodes_ nodes exist the nodes still to expand keep their values
+  // but not their successors ("cut": true), and the document says so ("truncated").
   void play_graph(Json& j) {
     std::map<NodeKey, int> ids;
     std::deque<NodeKey> queue;
@@ -446,6 +467,7 @@ class ViewBuilder {
     get({real_.reduced() ? abs_.initial() : sol_.start_state, sol_.start_q, sol_.human_moves});
     std::vector<Json> nodes;
     std::vector<HumanEdge> hedges;
+    std::size_t cut = 0;
     while (!queue.empty()) {
       const NodeKey k = queue.front();
       queue.pop_front();
@@ -458,7 +480,10 @@ class ViewBuilder {
       n["rv"] = num_or_null(real_.robot_value(k.s, k.q, k.h));
       const bool acc = sol_.accepting(k.q);
       n["acc"] = acc;
-      if (!acc) {
+      if (!acc && keys.size() >= max_nodes_) {
+        n["cut"] = true;
+        ++cut;
+      } else if (!acc) {
         if (const std::optional<StrategyRow> row = real_.choice(k.s, k.q, k.h)) {
           n["a"] = action_index(row->action);
           n["c"] = row->cost;
@@ -480,6 +505,12 @@ class ViewBuilder {
     }
     j["states"] = states_;
     j["actions"] = actions_;
+    if (cut > 0) {
+      cut_note_ = "the play graph is cut at " + std::to_string(max_nodes_) + " nodes (breadth-first from the start): " +
+                  std::to_string(cut) + " of its " + std::to_string(nodes.size()) +
+                  " nodes keep their values but not the robot's answer or the human's moves";
+      j["truncated"] = Json{{"max_nodes", max_nodes_}, {"nodes", nodes.size()}, {"cut", cut}, {"text", cut_note_}};
+    }
     j["nodes"] = nodes;
     j["paths"] = paths_;
     Json spoil = Json::array();
@@ -620,6 +651,9 @@ class ViewBuilder {
   Json actions_ = Json::array();
   std::map<std::string, int> path_ids_;
   Json paths_ = Json::array();
+  std::size_t max_nodes_;
+  std::string cut_note_;
+  std::string dfa_note_;
 };
 
 std::string template_path() {
@@ -675,14 +709,17 @@ bool check_runs(const Compiled& c, const std::string& path, const std::string& t
   return true;
 }
 
-std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json) {
+std::string view_data_json(const Compiled& c, std::string* error, const std::string& runs_json, std::size_t max_nodes,
+                           std::string* cut_note, std::string* dfa_note) {
   if (!c.scene || !c.world || !c.costmap || !c.solution) {
     if (error != nullptr) *error = "the scene was not compiled up to the game";
     return {};
   }
-  ViewBuilder b(c);
+  ViewBuilder b(c, max_nodes);
   std::optional<Json> j = b.build(error);
   if (!j) return {};
+  if (cut_note != nullptr) *cut_note = b.cut_note();
+  if (dfa_note != nullptr) *dfa_note = b.dfa_note();
   if (!runs_json.empty()) {
     try {
       (*j)["runs"] = Json::parse(runs_json);
@@ -742,6 +779,10 @@ void add_view_options(CLI::App& cmd, ViewArgs& a) {
                  "A run record of `rsc simulate` (NAME.runs.json) to replay in the page (default: OUT/sim/NAME.runs.json "
                  "when it exists)");
   add_override_options(cmd, a.overrides, " (as given to rsc compile)");
+  cmd.add_option("--max-nodes", a.max_nodes,
+                 "Play graph nodes the page holds (default " + std::to_string(kMaxViewNodes) +
+                     "); beyond, nodes keep their values but not their moves")
+      ->check(CLI::PositiveNumber);
   cmd.add_flag("-q,--quiet", a.quiet, "No progress");
 }
 
@@ -825,12 +866,20 @@ int cmd_view(const ViewArgs& a) {
     if (!ok) return code(Exit::Input);
     if (!a.quiet) std::printf("  runs from %s\n", runs_path.c_str());
   }
-  std::string err;
-  const std::string data = view_data_json(*c, &err, runs_text);
+  std::string err, cut_note, dfa_note;
+  const std::string data = view_data_json(*c, &err, runs_text, a.max_nodes, &cut_note, &dfa_note);
   if (data.empty()) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());
     return code(Exit::Input);
   }
+  Diagnostics nd;
+  if (!cut_note.empty())
+    nd.note({stem + ".html", 0, 0}, cut_note + "; the page says so where a play reaches such a node",
+            "`rsc view --max-nodes N` raises the limit (a node costs about 400 bytes of the page)");
+  if (!dfa_note.empty())
+    nd.note({stem + ".html", 0, 0}, dfa_note,
+            "`rsc dfa --scene " + scene_path + " --format svg -o FILE` draws the automaton however large");
+  print_diags(nd, SourceMap{});
   auto page = view_page(data, c->scene->name, &err);
   if (!page) {
     std::fprintf(stderr, "rsc view: %s\n", err.c_str());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -417,7 +418,18 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
 
   out.add(stem + ".costmap.json", costmap_to_json(costmap, scene));
   std::string cm_dot = costmap_to_dot(costmap, scene);
-  if (opts.svg) add_svg(out, stem + ".costmap.svg", cm_dot, diags);
+  if (opts.svg) {
+    // The picture draws at most max_costmap_svg_edges pairs; the DOT file keeps them all.
+    std::size_t dropped = 0;
+    std::string svg_dot = costmap_to_dot(costmap, scene, opts.max_costmap_svg_edges, &dropped);
+    if (add_svg(out, stem + ".costmap.svg", dropped > 0 ? svg_dot : cm_dot, diags) && dropped > 0)
+      diags.note({stem + ".costmap.svg", 0, 0},
+                 "draws " + std::to_string(opts.max_costmap_svg_edges) + " of the " +
+                     std::to_string(opts.max_costmap_svg_edges + dropped) +
+                     " position pairs (home's and the cheapest), as its note says: a complete graph of that many "
+                     "labelled edges is neither readable nor quick to lay out",
+                 stem + ".costmap.dot and " + stem + ".costmap.json hold every pair (docs/architecture.md, \"Outputs that scale\")");
+  }
   out.add(stem + ".costmap.dot", std::move(cm_dot));
   std::string costmap_text = costmap_report(costmap, scene, &c->costmap_stats);
   std::string density_text;
@@ -498,26 +510,55 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     return res;
   }
   out.add(stem + ".rstrat", rt::write_table(*table));
-  out.add(stem + ".strategy.json", strategy_to_json(sol));
+  if (!out.stream(stem + ".strategy.json", [&](std::ostream& o) { write_strategy_json(sol, o); }, diags)) {
+    res.status = CompileResult::Status::OutputError;
+    return res;
+  }
   if (opts.abstraction_json) {
-    Diagnostics adiags;
-    auto aj = abstraction_to_json(*c->abstraction, adiags, opts.max_abstraction_json_states, opts.force_abstraction_json);
-    if (aj) {
-      out.add(stem + ".abstraction.json", std::move(*aj));
-    } else {
-      for (Diagnostic d : adiags.items()) {
-        d.severity = Severity::Warning;
-        d.hint = "`rsc compile --force-abstraction-json` writes it however large (CompileOptions::force_abstraction_json); "
-                 "`--no-abstraction-json` skips it";
-        diags.add(std::move(d));
+    // Streamed (its size grows with the states, 2 to 3 KB each), and left out by default
+    // above max_abstraction_json_states: the search stops there, so the check is cheap.
+    const Abstraction& abs = *c->abstraction;
+    const std::optional<std::vector<StateId>> states = reachable_states(
+        abs, opts.force_abstraction_json ? std::numeric_limits<std::uint64_t>::max() : opts.max_abstraction_json_states);
+    if (states) {
+      if (!out.stream(stem + ".abstraction.json", [&](std::ostream& o) { write_abstraction_json(abs, *states, o); },
+                      diags)) {
+        res.status = CompileResult::Status::OutputError;
+        return res;
       }
+    } else {
+      diags.note({stem + ".abstraction.json", 0, 0},
+                 "not written: more than " + std::to_string(opts.max_abstraction_json_states) +
+                     " abstract states are reachable, the limit for this listing of every state and action (2 to 3 KB "
+                     "a state)",
+                 "`rsc compile --force-abstraction-json` writes it however large (CompileOptions::force_abstraction_json); "
+                 "`--no-abstraction-json` leaves it out without this note");
     }
   }
   out.add(stem + ".dfa.json", dfa_to_json(*c->dfa));
-  std::string dfa_dot = dfa_to_dot(*c->dfa, scene.name + " task");
-  std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes);
+  // The automaton's picture: its readable guards and layout grow much faster than the
+  // automaton (256 states: 7 s for the DOT text, minutes for the layout), so above
+  // max_dfa_picture_states only NAME.dfa.json is written.
+  const bool dfa_picture = c->dfa->num_states <= opts.max_dfa_picture_states;
+  std::string dfa_dot = dfa_picture ? dfa_to_dot(*c->dfa, scene.name + " task") : std::string();
+  if (!dfa_picture)
+    diags.note({stem + ".dfa.dot", 0, 0},
+               std::string("not written, nor ") + stem + ".dfa.svg: the task automaton has " +
+                   std::to_string(c->dfa->num_states) + " states, more than the " +
+                   std::to_string(opts.max_dfa_picture_states) +
+                   " a picture is drawn for (its guards and layout would take longer than the compile)",
+               stem + ".dfa.json holds the automaton; `rsc dfa --scene " + path +
+                   " --format svg -o FILE` draws it however large");
+  bool strat_dot_cut = false;
+  std::string strat_dot = strategy_to_dot(sol, opts.max_dot_nodes, &strat_dot_cut);
+  if (strat_dot_cut)
+    diags.note({stem + ".strategy.dot", 0, 0},
+               "holds the first " + std::to_string(opts.max_dot_nodes) +
+                   " nodes of the reachable strategy graph (breadth-first from the start), as its `truncated` note "
+                   "node says",
+               stem + ".strategy.json holds every row; " + stem + ".strategy.svg draws the play tree");
   if (opts.svg) {
-    add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
+    if (dfa_picture) add_svg(out, stem + ".dfa.svg", dfa_dot, diags);
     // The picture is the play tree (nominal play, worst deviations, answers), which people
     // can follow; NAME.strategy.dot keeps the raw graph up to its cap, NAME.play.dot is the
     // picture's source.
@@ -532,7 +573,7 @@ CompileResult compile_scene(const std::string& path, const CompileOptions& opts,
     const std::optional<SceneSvgMotion> motion = nominal_motion(sol, *c->costmap, opts.scene_svg_step);
     out.add(stem + ".scene.svg", scene_to_svg(*c->world, motion ? &*motion : nullptr));
   }
-  out.add(stem + ".dfa.dot", std::move(dfa_dot));
+  if (dfa_picture) out.add(stem + ".dfa.dot", std::move(dfa_dot));
   out.add(stem + ".strategy.dot", std::move(strat_dot));
   res.stages.push_back({"emit", since(t_emit) - density_seconds, std::to_string(table->rows.size()) + " table rows, " +
                                                 std::to_string(table->paths.size()) + " witness paths"});
