@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
       const std::string bytes = rsc::rt::write_table(t);
       rsc_table* ct = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
       rsc_exec* ce = rsc_exec_create(ct, nullptr);
-      rsc_exec_options o;
+      rsc_exec_options o = RSC_EXEC_OPTIONS_INIT;
       rsc_exec_get_options(ce, &o);
       o.max_repeats = 1u << 30;
       rsc_exec_set_options(ce, &o);
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
           std::copy(obs[k].objects[i].xyz.begin(), obs[k].objects[i].xyz.end(), &poses[7 * (k * n + i)]);
           std::copy(obs[k].objects[i].quat.begin(), obs[k].objects[i].quat.end(), &poses[7 * (k * n + i) + 3]);
         }
-      rsc_decision d;
+      rsc_decision d = RSC_DECISION_INIT;
       rsc_exec_observe_continuous(ce, poses.data(), n, t.home.data(), t.dof, -1, -1, nullptr);
       rsc_exec_next(ce, &d);
       const long a0 = rsc::support::heap_allocations.load();

@@ -3,7 +3,7 @@
 # build (add_subdirectory(runtime)) and standalone (cmake -S runtime -B build-runtime).
 cmake_minimum_required(VERSION 3.20)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
-  project(rsc_runtime VERSION 0.1.0 LANGUAGES CXX)
+  project(rsc_runtime VERSION 0.2.0 LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   set(CMAKE_CXX_EXTENSIONS OFF)
@@ -16,7 +16,13 @@ else()
   set(RSC_RUNTIME_VERSION ${PROJECT_VERSION})
 endif()
 if(NOT RSC_RUNTIME_VERSION)
-  set(RSC_RUNTIME_VERSION 0.1.0)
+  set(RSC_RUNTIME_VERSION 0.2.0)
+endif()
+# One release number (semver, CHANGELOG.md): the package, rsc_version() and rsc_runtime.h.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/rsc_runtime.h _rsc_h_version REGEX "#define RSC_VERSION_STRING")
+if(NOT _rsc_h_version MATCHES "\"${RSC_RUNTIME_VERSION}\"")
+  message(FATAL_ERROR "rsc_runtime.h says ${_rsc_h_version}, the project version is ${RSC_RUNTIME_VERSION}: "
+                      "bump both (and CHANGELOG.md)")
 endif()
 
 add_library(rsc_runtime STATIC
@@ -30,6 +36,8 @@ target_include_directories(rsc_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(rsc_runtime PUBLIC cxx_std_20)
+set_source_files_properties(src/describe.cpp PROPERTIES
+  COMPILE_DEFINITIONS RSC_RUNTIME_VERSION_STRING="${RSC_RUNTIME_VERSION}")
 # A static C++ library linked by a C-only project (project(x LANGUAGES C)) needs the C++
 # standard library the C linker does not add: name it for non-C++ links (GCC: stdc++, m).
 set(_rsc_cxx_runtime "")

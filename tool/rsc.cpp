@@ -249,7 +249,7 @@ int main(int argc, char** argv) {
   CLI::App app{"rsc: compiles pick-and-place scenes and LTLf tasks into reactive strategies that finish the task\n"
                "within a budget against at most k human interferences (He et al., RA-L 2019)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "rsc 0.1.0");
+  app.set_version_flag("--version", "rsc 0.2.0");
 
   std::string check_path;
   auto* check = app.add_subcommand("check", "Validate a scene; print what it declares or every error in it");

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   rsc_error* err = NULL;
   rsc_table* t;
   rsc_exec* ex;
-  rsc_decision d;
+  rsc_decision d = RSC_DECISION_INIT;
   double poses[7 * MAX_OBJECTS], seen[7 * MAX_OBJECTS], joints[MAX_DOF];
   int32_t locs[MAX_OBJECTS];
   rsc_ee ee;
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     {
-      rsc_observation o;
+      rsc_observation o = RSC_OBSERVATION_INIT;
       rsc_exec_last_observation(ex, &o);
       if (o.human_moves > 0) printf("human moved %u object(s): now %s\n", o.human_moves, rsc_exec_state_name(ex));
     }

@@ -9,6 +9,13 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* The runtime's release (semver, CHANGELOG.md; docs/runtime.md "Versioning"): the header's
+ * and, from rsc_version(), the linked library's. */
+#define RSC_VERSION_MAJOR 0
+#define RSC_VERSION_MINOR 2
+#define RSC_VERSION_PATCH 0
+#define RSC_VERSION_STRING "0.2.0"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -46,7 +53,12 @@ enum {
   RSC_STATUS_NOT_GUARANTEED = 2,
   RSC_STATUS_NO_ACTION = 3,
   RSC_STATUS_NEEDS_PLANNING = 4, /* the table has no witness for this: plan (see plan_kind) */
-  RSC_STATUS_NO_PROGRESS = 5     /* the same decision over and over with no effect: stop */
+  RSC_STATUS_NO_PROGRESS = 5,    /* the same decision over and over with no effect: stop */
+  RSC_STATUS_EXECUTING = 6,      /* rsc_exec_tick: the action in progress, the arm on its motion */
+  RSC_STATUS_STALLED = 7,        /* rsc_exec_tick: the action stopped advancing (timeouts in s) */
+  RSC_STATUS_DIVERGED = 8,       /* rsc_exec_tick: the arm left the tube around the motion */
+  RSC_STATUS_NOT_OBSERVED = 9,   /* no observation accepted since create / reset */
+  RSC_STATUS_OBSERVATION_REFUSED = 10 /* the last observation was refused (reason) */
 };
 /* What to plan for RSC_STATUS_NEEDS_PLANNING (same values as rsc::rt::PlanKind). */
 enum { RSC_PLAN_NONE = 0, RSC_PLAN_TARGET = 1, RSC_PLAN_CONNECT = 2 };
@@ -65,10 +77,13 @@ typedef struct rsc_ee {
   uint32_t location;
 } rsc_ee;
 
-/* The executive's answer. `name` and `reason` stay valid until the next rsc_exec_next or
- * rsc_exec_free on the same executive. The witness path is read with rsc_exec_path_*
- * (valid while the executive lives, even after rsc_table_free). */
+/* The executive's answer. `name` and `reason` stay valid until the next rsc_exec_next,
+ * rsc_exec_tick or rsc_exec_free on the same executive. The witness path is read with
+ * rsc_exec_path_* (valid while the executive lives, even after rsc_table_free).
+ * Set `size` to sizeof(rsc_decision) before the call (RSC_DECISION_INIT): a library of a
+ * later release writes only the fields that fit, so structs of older headers keep working. */
 typedef struct rsc_decision {
+  size_t size;           /* in: sizeof(rsc_decision) of the caller's header */
   int32_t status;        /* RSC_STATUS_* */
   int32_t guaranteed;    /* 1 if the bound `value` holds */
   int32_t action_kind;   /* RSC_ACTION_* (meaningful when a row was chosen: row >= 0) */
@@ -86,17 +101,30 @@ typedef struct rsc_decision {
   double plan_pose[7];   /* RSC_PLAN_TARGET: the object's observed pose x y z qx qy qz qw */
   double start_gap;      /* RSC_PLAN_CONNECT: max-norm distance (rad) from the joints to the path's start */
   const double* plan_target; /* the wanted end configuration (dof doubles), NULL if it depends on the pose */
+  /* what the observations since the previous decision did */
+  int32_t confirmed;         /* 1: the previous decision's action was confirmed */
+  uint32_t new_human_moves;  /* human moves counted (included in human_moves) */
+  int32_t guarantee_voided;  /* 1: an unexplained change voided the guarantee (rsc_exec_void_reason) */
+  /* rsc_exec_tick: the action in progress */
+  double progress;       /* 0..1 along the motion (grab / drop: 0, 0.5 once the gripper changed) */
+  double elapsed;        /* s since the action's decision */
+  double tube_distance;  /* max-norm distance (rad) of the joints from the motion */
 } rsc_decision;
+#define RSC_DECISION_INIT {sizeof(rsc_decision)}
 
-/* What the last observation did. */
+/* What the last observation did (size: as rsc_decision). */
 typedef struct rsc_observation {
+  size_t size;                    /* in: sizeof(rsc_observation) */
   int32_t robot_action_confirmed; /* 1 if the pending action's successor was reached */
-  int32_t unexplained;            /* 1 if neither the robot nor a human move explains it */
+  int32_t unexplained;            /* 1 if an object change neither the robot nor a human move explains voided the guarantee */
   uint32_t human_moves;           /* human moves counted in this observation */
 } rsc_observation;
+#define RSC_OBSERVATION_INIT {sizeof(rsc_observation)}
 
-/* Settings of γ and the safeguards (rsc::rt::ExecutiveOptions; docs/runtime.md "Settings"). */
+/* Settings of γ and the safeguards (rsc::rt::ExecutiveOptions; docs/runtime.md "Settings").
+ * size: as rsc_decision (get: set it before the call; set: the size of the caller's struct). */
 typedef struct rsc_exec_options {
+  size_t size;                     /* sizeof(rsc_exec_options) */
   double position_hysteresis;      /* m */
   double angle_hysteresis;         /* rad */
   double joint_hysteresis;         /* rad, max-norm */
@@ -104,7 +132,20 @@ typedef struct rsc_exec_options {
   double grasp_angle_tolerance;    /* rad; INFINITY: never plan for a rotated object */
   uint32_t max_repeats;
   double grasp_position_tolerance; /* m */
+  double min_object_separation;    /* m: closer objects are refused */
+  double workspace_margin;         /* m: objects farther outside the places' box are refused */
+  double max_height_above_support; /* m: objects higher above the highest place are refused */
+  double tube_radius;              /* rad: rsc_exec_tick's tube around the motion */
+  double stall_timeout;            /* s */
+  double action_timeout;           /* s */
 } rsc_exec_options;
+#define RSC_EXEC_OPTIONS_INIT {sizeof(rsc_exec_options)}
+
+/* The linked library's release, e.g. "0.2.0" (compare with RSC_VERSION_STRING), and its
+ * parts; the .rstrat format version it reads. */
+const char* rsc_version(void);
+void rsc_version_numbers(int* major, int* minor, int* patch);
+uint32_t rsc_format_version(void);
 
 /* --- errors */
 int rsc_error_code(const rsc_error* err);
@@ -132,6 +173,10 @@ size_t rsc_table_dof(const rsc_table* t);
 const char* rsc_table_object_name(const rsc_table* t, size_t i);   /* NULL if out of range */
 const char* rsc_table_location_name(const rsc_table* t, size_t i);
 const char* rsc_table_grasp_name(const rsc_table* t, size_t i);
+/* Index of the object / location / grasp with this name, -1 if none (or NULL). */
+int32_t rsc_table_object_index(const rsc_table* t, const char* name);
+int32_t rsc_table_location_index(const rsc_table* t, const char* name);
+int32_t rsc_table_grasp_index(const rsc_table* t, const char* name);
 /* Witness path: number of waypoints and a pointer to waypoint w (dof doubles); 0 / NULL if out of range. */
 size_t rsc_table_num_paths(const rsc_table* t);
 size_t rsc_table_path_num_waypoints(const rsc_table* t, int32_t path);
@@ -161,9 +206,20 @@ int rsc_exec_observe_symbolic(rsc_exec* e, const int32_t* locs, size_t n, const 
  * the held object (-1 none) and its grasp (-1: the grasp of the robot's grab). */
 int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, const double* joints, size_t dof,
                                 int32_t held_object, int32_t held_grasp, rsc_error** err);
-/* The next action. Returns RSC_OK (out filled), RSC_ERR_INVALID_ARGUMENT (NULL argument)
- * or RSC_ERR_INTERNAL (out of memory; out is not filled). */
+/* The next action. Returns RSC_OK (out filled), RSC_ERR_INVALID_ARGUMENT (NULL argument,
+ * out->size too small) or RSC_ERR_INTERNAL (out of memory; out is not filled). */
 int rsc_exec_next(rsc_exec* e, rsc_decision* out);
+/* One control cycle (docs/runtime.md "The tick model"): the continuous observation (as
+ * rsc_exec_observe_continuous) taken at time t (s, monotonic) and the decision into out.
+ * Returns RSC_OK (also when the observation was refused: out->status says so,
+ * RSC_STATUS_OBSERVATION_REFUSED, and out->reason why), RSC_ERR_INVALID_ARGUMENT (NULL, a
+ * size other than the table's, out->size too small) or RSC_ERR_INTERNAL. No allocation. */
+int rsc_exec_tick(rsc_exec* e, const double* poses, size_t n, const double* joints, size_t dof, int32_t held_object,
+                  int32_t held_grasp, double t, rsc_decision* out);
+/* Why the guarantee is void ("" while it holds); valid until the next call on e. */
+const char* rsc_exec_void_reason(const rsc_exec* e);
+/* 1 once an observation was accepted since create / reset. */
+int rsc_exec_observed(const rsc_exec* e);
 /* The robot finished the last action: returns 1 if it was pending, 0 otherwise. */
 int rsc_exec_action_done(rsc_exec* e);
 uint32_t rsc_exec_human_moves(const rsc_exec* e);

@@ -101,6 +101,12 @@ py::dict decision_dict(const Decision& d) {
   o["human_moves"] = d.human_moves;
   o["q"] = d.q;
   o["reason"] = d.reason;
+  o["confirmed"] = d.confirmed;
+  o["new_human_moves"] = d.new_human_moves;
+  o["guarantee_voided"] = d.guarantee_voided;
+  o["progress"] = d.progress;
+  o["elapsed"] = d.elapsed;
+  o["tube_distance"] = d.tube_distance;
   py::dict plan;
   plan["kind"] = plan_name(d.plan.kind);
   plan["object"] = d.plan.object;
@@ -117,6 +123,8 @@ py::dict decision_dict(const Decision& d) {
 PYBIND11_MODULE(rsc_runtime, m) {
   m.doc() = "rsc runtime: run a compiled .rstrat strategy table in a controller (docs/runtime.md)";
   m.attr("format_version") = kFormatVersion;
+  m.attr("__version__") = runtime_version();
+  m.def("version", [] { return std::string(runtime_version()); }, "The runtime's release (semver, CHANGELOG.md)");
   m.def("fingerprint", [](const py::bytes& b) { return fingerprint(std::string_view(b)); },
         "FNV-1a 64 of bytes (the table's scene/robot fingerprints are this of the .rscene/URDF files)");
 
@@ -172,16 +180,25 @@ PYBIND11_MODULE(rsc_runtime, m) {
       })
       .def("initial_locations", [](const StrategyTable& t) { return t.states[t.initial_state].loc; },
            "Location code per object in the initial state (0..L-1 location, L Else)")
+      .def("object_index", [](const StrategyTable& t, const std::string& n) { return find_object(t, n); },
+           py::arg("name"), "Index of the object named so, or -1")
+      .def("location_index", [](const StrategyTable& t, const std::string& n) { return find_location(t, n); },
+           py::arg("name"), "Index of the location named so, or -1")
+      .def("grasp_index", [](const StrategyTable& t, const std::string& n) { return find_grasp(t, n); },
+           py::arg("name"), "Index of the grasp named so, or -1")
       .def("describe", [](const StrategyTable& t) { return describe_table(t); });
 
   py::class_<Executive>(m, "Executive", "Runs a table: observe, next, action_done")
       .def(py::init([](TablePtr t, double position_hysteresis, double angle_hysteresis, double joint_hysteresis,
-                       std::uint32_t max_repeats) {
+                       std::uint32_t max_repeats, double tube_radius, double stall_timeout, double action_timeout) {
              ExecutiveOptions o;
              o.position_hysteresis = position_hysteresis;
              o.angle_hysteresis = angle_hysteresis;
              o.joint_hysteresis = joint_hysteresis;
              o.max_repeats = max_repeats;
+             o.tube_radius = tube_radius;
+             o.stall_timeout = stall_timeout;
+             o.action_timeout = action_timeout;
              try {
                return std::make_unique<Executive>(std::shared_ptr<const StrategyTable>(std::move(t)), o);
              } catch (const std::invalid_argument& e) {
@@ -191,7 +208,10 @@ PYBIND11_MODULE(rsc_runtime, m) {
            py::arg("table"), py::arg("position_hysteresis") = ExecutiveOptions{}.position_hysteresis,
            py::arg("angle_hysteresis") = ExecutiveOptions{}.angle_hysteresis,
            py::arg("joint_hysteresis") = ExecutiveOptions{}.joint_hysteresis,
-           py::arg("max_repeats") = ExecutiveOptions{}.max_repeats)
+           py::arg("max_repeats") = ExecutiveOptions{}.max_repeats,
+           py::arg("tube_radius") = ExecutiveOptions{}.tube_radius,
+           py::arg("stall_timeout") = ExecutiveOptions{}.stall_timeout,
+           py::arg("action_timeout") = ExecutiveOptions{}.action_timeout)
       .def("reset", &Executive::reset)
       .def("observe", [](Executive& ex, const std::vector<std::vector<double>>& poses, const std::vector<double>& joints,
                          int held_object, int held_grasp) {
@@ -217,6 +237,19 @@ PYBIND11_MODULE(rsc_runtime, m) {
            },
            py::arg("locations"), py::arg("ee") = "home", py::arg("object") = 0, py::arg("grasp") = 0, py::arg("location") = 0)
       .def("next", [](Executive& ex) { return decision_dict(ex.next()); }, "The next decision, as a dict")
+      .def("tick", [](Executive& ex, const std::vector<std::vector<double>>& poses, const std::vector<double>& joints,
+                      double t, int held_object, int held_grasp) {
+             ContinuousObs o;
+             for (const auto& p : poses) o.objects.push_back(to_pose(p));
+             o.joints = joints;
+             o.held_object = held_object;
+             o.held_grasp = held_grasp;
+             return decision_dict(ex.tick(o, t));
+           },
+           py::arg("poses"), py::arg("joints"), py::arg("t"), py::arg("held_object") = -1, py::arg("held_grasp") = -1,
+           "One control cycle (docs/runtime.md \"The tick model\"): the observation at time t (s), the decision")
+      .def_property_readonly("void_reason", [](const Executive& ex) { return ex.void_reason(); })
+      .def_property_readonly("observed", &Executive::observed)
       .def("action_done", &Executive::action_done)
       .def_property_readonly("human_moves", &Executive::human_moves)
       .def_property_readonly("dfa_state", &Executive::dfa_state)

@@ -2,6 +2,7 @@
 #include "rsc_runtime.h"
 
 #include <cstddef>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <new>
@@ -66,6 +67,48 @@ rsc_table* load(rsc::rt::LoadResult&& r, rsc_error** err) noexcept {
 
 const char* name_at(const std::vector<std::string>& v, size_t i) { return i < v.size() ? v[i].c_str() : nullptr; }
 
+// Structs that grow carry their size first: the caller's (sizeof in its header). The
+// smallest accepted is this release's (the first with a size field); a later release copies
+// only the fields that fit the caller's size.
+template <class T>
+bool size_ok(const T* p) {
+  return p && p->size >= sizeof(T);
+}
+
+void fill(const rsc::rt::Decision& d, rsc_decision* out) {
+  rsc_decision o{};
+  o.size = out->size;
+  o.status = static_cast<int32_t>(d.status);
+  o.guaranteed = d.guaranteed ? 1 : 0;
+  o.action_kind = static_cast<int32_t>(d.action.kind);
+  o.object = d.action.object;
+  o.grasp = d.action.grasp;
+  o.location = d.action.location;
+  o.row = d.row;
+  o.path = d.path;
+  o.cost = d.cost;
+  o.value = d.value;
+  o.human_moves = d.human_moves;
+  o.q = d.q;
+  o.name = d.name.c_str();
+  o.reason = d.reason.c_str();
+  o.num_waypoints = d.motion.size();
+  o.plan_kind = static_cast<int32_t>(d.plan.kind);
+  for (int k = 0; k < 3; ++k) o.plan_pose[k] = d.plan.pose.xyz[static_cast<size_t>(k)];
+  for (int k = 0; k < 4; ++k) o.plan_pose[3 + k] = d.plan.pose.quat[static_cast<size_t>(k)];
+  o.start_gap = d.plan.start_gap;
+  o.plan_target = d.plan.target.empty() ? nullptr : d.plan.target.data();
+  o.confirmed = d.confirmed ? 1 : 0;
+  o.new_human_moves = d.new_human_moves;
+  o.guarantee_voided = d.guarantee_voided ? 1 : 0;
+  o.progress = d.progress;
+  o.elapsed = d.elapsed;
+  o.tube_distance = d.tube_distance;
+  std::memcpy(out, &o, sizeof o < out->size ? sizeof o : out->size);
+}
+
+int32_t index_or_none(int i) { return static_cast<int32_t>(i); }
+
 }  // namespace
 
 extern "C" {
@@ -86,9 +129,20 @@ const char* rsc_error_string(int code) {
 }
 
 const char* rsc_status_string(int status) {
-  if (status >= 0 && status <= static_cast<int>(rsc::rt::DecisionStatus::NoProgress)) return rsc::rt::to_string(static_cast<rsc::rt::DecisionStatus>(status));
+  if (status >= 0 && status <= static_cast<int>(rsc::rt::DecisionStatus::ObservationRefused))
+    return rsc::rt::to_string(static_cast<rsc::rt::DecisionStatus>(status));
   return "unknown status";
 }
+
+const char* rsc_version(void) { return rsc::rt::runtime_version(); }
+void rsc_version_numbers(int* major, int* minor, int* patch) {
+  int v[3] = {0, 0, 0};
+  std::sscanf(rsc::rt::runtime_version(), "%d.%d.%d", &v[0], &v[1], &v[2]);
+  if (major) *major = v[0];
+  if (minor) *minor = v[1];
+  if (patch) *patch = v[2];
+}
+uint32_t rsc_format_version(void) { return rsc::rt::kFormatVersion; }
 
 rsc_table* rsc_table_load(const char* path, rsc_error** err) {
   if (err) *err = nullptr;
@@ -128,6 +182,15 @@ size_t rsc_table_dof(const rsc_table* t) { return t ? t->t->dof : 0; }
 const char* rsc_table_object_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->objects, i) : nullptr; }
 const char* rsc_table_location_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->locations, i) : nullptr; }
 const char* rsc_table_grasp_name(const rsc_table* t, size_t i) { return t ? name_at(t->t->grasps, i) : nullptr; }
+int32_t rsc_table_object_index(const rsc_table* t, const char* name) {
+  return t && name ? index_or_none(rsc::rt::find_object(*t->t, name)) : -1;
+}
+int32_t rsc_table_location_index(const rsc_table* t, const char* name) {
+  return t && name ? index_or_none(rsc::rt::find_location(*t->t, name)) : -1;
+}
+int32_t rsc_table_grasp_index(const rsc_table* t, const char* name) {
+  return t && name ? index_or_none(rsc::rt::find_grasp(*t->t, name)) : -1;
+}
 
 size_t rsc_table_num_paths(const rsc_table* t) { return t ? t->t->paths.size() : 0; }
 size_t rsc_table_row_num_paths(const rsc_table* t, size_t row) {
@@ -250,34 +313,39 @@ int rsc_exec_observe_continuous(rsc_exec* e, const double* poses, size_t n, cons
 }
 
 int rsc_exec_next(rsc_exec* e, rsc_decision* out) {
-  if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
+  if (!e || !size_ok(out)) return RSC_ERR_INVALID_ARGUMENT;
   try {
-    const rsc::rt::Decision& d = e->ex.next();
-    out->status = static_cast<int32_t>(d.status);
-    out->guaranteed = d.guaranteed ? 1 : 0;
-    out->action_kind = static_cast<int32_t>(d.action.kind);
-    out->object = d.action.object;
-    out->grasp = d.action.grasp;
-    out->location = d.action.location;
-    out->row = d.row;
-    out->path = d.path;
-    out->cost = d.cost;
-    out->value = d.value;
-    out->human_moves = d.human_moves;
-    out->q = d.q;
-    out->name = d.name.c_str();
-    out->reason = d.reason.c_str();
-    out->num_waypoints = d.motion.size();
-    out->plan_kind = static_cast<int32_t>(d.plan.kind);
-    for (int k = 0; k < 3; ++k) out->plan_pose[k] = d.plan.pose.xyz[static_cast<size_t>(k)];
-    for (int k = 0; k < 4; ++k) out->plan_pose[3 + k] = d.plan.pose.quat[static_cast<size_t>(k)];
-    out->start_gap = d.plan.start_gap;
-    out->plan_target = d.plan.target.empty() ? nullptr : d.plan.target.data();
+    fill(e->ex.next(), out);
     return RSC_OK;
   } catch (...) {
     return RSC_ERR_INTERNAL;
   }
 }
+
+int rsc_exec_tick(rsc_exec* e, const double* poses, size_t n, const double* joints, size_t dof, int32_t held_object,
+                  int32_t held_grasp, double t, rsc_decision* out) {
+  if (!e || !size_ok(out) || (!poses && n > 0) || (!joints && dof > 0)) return RSC_ERR_INVALID_ARGUMENT;
+  const rsc::rt::StrategyTable& tab = e->ex.table();
+  if (n != tab.objects.size() || dof != tab.dof) return RSC_ERR_INVALID_ARGUMENT;
+  try {
+    rsc::rt::ContinuousObs& obs = e->obs;
+    obs.objects.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) obs.objects[i].xyz[k] = poses[7 * i + k];
+      for (int k = 0; k < 4; ++k) obs.objects[i].quat[k] = poses[7 * i + 3 + k];
+    }
+    obs.joints.assign(joints, joints + dof);
+    obs.held_object = held_object;
+    obs.held_grasp = held_grasp;
+    fill(e->ex.tick(obs, t), out);
+    return RSC_OK;
+  } catch (...) {
+    return RSC_ERR_INTERNAL;
+  }
+}
+
+const char* rsc_exec_void_reason(const rsc_exec* e) { return e ? e->ex.void_reason().c_str() : ""; }
+int rsc_exec_observed(const rsc_exec* e) { return e && e->ex.observed() ? 1 : 0; }
 
 int rsc_exec_action_done(rsc_exec* e) {
   if (!e) return 0;
@@ -293,7 +361,7 @@ uint32_t rsc_exec_dfa_state(const rsc_exec* e) { return e ? e->ex.dfa_state() : 
 int rsc_exec_guarantee_lost(const rsc_exec* e) { return e && e->ex.guarantee_lost() ? 1 : 0; }
 
 int rsc_exec_last_observation(const rsc_exec* e, rsc_observation* out) {
-  if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
+  if (!e || !size_ok(out)) return RSC_ERR_INVALID_ARGUMENT;
   const rsc::rt::ObserveResult& r = e->ex.last_observation();
   out->robot_action_confirmed = r.ok && r.robot_action_confirmed ? 1 : 0;
   out->unexplained = r.ok && r.unexplained ? 1 : 0;
@@ -331,20 +399,29 @@ const double* rsc_exec_path_waypoint(const rsc_exec* e, int32_t path, size_t w) 
 }
 
 int rsc_exec_get_options(const rsc_exec* e, rsc_exec_options* out) {
-  if (!e || !out) return RSC_ERR_INVALID_ARGUMENT;
+  if (!e || !size_ok(out)) return RSC_ERR_INVALID_ARGUMENT;
   const rsc::rt::ExecutiveOptions& o = e->ex.options();
-  out->position_hysteresis = o.position_hysteresis;
-  out->angle_hysteresis = o.angle_hysteresis;
-  out->joint_hysteresis = o.joint_hysteresis;
-  out->quaternion_norm_tolerance = o.quaternion_norm_tolerance;
-  out->grasp_angle_tolerance = o.grasp_angle_tolerance;
-  out->max_repeats = o.max_repeats;
-  out->grasp_position_tolerance = o.grasp_position_tolerance;
+  rsc_exec_options c{};
+  c.size = out->size;
+  c.position_hysteresis = o.position_hysteresis;
+  c.angle_hysteresis = o.angle_hysteresis;
+  c.joint_hysteresis = o.joint_hysteresis;
+  c.quaternion_norm_tolerance = o.quaternion_norm_tolerance;
+  c.grasp_angle_tolerance = o.grasp_angle_tolerance;
+  c.max_repeats = o.max_repeats;
+  c.grasp_position_tolerance = o.grasp_position_tolerance;
+  c.min_object_separation = o.min_object_separation;
+  c.workspace_margin = o.workspace_margin;
+  c.max_height_above_support = o.max_height_above_support;
+  c.tube_radius = o.tube_radius;
+  c.stall_timeout = o.stall_timeout;
+  c.action_timeout = o.action_timeout;
+  std::memcpy(out, &c, sizeof c < out->size ? sizeof c : out->size);
   return RSC_OK;
 }
 
 int rsc_exec_set_options(rsc_exec* e, const rsc_exec_options* in) {
-  if (!e || !in) return RSC_ERR_INVALID_ARGUMENT;
+  if (!e || !size_ok(in)) return RSC_ERR_INVALID_ARGUMENT;
   rsc::rt::ExecutiveOptions o;
   o.position_hysteresis = in->position_hysteresis;
   o.angle_hysteresis = in->angle_hysteresis;
@@ -353,6 +430,12 @@ int rsc_exec_set_options(rsc_exec* e, const rsc_exec_options* in) {
   o.grasp_angle_tolerance = in->grasp_angle_tolerance;
   o.max_repeats = in->max_repeats;
   o.grasp_position_tolerance = in->grasp_position_tolerance;
+  o.min_object_separation = in->min_object_separation;
+  o.workspace_margin = in->workspace_margin;
+  o.max_height_above_support = in->max_height_above_support;
+  o.tube_radius = in->tube_radius;
+  o.stall_timeout = in->stall_timeout;
+  o.action_timeout = in->action_timeout;
   return e->ex.set_options(o) ? RSC_OK : RSC_ERR_INVALID_ARGUMENT;
 }
 

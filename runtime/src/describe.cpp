@@ -104,4 +104,21 @@ std::string describe_table(const StrategyTable& t) {
   return s;
 }
 
+namespace {
+int index_of(const std::vector<std::string>& v, std::string_view name) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (v[i] == name) return static_cast<int>(i);
+  return -1;
+}
+}  // namespace
+
+int find_object(const StrategyTable& t, std::string_view name) { return index_of(t.objects, name); }
+int find_location(const StrategyTable& t, std::string_view name) { return index_of(t.locations, name); }
+int find_grasp(const StrategyTable& t, std::string_view name) { return index_of(t.grasps, name); }
+
+#ifndef RSC_RUNTIME_VERSION_STRING
+#error "RSC_RUNTIME_VERSION_STRING is set by runtime/CMakeLists.txt"
+#endif
+const char* runtime_version() { return RSC_RUNTIME_VERSION_STRING; }
+
 }  // namespace rsc::rt

@@ -53,6 +53,11 @@ const char* to_string(DecisionStatus s) {
     case DecisionStatus::NoAction: return "no action";
     case DecisionStatus::NeedsPlanning: return "needs planning";
     case DecisionStatus::NoProgress: return "no progress";
+    case DecisionStatus::Executing: return "executing";
+    case DecisionStatus::Stalled: return "stalled";
+    case DecisionStatus::Diverged: return "diverged";
+    case DecisionStatus::NotObserved: return "not observed";
+    case DecisionStatus::ObservationRefused: return "observation refused";
   }
   return "?";
 }
@@ -68,12 +73,31 @@ std::shared_ptr<const StrategyTable> checked(std::shared_ptr<const StrategyTable
 bool options_valid(const ExecutiveOptions& o) {
   auto ok = [](double d) { return d >= 0; };  // false for NaN
   return ok(o.position_hysteresis) && ok(o.angle_hysteresis) && ok(o.joint_hysteresis) &&
-         ok(o.quaternion_norm_tolerance) && ok(o.grasp_angle_tolerance) && ok(o.grasp_position_tolerance);
+         ok(o.quaternion_norm_tolerance) && ok(o.grasp_angle_tolerance) && ok(o.grasp_position_tolerance) &&
+         ok(o.min_object_separation) && ok(o.workspace_margin) && ok(o.max_height_above_support) &&
+         ok(o.tube_radius) && ok(o.stall_timeout) && ok(o.action_timeout);
 }
 std::string fmt(double d) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", d);
   return buf;
+}
+// Appends to a string with reserved capacity without building temporaries (the hot paths
+// allocate nothing while the text fits the capacity reserved in init()).
+void put(std::string& s, const char* c) { s.append(c); }
+void put(std::string& s, const std::string& c) { s.append(c); }
+void put_num(std::string& s, double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", d);
+  s.append(buf);
+}
+void put_uint(std::string& s, unsigned long long u) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%llu", u);
+  s.append(buf);
+}
+void sep(std::string& s) {
+  if (!s.empty()) s.append("; ");
 }
 // Full rotation angle between two unit quaternions, in [0, pi].
 double rotation_angle(const std::array<double, 4>& a, const std::array<double, 4>& b) {
@@ -111,7 +135,7 @@ bool Executive::set_options(const ExecutiveOptions& options) {
 }
 
 // Max-norm joint distance; a continuous joint's difference is taken modulo 2π.
-double Executive::jdist(const std::vector<double>& a, const std::vector<double>& b) const {
+double Executive::jdist(std::span<const double> a, std::span<const double> b) const {
   double d = 0;
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
     double x = std::fabs(a[i] - b[i]);
@@ -122,6 +146,9 @@ double Executive::jdist(const std::vector<double>& a, const std::vector<double>&
     d = std::max(d, x);
   }
   return d;
+}
+double Executive::jdist(const std::vector<double>& a, const std::vector<double>& b) const {
+  return jdist(std::span<const double>(a), std::span<const double>(b));
 }
 
 std::optional<std::vector<std::uint32_t>> Executive::joint_order(const std::vector<std::string>& names,
@@ -159,22 +186,46 @@ void Executive::init() {
   for (const auto& e : t_->dfa.edges)
     if (e.src < t_->dfa.num_states) ++edge_begin_[e.src + 1];
   for (std::size_t q = 0; q < t_->dfa.num_states; ++q) edge_begin_[q + 1] += edge_begin_[q];
+  rows_by_q_.assign(t_->dfa.num_states, {});
+  for (std::size_t i = 0; i < t_->rows.size(); ++i)
+    if (t_->rows[i].q < rows_by_q_.size()) rows_by_q_[t_->rows[i].q].push_back(static_cast<std::uint32_t>(i));
   row_names_.reserve(t_->rows.size());
   std::size_t longest = 0;
   for (const Row& r : t_->rows) {
     row_names_.push_back(action_name(*t_, r.action));
     longest = std::max(longest, row_names_.back().size());
   }
-  // Scratch space sized once: the steady state allocates nothing.
+  // The box of the places an object can stand on (plausibility of observations).
+  ws_lo_ = {kInf, kInf, kInf};
+  ws_hi_ = {-kInf, -kInf, -kInf};
+  auto grow = [&](const PlaceGeom& g) {
+    for (int k = 0; k < 3; ++k) {
+      ws_lo_[k] = std::min(ws_lo_[k], g.xyz[k]);
+      ws_hi_[k] = std::max(ws_hi_[k], g.xyz[k]);
+    }
+  };
+  for (const PlaceGeom& g : t_->location_geom) grow(g);
+  for (const PlaceGeom& g : t_->else_samples) grow(g);
+  // Scratch space sized once: the hot paths allocate nothing.
   decision_.name.reserve(longest);
-  decision_.reason.reserve(256);
-  obs_result_.error.reserve(128);
-  scratch_.loc.reserve(n_);
-  obs_result_.state.loc.reserve(n_);
-  last_state_.loc.reserve(n_);
+  decision_.reason.reserve(1024);
+  obs_result_.error.reserve(256);
+  refused_why_.reserve(256);
+  void_reason_.reserve(256);
+  for (AbstractState* v : {&scratch_, &scratch2_, &expected_, &after_, &target_, &near_state_, &last_state_,
+                           &obs_result_.state})
+    v->loc.reserve(n_);
+  moved_.reserve(n_ + 1);
+  moved1_.reserve(n_ + 1);
+  todo_.reserve(n_ + 1);
   owner_.resize(L_);
   owner_d_.resize(L_);
   joints_.reserve(t_->dof);
+  rest_joints_.reserve(t_->dof);
+  active_reason_.reserve(1024);
+  std::size_t longest_path = 1;
+  for (const WitnessPath& p : t_->paths) longest_path = std::max(longest_path, p.waypoints.size());
+  cum_len_.reserve(longest_path);
   poses_.reserve(n_);
   reset();
 }
@@ -182,7 +233,16 @@ void Executive::init() {
 void Executive::reset() {
   moves_ = 0;
   lost_ = false;
+  observed_ = refused_ = false;
+  refused_why_.clear();
+  void_reason_.clear();
+  since_confirmed_ = since_voided_ = false;
+  since_moves_ = 0;
+  active_ = Active{};
+  last_t_ = -kInf;
+  near_row_ = -2;
   pending_.reset();
+  pending_motion_ = {};
   joints_.clear();
   poses_.clear();
   last_row_ = -1;
@@ -191,7 +251,7 @@ void Executive::reset() {
   if (t_->initial_state < t_->states.size()) cur_ = t_->states[t_->initial_state];
   bool matched = true;
   q_ = step(t_->dfa.initial, letter(cur_), &matched);
-  if (!matched) lost_ = true;
+  if (!matched) void_guarantee("the DFA has no edge for the initial state's letter", ~0u);
 }
 
 std::uint64_t Executive::letter(const AbstractState& v) const {
@@ -223,9 +283,9 @@ std::uint32_t Executive::step(std::uint32_t q, std::uint64_t letter, bool* match
   return q;
 }
 
-std::optional<AbstractState> Executive::apply(const AbstractState& v, const Action& a) const {
-  if (!detail_action_enabled(*t_, v, a)) return std::nullopt;
-  AbstractState w = v;
+bool Executive::apply_into(const AbstractState& v, const Action& a, AbstractState& w) const {
+  if (!detail_action_enabled(*t_, v, a)) return false;
+  w = v;
   switch (a.kind) {
     case ActionKind::Transit: w.ee = Ee::at(a.object, a.grasp); break;
     case ActionKind::Grab: {
@@ -240,6 +300,12 @@ std::optional<AbstractState> Executive::apply(const AbstractState& v, const Acti
       w.ee = Ee::at(a.object, a.grasp);
       break;
   }
+  return true;
+}
+
+std::optional<AbstractState> Executive::apply(const AbstractState& v, const Action& a) const {
+  AbstractState w;
+  if (!apply_into(v, a, w)) return std::nullopt;
   return w;
 }
 
@@ -250,29 +316,53 @@ int Executive::state_index(const AbstractState& v) const {
   return static_cast<int>(it->second);
 }
 
+void Executive::void_guarantee(const char* what, std::uint32_t object) {
+  if (!lost_) {
+    void_reason_.clear();
+    if (object < n_) {
+      put(void_reason_, "object ");
+      put(void_reason_, t_->objects[object]);
+      put(void_reason_, " ");
+    }
+    put(void_reason_, what);
+    put(void_reason_, ": the game has no such change, the guarantee is void from here on");
+  }
+  lost_ = true;
+  since_voided_ = true;
+}
+
 void Executive::feed(const AbstractState& v) {
   cur_ = v;
   bool matched = true;
   q_ = step(q_, letter(v), &matched);
-  if (!matched) lost_ = true;
+  if (!matched) void_guarantee("the DFA had no edge for an observed letter", ~0u);
 }
 
-
-const ObserveResult& Executive::observe_symbolic(const std::vector<int>& object_locs, EeObs ee) {
+const ObserveResult& Executive::refuse(const char* prefix, const std::string* why) {
   ObserveResult& r = obs_result_;
   r.ok = false;
   r.robot_action_confirmed = r.unexplained = false;
   r.human_moves = 0;
+  if (prefix) {
+    r.error = prefix;
+    if (why) r.error += *why;
+  }
+  refused_ = true;
+  refused_why_ = r.error;
+  return r;
+}
+
+const ObserveResult& Executive::observe_symbolic(const std::vector<int>& object_locs, EeObs ee) {
   if (object_locs.size() != n_) {
-    r.error = "expected " + std::to_string(n_) + " object locations, got " + std::to_string(object_locs.size());
-    return r;
+    const std::string m = "expected " + std::to_string(n_) + " object locations, got " + std::to_string(object_locs.size());
+    return refuse(m.c_str(), nullptr);
   }
   scratch_.ee = ee;
   scratch_.loc.clear();
   for (int l : object_locs) {
     if (l < 0 || static_cast<std::uint64_t>(l) >= std::uint64_t{L_} + 1 + G_) {
-      r.error = "object location code " + std::to_string(l) + " out of range 0.." + std::to_string(L_ + G_);
-      return r;
+      const std::string m = "object location code " + std::to_string(l) + " out of range 0.." + std::to_string(L_ + G_);
+      return refuse(m.c_str(), nullptr);
     }
     scratch_.loc.push_back(static_cast<std::uint32_t>(l));
   }
@@ -280,80 +370,61 @@ const ObserveResult& Executive::observe_symbolic(const std::vector<int>& object_
 }
 
 const ObserveResult& Executive::observe_state(const AbstractState& v) {
-  ObserveResult& r = obs_result_;
   std::string why;
-  if (!detail_state_valid(*t_, v, &why)) {
-    r.ok = false;
-    r.robot_action_confirmed = r.unexplained = false;
-    r.human_moves = 0;
-    r.error = "invalid abstract state: " + why;
-    return r;
-  }
+  if (!detail_state_valid(*t_, v, &why)) return refuse("invalid abstract state: ", &why);
   joints_.clear();
   poses_.clear();
   return observe(v);
 }
 
 const ObserveResult& Executive::observe_continuous(const ContinuousObs& obs) {
-  ObserveResult& r = obs_result_;
-  r.ok = false;
-  r.robot_action_confirmed = r.unexplained = false;
-  r.human_moves = 0;
   // γ gives valid states by construction (one object per location, one in the hand).
-  if (!classify_into(obs, scratch_, &r.error)) return r;
+  if (!gamma(obs, scratch_, &obs_result_.error, owner_, owner_d_)) return refuse(nullptr, nullptr);
   joints_ = obs.joints;
   poses_ = obs.objects;
   return observe(scratch_);
 }
 
 const ObserveResult& Executive::observe_continuous(const ContinuousObs& obs, EeObs ee) {
-  ObserveResult& r = obs_result_;
-  r.ok = false;
-  r.robot_action_confirmed = r.unexplained = false;
-  r.human_moves = 0;
-  if (!classify_into(obs, scratch_, &r.error)) return r;
+  if (!gamma(obs, scratch_, &obs_result_.error, owner_, owner_d_)) return refuse(nullptr, nullptr);
   scratch_.ee = ee;
   std::string why;
-  if (!detail_state_valid(*t_, scratch_, &why)) {
-    r.error = "invalid abstract state with the given end-effector: " + why;
-    return r;
-  }
+  if (!detail_state_valid(*t_, scratch_, &why)) return refuse("invalid abstract state with the given end-effector: ", &why);
   joints_ = obs.joints;
   poses_ = obs.objects;
   return observe(scratch_);
 }
 
-// The state after `b` by the human moves that explain the object changes towards `v`, the
-// moved objects, and how many differences remain unexplained (docs/semantics.md "Human actions":
-// objects move only between L and ELSE, never in or out of the hand).
+// The state after `b` by the human moves that explain the object changes towards `v` (into
+// `after`), the moved objects (into `moved`), and how many differences remain unexplained
+// (docs/semantics.md "Human actions": objects move only between L and ELSE, never in or out
+// of the hand). No allocation once the scratch vectors have their capacity.
 namespace {
-struct Explanation {
-  std::vector<std::uint32_t> moved;
+int explain(const AbstractState& b, const AbstractState& v, std::uint32_t L, AbstractState& after,
+            std::vector<std::uint32_t>& moved) {
   int unexplained = 0;
-};
-Explanation explain(const AbstractState& b, const AbstractState& v, std::uint32_t L) {
-  Explanation e;
-  AbstractState after = b;
+  moved.clear();
+  after = b;
   for (std::uint32_t i = 0; i < b.loc.size(); ++i) {
     if (b.loc[i] == v.loc[i]) continue;
     if (b.loc[i] <= L && v.loc[i] <= L) {
-      e.moved.push_back(i);
+      moved.push_back(i);
       after.loc[i] = v.loc[i];
       after.ee = ee_after_move(after.ee, i, b.loc[i]);
     } else {
-      ++e.unexplained;
+      ++unexplained;
     }
   }
   // The hand was at the pre-grasp of an object in ELSE that is still in ELSE but the hand
   // now hovers there aligned with nothing: the human moved it within ELSE (one move).
   if (after.ee.kind == EeKind::At && v.ee == Ee::hover(L, after.ee.grasp) && after.ee.object < b.loc.size() &&
       b.loc[after.ee.object] == L && v.loc[after.ee.object] == L) {
-    e.moved.push_back(after.ee.object);
-    std::sort(e.moved.begin(), e.moved.end());
+    moved.push_back(after.ee.object);
+    std::sort(moved.begin(), moved.end());
     after.ee = ee_after_move(after.ee, after.ee.object, L);
   }
-  if (after.ee != v.ee) ++e.unexplained;
-  return e;
+  if (after.ee != v.ee) ++unexplained;
+  return unexplained;
 }
 }  // namespace
 
@@ -364,72 +435,80 @@ const ObserveResult& Executive::observe(const AbstractState& v) {
   r.robot_action_confirmed = r.unexplained = false;
   r.human_moves = 0;
   r.state = v;
+  observed_ = true;
+  refused_ = false;
   observed_since_next_ = true;
   if (v == cur_) return r;  // nothing happened (the robot has not finished, the human passed)
 
-  std::optional<AbstractState> expected;
-  if (pending_) expected = apply(cur_, *pending_);
-  Explanation e0 = explain(cur_, v, L_);
+  const bool have_expected = pending_ && apply_into(cur_, *pending_, expected_);
+  const int u0 = explain(cur_, v, L_, after_, moved_);
   bool robot = false;
-  Explanation e = e0;
-  if (expected) {
-    Explanation e1 = explain(*expected, v, L_);
+  if (have_expected) {
+    const int u1 = explain(expected_, v, L_, scratch2_, moved1_);
     // Prefer "the robot has not acted yet" on ties: a hand seen between two configurations
     // does not confirm the action.
-    if (std::pair(e1.unexplained, e1.moved.size()) < std::pair(e0.unexplained, e0.moved.size())) {
+    if (std::pair(u1, moved1_.size()) < std::pair(u0, moved_.size())) {
       robot = true;
-      e = std::move(e1);
+      moved_.swap(moved1_);
     }
   }
   if (robot) {
-    feed(*expected);
+    feed(expected_);
     pending_.reset();
     r.robot_action_confirmed = true;
   }
   // Human moves one at a time, in object order, deferring a move whose target is still
   // occupied (e.g. two objects swapped); each intermediate state is a letter of the trace.
-  std::vector<std::uint32_t> todo = e.moved;
-  while (!todo.empty()) {
+  todo_ = moved_;
+  while (!todo_.empty()) {
     bool progress = false;
-    for (std::size_t k = 0; k < todo.size(); ++k) {
-      const std::uint32_t i = todo[k];
+    for (std::size_t k = 0; k < todo_.size(); ++k) {
+      const std::uint32_t i = todo_[k];
       const std::uint32_t target = v.loc[i];
       bool occupied = false;
       if (target < L_)
         for (std::uint32_t j = 0; j < n_; ++j) occupied = occupied || (j != i && cur_.loc[j] == target);
       if (occupied) continue;
-      AbstractState w = cur_;
-      w.loc[i] = target;
-      w.ee = ee_after_move(w.ee, i, cur_.loc[i]);
-      feed(w);
+      scratch2_ = cur_;
+      scratch2_.loc[i] = target;
+      scratch2_.ee = ee_after_move(scratch2_.ee, i, cur_.loc[i]);
+      feed(scratch2_);
       ++moves_;
       ++r.human_moves;
-      todo.erase(todo.begin() + static_cast<std::ptrdiff_t>(k));
+      todo_.erase(todo_.begin() + static_cast<std::ptrdiff_t>(k));
       progress = true;
       break;
     }
     if (!progress) {  // a cycle of moves through occupied places: count them, one letter
-      AbstractState w = cur_;
-      for (std::uint32_t i : todo) {
-        w.ee = ee_after_move(w.ee, i, w.loc[i]);
-        w.loc[i] = v.loc[i];
+      scratch2_ = cur_;
+      for (std::uint32_t i : todo_) {
+        scratch2_.ee = ee_after_move(scratch2_.ee, i, scratch2_.loc[i]);
+        scratch2_.loc[i] = v.loc[i];
         ++moves_;
         ++r.human_moves;
       }
-      todo.clear();
-      if (w.ee != v.ee || !detail_state_valid(*t_, w, nullptr)) w = v;
-      feed(w);
+      todo_.clear();
+      if (scratch2_.ee != v.ee || !detail_state_valid(*t_, scratch2_, nullptr)) scratch2_ = v;
+      feed(scratch2_);
     }
   }
   if (cur_ != v) {
-    r.unexplained = true;
-    // Only the hand's abstract value differs: no new label, no letter. Objects entering or
-    // leaving the hand without grab/drop change the label: read it.
+    // What is left: objects entering or leaving the hand without grab / drop (no move of
+    // the game: the guarantee is void), or the hand somewhere the action did not lead (the
+    // robot's own doing: the row of the new state still holds its bound).
+    for (std::uint32_t i = 0; i < n_; ++i) {
+      if (cur_.loc[i] == v.loc[i]) continue;
+      r.unexplained = true;
+      void_guarantee(v.loc[i] > L_ ? "entered the hand without a grab" : "left the hand without a drop", i);
+      break;
+    }
     if (letter(cur_) != letter(v)) feed(v);
     else cur_ = v;
   }
-  if (pending_ && !apply(cur_, *pending_)) pending_.reset();
+  if (pending_ && !apply_into(cur_, *pending_, expected_)) pending_.reset();
   if (r.robot_action_confirmed || (r.human_moves > 0 && !guarantee_lost())) progress_since_next_ = true;
+  since_confirmed_ = since_confirmed_ || r.robot_action_confirmed;
+  since_moves_ += r.human_moves;
   return r;
 }
 
@@ -440,6 +519,13 @@ std::optional<AbstractState> Executive::classify(const ContinuousObs& obs, std::
 }
 
 bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::string* error) const {
+  std::vector<int> owner(L_);  // local: classify may run on another thread than observe
+  std::vector<double> owner_d(L_);
+  return gamma(obs, v, error, owner, owner_d);
+}
+
+bool Executive::gamma(const ContinuousObs& obs, AbstractState& v, std::string* error, std::vector<int>& owner_,
+                      std::vector<double>& owner_d_) const {
   auto fail = [&](std::string m) {
     if (error) *error = std::move(m);
     return false;
@@ -476,6 +562,31 @@ bool Executive::classify_into(const ContinuousObs& obs, AbstractState& v, std::s
     if (!(std::fabs(nq - 1.0) <= opt_.quaternion_norm_tolerance))
       return fail("object " + t.objects[i] + ": quaternion norm " + fmt(nq) +
                   " is not 1 (a zero quaternion is what a perception system that is not ready gives)");
+  }
+  // Physically impossible observations (docs/runtime.md "Refused observations").
+  const bool have_box = ws_lo_[0] <= ws_hi_[0];
+  for (std::uint32_t i = 0; i < n_ && have_box; ++i) {
+    if (static_cast<int>(i) == obs.held_object) continue;
+    const auto& p = obs.objects[i].xyz;
+    if (p[2] > ws_hi_[2] + opt_.max_height_above_support)
+      return fail("object " + t.objects[i] + " is seen " + fmt(p[2] - ws_hi_[2]) +
+                  " m above the highest place it could stand on (max_height_above_support " +
+                  fmt(opt_.max_height_above_support) + " m): a perception error, or the object is being carried " +
+                  "(observe again when it is put down)");
+    double out = 0;
+    for (int k = 0; k < 3; ++k) out = std::max({out, ws_lo_[k] - p[k], p[k] - ws_hi_[k]});
+    if (out > opt_.workspace_margin)
+      return fail("object " + t.objects[i] + " is seen " + fmt(out) +
+                  " m outside the box of the table's locations and Else samples (workspace_margin " +
+                  fmt(opt_.workspace_margin) + " m): a perception error (wrong frame or units?)");
+    for (std::uint32_t j = i + 1; j < n_; ++j) {
+      if (static_cast<int>(j) == obs.held_object) continue;
+      const double d = dist3(p, obs.objects[j].xyz);
+      if (d < opt_.min_object_separation)
+        return fail("objects " + t.objects[i] + " and " + t.objects[j] + " are seen " + fmt(d) +
+                    " m apart (min_object_separation " + fmt(opt_.min_object_separation) +
+                    " m): two objects cannot stand in one place; a perception error (one object seen twice?)");
+    }
   }
   const bool have_cur = cur_.loc.size() == n_;
 
@@ -565,6 +676,7 @@ const GraspConfig* find_config(const StrategyTable& t, std::uint32_t p, std::uin
   }
   return any;
 }
+
 }  // namespace
 
 // The witness of row r for this situation (docs/runtime.md "Motions"): it must end at the
@@ -590,11 +702,13 @@ void Executive::choose_motion(const Row& r, Decision& d) {
   if (a.object < poses_.size()) plan.pose = poses_[a.object];
   auto need_target = [&](const char* why) {
     plan.kind = PlanKind::Target;
-    d.reason = t.objects[a.object];
-    d.reason += why;
+    sep(d.reason);
+    put(d.reason, t.objects[a.object]);
+    put(d.reason, why);
   };
   switch (a.kind) {
     case ActionKind::Transit: {
+      if (a.object >= poses_.size()) break;  // poses unknown (after action_done): any witness to the row's target
       const std::uint32_t code = cur_.loc[a.object];
       const ObjPose& pose = poses_[a.object];
       std::uint32_t p = code;
@@ -626,7 +740,8 @@ void Executive::choose_motion(const Row& r, Decision& d) {
       plan.kind = PlanKind::Connect;
       plan.target = target->q;
       plan.start_gap = jdist(joints_, target->q);
-      d.reason = "the row has no witness motion: plan one to the target configuration";
+      sep(d.reason);
+      put(d.reason, "the row has no witness motion: plan one to the target configuration");
     }
     return;
   }
@@ -642,10 +757,15 @@ void Executive::choose_motion(const Row& r, Decision& d) {
   if (target) plan.target = target->q;
   if (best < 0) {
     plan.kind = PlanKind::Target;
-    d.reason = "no witness motion of the row ends at the target configuration (";
-    d.reason += target && target->position >= L_ ? "Else sample " + std::to_string(target->position - L_)
-                                                 : "a location";
-    d.reason += "): plan a motion to plan.target";
+    sep(d.reason);
+    put(d.reason, "no witness motion of the row ends at the target configuration (");
+    if (target && target->position >= L_) {
+      put(d.reason, "Else sample ");
+      put_uint(d.reason, target->position - L_);
+    } else {
+      put(d.reason, "a location");
+    }
+    put(d.reason, "): plan a motion to plan.target");
     return;
   }
   d.path = best;
@@ -653,31 +773,123 @@ void Executive::choose_motion(const Row& r, Decision& d) {
   if (best_gap > t.joint_tolerance + opt_.joint_hysteresis) {
     plan.kind = PlanKind::Connect;
     plan.start_gap = best_gap;
-    d.reason = "the arm is " + fmt(best_gap) + " rad (max-norm) from the start of the witness motion (joint_tolerance " +
-               fmt(t.joint_tolerance) + "): plan a connecting motion to its start";
+    sep(d.reason);
+    put(d.reason, "the arm is ");
+    put_num(d.reason, best_gap);
+    put(d.reason, " rad (max-norm) from the start of the witness motion (joint_tolerance ");
+    put_num(d.reason, t.joint_tolerance);
+    put(d.reason, " + joint_hysteresis ");
+    put_num(d.reason, opt_.joint_hysteresis);
+    put(d.reason, "): plan a connecting motion to its start");
   }
 }
 
-// When the hand counts as ELSE but is near a configuration of the table, say so: it is the
-// usual reason for an unexpected row (e.g. the arm started just outside joint_tolerance).
+// When the hand counts as ELSE, say how far the joints are from the configurations γ could
+// have recognised — only those: with the hand empty home and the pre-grasps, holding the
+// pre-places of its grasp at locations (an object picked from Else is held at ELSE by the
+// game wherever the arm is: nothing to explain). Never "outside" a tolerance it is within.
 void Executive::explain_else_hand(Decision& d) const {
   const StrategyTable& t = *t_;
   if (cur_.ee.kind != EeKind::Else || joints_.empty() || t.dof == 0) return;
-  double best = jdist(joints_, t.home);
+  int held = -1;
+  for (std::uint32_t i = 0; i < n_; ++i)
+    if (cur_.loc[i] > L_) held = static_cast<int>(i);
+  double best = kInf;
   const char* what = "home";
-  for (const GraspConfig& c : t.grasp_configs)
-    if (const double dd = jdist(joints_, c.q); dd < best) best = dd, what = "a pre-grasp configuration";
+  const GraspConfig* cfg = nullptr;
+  if (held < 0) {
+    best = jdist(joints_, t.home);
+    for (const GraspConfig& c : t.grasp_configs)
+      if (const double dd = jdist(joints_, c.q); dd < best) best = dd, what = "a pre-grasp configuration", cfg = &c;
+  } else {
+    const std::uint32_t g = cur_.loc[static_cast<std::size_t>(held)] - L_ - 1;
+    for (const GraspConfig& c : t.grasp_configs) {
+      if (c.position >= L_ || c.grasp != g || (c.object != kAnyObject && c.object != static_cast<std::uint32_t>(held)))
+        continue;
+      if (const double dd = jdist(joints_, c.q); dd < best) best = dd, what = "the pre-place of ", cfg = &c;
+    }
+    if (!cfg) return;
+  }
   if (best > 10 * std::max(t.joint_tolerance, 0.01)) return;
-  if (!d.reason.empty()) d.reason += "; ";
-  d.reason += "the hand counts as ELSE: the joints are ";
-  d.reason += fmt(best);
-  d.reason += " rad (max-norm) from ";
-  d.reason += what;
-  d.reason += ", outside joint_tolerance ";
-  d.reason += fmt(t.joint_tolerance);
+  sep(d.reason);
+  put(d.reason, "the hand counts as ELSE: the joints are ");
+  put_num(d.reason, best);
+  put(d.reason, " rad (max-norm) from ");
+  put(d.reason, what);
+  if (held >= 0 && cfg) put(d.reason, t.locations[cfg->position]);
+  if (best > t.joint_tolerance) {
+    put(d.reason, ", outside joint_tolerance ");
+    put_num(d.reason, t.joint_tolerance);
+  } else {
+    put(d.reason, ", within joint_tolerance ");
+    put_num(d.reason, t.joint_tolerance);
+    put(d.reason, ", but it is not the configuration of the object standing there (or no object stands there)");
+  }
 }
 
-const Decision& Executive::next() {
+int Executive::lookup_row(int s, std::uint32_t q, long h_left, RowMatch* match) const {
+  const StrategyTable& t = *t_;
+  RowMatch m = RowMatch::None;
+  int row = -1;
+  if (s >= 0) {
+    const auto [first, last] = row_range(t, static_cast<std::uint32_t>(s), q);
+    if (first != last) {
+      if (h_left < 0) {
+        row = static_cast<int>(first);  // the least h: closest to what is left
+        m = RowMatch::LowerH;
+      } else if (const Row* r = find_row(t, static_cast<std::uint32_t>(s), q, static_cast<std::uint32_t>(h_left))) {
+        row = static_cast<int>(r - t.rows.data());
+        m = RowMatch::Exact;
+      } else {
+        for (std::size_t i = first; i < last; ++i)  // sorted by h: the least h' > h
+          if (static_cast<long>(t.rows[i].h) > h_left) {
+            row = static_cast<int>(i);
+            m = RowMatch::HigherH;
+            break;
+          }
+        if (row < 0) {
+          row = static_cast<int>(last) - 1;
+          m = RowMatch::LowerH;
+        }
+      }
+    }
+  }
+  if (row < 0 && q < rows_by_q_.size()) {  // not in the table: the nearest state with this q whose action is enabled here
+    std::tuple<std::size_t, long, double, std::size_t> best{~std::size_t{0}, 0, 0, 0};
+    for (std::uint32_t i : rows_by_q_[q]) {
+      const Row& r = t.rows[i];
+      const AbstractState& w = t.states[r.state];
+      std::size_t ham = w.ee == cur_.ee ? 0 : 1;
+      for (std::size_t j = 0; j < n_; ++j) ham += w.loc[j] != cur_.loc[j] ? 1 : 0;
+      const std::tuple<std::size_t, long, double, std::size_t> score{ham, std::labs(static_cast<long>(r.h) - h_left),
+                                                                      r.value, i};
+      if (row >= 0 && !(score < best)) continue;
+      if (!detail_action_enabled(t, cur_, r.action)) continue;
+      best = score, row = static_cast<int>(i);
+    }
+    if (row >= 0) m = RowMatch::Nearest;
+  }
+  if (match) *match = m;
+  return row;
+}
+
+void Executive::set_reason_not_guaranteed(Decision& d, long h_left) const {
+  sep(d.reason);
+  if (h_left < 0) {
+    put(d.reason, "humans moved ");
+    put_uint(d.reason, moves_);
+    put(d.reason, " times, more than k = ");
+    put_uint(d.reason, t_->human_moves);
+  } else if (lost_) {
+    put(d.reason, void_reason_);
+  } else if (d.match == RowMatch::LowerH) {
+    put(d.reason, "no row for this many human moves left; using the row with the nearest h");
+  } else {
+    put(d.reason, "the state is not in the table; using the nearest state's row");
+  }
+}
+
+const Decision& Executive::decide(bool count_repeats) {
   const StrategyTable& t = *t_;
   Decision& d = decision_;
   d.status = DecisionStatus::NoAction;
@@ -692,11 +904,30 @@ const Decision& Executive::next() {
   d.reason.clear();
   d.human_moves = moves_;
   d.q = q_;
+  d.confirmed = since_confirmed_;
+  d.new_human_moves = since_moves_;
+  d.guarantee_voided = since_voided_;
+  d.progress = d.elapsed = d.tube_distance = 0;
+  since_confirmed_ = since_voided_ = false;
+  since_moves_ = 0;
   pending_.reset();
+  pending_motion_ = {};
+  if (refused_) {
+    d.status = DecisionStatus::ObservationRefused;
+    put(d.reason, "the last observation was refused (");
+    put(d.reason, refused_why_);
+    put(d.reason, "): the state is not known to be the current one; observe again");
+    return d;
+  }
+  if (!observed_) {
+    d.status = DecisionStatus::NotObserved;
+    put(d.reason, "no observation accepted yet: observe (or tick) before asking for a decision");
+    return d;
+  }
   if (q_ < t.dfa.num_states && t.dfa.accepting[q_]) {
     d.status = DecisionStatus::Done;
     d.guaranteed = !guarantee_lost();
-    d.reason = "the task is complete (accepting DFA state)";
+    put(d.reason, "the task is complete (accepting DFA state)");
     last_row_ = -1;
     return d;
   }
@@ -704,45 +935,17 @@ const Decision& Executive::next() {
   const int s = state_index(cur_);
   int row = -1;
   if (s >= 0) {
-    const auto [first, last] = row_range(t, static_cast<std::uint32_t>(s), q_);
-    const auto lo = t.rows.begin() + static_cast<std::ptrdiff_t>(first);
-    const auto hi = t.rows.begin() + static_cast<std::ptrdiff_t>(last);
-    if (lo != hi) {
-      if (h_left < 0) {
-        row = static_cast<int>(first);  // the least h: closest to what is left
-        d.match = RowMatch::LowerH;
-      } else {
-        for (auto it = lo; it != hi; ++it)
-          if (static_cast<long>(it->h) >= h_left) {
-            row = static_cast<int>(it - t.rows.begin());
-            d.match = static_cast<long>(it->h) == h_left ? RowMatch::Exact : RowMatch::HigherH;
-            break;
-          }
-        if (row < 0) {
-          row = static_cast<int>(last) - 1;
-          d.match = RowMatch::LowerH;
-        }
-      }
-    }
-  }
-  if (row < 0) {  // not in the table: the nearest state with this q whose action is enabled here
-    std::tuple<std::size_t, long, double, std::size_t> best{~std::size_t{0}, 0, 0, 0};
-    for (std::size_t i = 0; i < t.rows.size(); ++i) {
-      const Row& r = t.rows[i];
-      if (r.q != q_ || !detail_action_enabled(t, cur_, r.action)) continue;
-      const AbstractState& w = t.states[r.state];
-      std::size_t ham = w.ee == cur_.ee ? 0 : 1;
-      for (std::size_t j = 0; j < n_; ++j) ham += w.loc[j] != cur_.loc[j] ? 1 : 0;
-      const std::tuple<std::size_t, long, double, std::size_t> score{ham, std::labs(static_cast<long>(r.h) - h_left),
-                                                                      r.value, i};
-      if (row < 0 || score < best) best = score, row = static_cast<int>(i);
-    }
-    if (row >= 0) d.match = RowMatch::Nearest;
+    row = lookup_row(s, q_, h_left, &d.match);
+  } else if (near_row_ != -2 && near_q_ == q_ && near_h_ == h_left && near_state_ == cur_) {
+    row = near_row_, d.match = near_match_;  // the same off-table state as last time
+  } else {
+    row = lookup_row(s, q_, h_left, &d.match);
+    near_state_ = cur_, near_q_ = q_, near_h_ = h_left, near_row_ = row, near_match_ = d.match;
   }
   if (row < 0) {
     d.status = DecisionStatus::NoAction;
-    d.reason = s < 0 ? "the state is not in the table and no row with this DFA state applies"
-                     : "no row for this state and DFA state (the task may no longer be completable)";
+    put(d.reason, s < 0 ? "the state is not in the table and no row with this DFA state applies"
+                        : "no row for this state and DFA state (the task may no longer be completable)");
     explain_else_hand(d);
     last_row_ = -1;
     return d;
@@ -756,24 +959,28 @@ const Decision& Executive::next() {
   const bool exact = d.match == RowMatch::Exact || d.match == RowMatch::HigherH;
   d.guaranteed = exact && h_left >= 0 && !lost_;
 
-  // No progress: the same action in the same (state, q) after observations that changed
-  // nothing the table explains (docs/runtime.md "No progress").
-  if (observed_since_next_) {
-    const bool same = last_row_ >= 0 && r.action == last_action_ && cur_ == last_state_ && q_ == last_q_ &&
-                      !progress_since_next_;
-    repeats_ = same ? repeats_ + 1 : 0;
-  }
-  last_row_ = row;
-  last_action_ = r.action;
-  last_state_ = cur_;
-  last_q_ = q_;
-  observed_since_next_ = progress_since_next_ = false;
-  if (repeats_ > opt_.max_repeats) {
-    d.status = DecisionStatus::NoProgress;
-    d.reason = d.name + " was decided " + std::to_string(repeats_ + 1) + " times in " + state_name(t, cur_) +
-               " and the observations after it showed no progress: its motion does not reach what the table "
-               "expects (check the executed motion and perception)";
-    return d;
+  if (count_repeats) {
+    // No progress: the same action in the same (state, q) after observations that changed
+    // nothing the table explains (docs/runtime.md "No progress").
+    if (observed_since_next_) {
+      const bool same = last_row_ >= 0 && r.action == last_action_ && cur_ == last_state_ && q_ == last_q_ &&
+                        !progress_since_next_;
+      repeats_ = same ? repeats_ + 1 : 0;
+    }
+    last_row_ = row;
+    last_action_ = r.action;
+    last_state_ = cur_;
+    last_q_ = q_;
+    observed_since_next_ = progress_since_next_ = false;
+    if (repeats_ > opt_.max_repeats) {
+      d.status = DecisionStatus::NoProgress;
+      put(d.reason, d.name);
+      put(d.reason, " was decided ");
+      put_uint(d.reason, repeats_ + 1);
+      put(d.reason, " times in the same state and DFA state and the observations after it showed no progress: its "
+                    "motion does not reach what the table expects (check the executed motion and perception)");
+      return d;
+    }
   }
 
   choose_motion(r, d);  // may set plan and a reason
@@ -782,30 +989,271 @@ const Decision& Executive::next() {
   } else {
     d.status = d.guaranteed ? DecisionStatus::Ok : DecisionStatus::NotGuaranteed;
   }
-  if (!d.guaranteed) {
-    if (!d.reason.empty()) d.reason += "; ";
-    if (h_left < 0)
-      d.reason += "humans moved " + std::to_string(moves_) + " times, more than k = " + std::to_string(t.human_moves);
-    else if (lost_)
-      d.reason += "the DFA had no edge for an observed letter";
-    else if (d.match == RowMatch::LowerH)
-      d.reason += "no row for this many human moves left; using the row with the nearest h";
-    else
-      d.reason += "the state is not in the table; using the nearest state's row";
-  }
+  if (!d.guaranteed) set_reason_not_guaranteed(d, h_left);
   if (d.status != DecisionStatus::Ok) explain_else_hand(d);
   pending_ = r.action;
+  pending_motion_ = d.motion;
   return d;
+}
+
+const Decision& Executive::next() {
+  active_.on = false;  // next() and tick() are two ways of driving; the last one wins
+  return decide(true);
 }
 
 bool Executive::action_done() {
   if (!pending_) return false;
-  std::optional<AbstractState> w = apply(cur_, *pending_);
+  const Action a = *pending_;
+  const bool ok = apply_into(cur_, a, scratch2_);
   pending_.reset();
-  if (!w) return false;
-  feed(*w);
+  if (!ok) return false;
+  // The arm is where the successor says (docs/runtime.md "Observations"): at the end of the
+  // witness motion; grab and drop return to the pre-grasp. No stale joints for the next
+  // motion: if the end is not known (a planned motion), the joints are forgotten.
+  if (a.kind == ActionKind::Transit || a.kind == ActionKind::Transfer) {
+    if (!pending_motion_.empty() && !joints_.empty() && pending_motion_.back().size() == joints_.size())
+      joints_ = pending_motion_.back();
+    else
+      joints_.clear();
+  }
+  if (a.kind == ActionKind::Drop && a.object < poses_.size() && a.location < L_)
+    poses_[a.object] = {t_->location_geom[a.location].xyz, t_->location_geom[a.location].quat};
+  pending_motion_ = {};
+  active_.on = false;
+  feed(scratch2_);
+  since_confirmed_ = true;
   progress_since_next_ = true;
   return true;
+}
+
+// ---- the tick model (docs/runtime.md "The tick model")
+
+const Decision& Executive::tick(const ContinuousObs& obs, double t) { return tick_impl(obs, nullptr, t); }
+const Decision& Executive::tick(const ContinuousObs& obs, EeObs ee, double t) { return tick_impl(obs, &ee, t); }
+
+// The max-norm distance of the joints from the active motion (the segment points nearest in
+// the Euclidean sense) and the fraction of its length (Euclidean) there. Searched from the
+// segment of the last tick on (a window of 8), the whole motion if the window is not within
+// tube_radius; no allocation.
+Executive::OnMotion Executive::locate(std::span<const std::vector<double>> m) {
+  OnMotion best{kInf, 0};
+  if (m.empty() || cum_len_.size() != m.size()) return best;
+  const double total = cum_len_.back();
+  if (m.size() == 1 || total == 0) return {jdist(std::span<const double>(joints_), std::span<const double>(m.back())), 1.0};
+  constexpr std::size_t kMaxDof = 64;
+  std::array<double, kMaxDof> p{};
+  std::size_t best_k = active_.segment;
+  auto scan = [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to && k + 1 < m.size(); ++k) {
+      const auto& a = m[k];
+      const auto& b = m[k + 1];
+      const std::size_t dof = std::min({a.size(), b.size(), joints_.size(), kMaxDof});
+      double l2 = 0, dot = 0;
+      for (std::size_t j = 0; j < dof; ++j) {
+        const double ab = b[j] - a[j];
+        l2 += ab * ab;
+        dot += (joints_[j] - a[j]) * ab;
+      }
+      const double s = l2 > 0 ? std::clamp(dot / l2, 0.0, 1.0) : 0.0;
+      for (std::size_t j = 0; j < dof; ++j) p[j] = a[j] + s * (b[j] - a[j]);
+      const double d = jdist(std::span<const double>(joints_).first(dof), std::span<const double>(p.data(), dof));
+      if (d <= best.distance) best = {d, (cum_len_[k] + s * (cum_len_[k + 1] - cum_len_[k])) / total}, best_k = k;
+    }
+  };
+  const std::size_t from = active_.segment > 0 ? active_.segment - 1 : 0;
+  scan(from, from + 8);
+  if (best.distance > opt_.tube_radius) scan(0, m.size());
+  active_.segment = best_k;
+  return best;
+}
+
+const Decision& Executive::begin(double t, int held) {
+  const Decision& d = decision_;
+  active_.on = false;
+  if (d.status != DecisionStatus::Ok && d.status != DecisionStatus::NotGuaranteed &&
+      d.status != DecisionStatus::NeedsPlanning)
+    return d;
+  if (!apply_into(cur_, d.action, target_)) return d;
+  active_ = Active{};
+  active_.on = true;
+  active_.action = d.action;
+  active_.first = d.status;
+  active_.t0 = t;
+  active_.held_at_start = held;
+  rest_joints_ = joints_;
+  active_reason_ = d.reason;
+  cum_len_.clear();
+  double len = 0;
+  for (std::size_t k = 0; k < d.motion.size(); ++k) {
+    if (k > 0) {
+      double l2 = 0;
+      for (std::size_t j = 0; j < d.motion[k].size() && j < d.motion[k - 1].size(); ++j)
+        l2 += (d.motion[k][j] - d.motion[k - 1][j]) * (d.motion[k][j] - d.motion[k - 1][j]);
+      len += std::sqrt(l2);
+    }
+    cum_len_.push_back(len);
+  }
+  return d;
+}
+
+const Decision& Executive::start_action(double t, int held) {
+  decide(false);
+  return begin(t, held);
+}
+
+// A refused tick: the decision says so and why, the action in progress (if any) is kept
+// for the next accepted tick.
+namespace {
+void refused_status(Decision& d, const std::string& why) {
+  d.status = DecisionStatus::ObservationRefused;
+  d.reason.clear();
+  put(d.reason, "the last observation was refused (");
+  put(d.reason, why);
+  put(d.reason, "): the state is not known to be the current one; observe again");
+}
+}  // namespace
+
+const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, double t) {
+  bool bad = true;
+  if (!(t >= last_t_) || !std::isfinite(t)) {
+    obs_result_.error.clear();
+    put(obs_result_.error, "the time of the tick is not finite or earlier than the last one (");
+    put_num(obs_result_.error, t);
+    put(obs_result_.error, " s): give a monotonic clock");
+    refuse(nullptr, nullptr);
+  } else if (!gamma(obs, scratch_, &obs_result_.error, owner_, owner_d_)) {
+    refuse(nullptr, nullptr);
+  } else if (ee && (scratch_.ee = *ee, !detail_state_valid(*t_, scratch_, nullptr))) {
+    refuse("invalid abstract state with the given end-effector", nullptr);
+  } else {
+    bad = false;
+  }
+  if (bad) {
+    if (!active_.on) return decide(false);
+    refused_status(decision_, refused_why_);
+    return decision_;
+  }
+  last_t_ = t;
+  refused_ = false;
+  joints_ = obs.joints;
+  poses_ = obs.objects;
+  if (!active_.on || !pending_) {
+    observe(scratch_);
+    return start_action(t, obs.held_object);
+  }
+  const StrategyTable& tab = *t_;
+  const Action a = active_.action;
+  const bool gripper_action = a.kind == ActionKind::Grab || a.kind == ActionKind::Drop;
+  const double jt = tab.joint_tolerance;
+  const double from_rest = rest_joints_.empty() ? 0.0 : jdist(joints_, rest_joints_);
+  // Arrival: the successor observed (grab / drop: the gripper changed and the arm is back
+  // at the pre-grasp it started from).
+  if (scratch_ == target_ && (!gripper_action || from_rest <= jt + opt_.joint_hysteresis)) {
+    observe(scratch_);
+    return start_action(t, obs.held_object);
+  }
+  // Mid-action view: the hand still counts where it was, the gripper's object where it was
+  // (grab: in the hand once closed; drop: anywhere once released); anything else that
+  // changed is the world's (human moves, unexplained changes).
+  mid_ = scratch_;
+  mid_.ee = cur_.ee;
+  if (a.kind == ActionKind::Grab && mid_.loc[a.object] == target_.loc[a.object]) mid_.loc[a.object] = cur_.loc[a.object];
+  if (a.kind == ActionKind::Drop && mid_.loc[a.object] <= L_) mid_.loc[a.object] = cur_.loc[a.object];
+  Decision& d = decision_;
+  bool decided = false;
+  if (mid_ != cur_) {
+    const std::span<const std::vector<double>> old_motion = pending_motion_;
+    const int old_path = d.path;
+    observe(mid_);
+    decide(false);
+    decided = true;
+    const bool same_action = (d.status == DecisionStatus::Ok || d.status == DecisionStatus::NotGuaranteed ||
+                              d.status == DecisionStatus::NeedsPlanning) &&
+                             d.action == a;
+    const bool same_end = old_motion.empty() == d.motion.empty() &&
+                          (old_motion.empty() || jdist(old_motion.back(), d.motion.back()) <= jt);
+    const bool at_rest = !active_.moved && from_rest <= jt;
+    if (at_rest || !same_action || !same_end || !apply_into(cur_, a, target_)) return begin(t, obs.held_object);
+    // The same action to the same end: it goes on (its start time and progress kept).
+    d.motion = old_motion;
+    d.path = old_path;
+    pending_motion_ = old_motion;
+    if (d.status == DecisionStatus::NeedsPlanning && active_.first != DecisionStatus::NeedsPlanning)
+      d.plan = PlanRequest{};  // the gap is the arm on its way, not a missing motion
+  }
+  // In progress.
+  d.elapsed = t - active_.t0;
+  d.guaranteed = d.guaranteed && !guarantee_lost();
+  if (!decided) {
+    d.confirmed = since_confirmed_;
+    d.new_human_moves = since_moves_;
+    d.guarantee_voided = since_voided_;
+    since_confirmed_ = since_voided_ = false;
+    since_moves_ = 0;
+  }
+  const bool gripper_changed = obs.held_object != active_.held_at_start;
+  if (!active_.moved && from_rest <= jt && !gripper_changed) {  // at rest: the decision as it was made
+    d.status = active_.first;
+    if (d.status == DecisionStatus::Ok && !d.guaranteed) d.status = DecisionStatus::NotGuaranteed;
+    d.progress = 0;
+    d.tube_distance = 0;
+    d.reason = active_reason_;
+    if (!d.guaranteed && active_.first == DecisionStatus::Ok)
+      set_reason_not_guaranteed(d, static_cast<long>(tab.human_moves) - static_cast<long>(moves_));
+    return d;
+  }
+  if (!active_.moved) {
+    active_.moved = true;
+    active_.t_moved = active_.t_progress = t;
+    active_.best_progress = 0;
+  }
+  d.reason.clear();
+  d.status = DecisionStatus::Executing;
+  const bool tracked = !gripper_action && !d.motion.empty() && active_.first != DecisionStatus::NeedsPlanning;
+  if (tracked) {
+    const OnMotion on = locate(d.motion);
+    d.progress = on.progress;
+    d.tube_distance = on.distance;
+    if (on.progress > active_.best_progress + 0.01) active_.best_progress = on.progress, active_.t_progress = t;
+    if (on.distance > opt_.tube_radius) {
+      d.status = DecisionStatus::Diverged;
+      put(d.reason, "the arm is ");
+      put_num(d.reason, on.distance);
+      put(d.reason, " rad (max-norm) from the commanded motion, outside tube_radius ");
+      put_num(d.reason, opt_.tube_radius);
+      put(d.reason, ", near ");
+      put_num(d.reason, 100 * on.progress);
+      put(d.reason, " % of it: stop, or bring the arm back onto the motion");
+    } else if (t - active_.t_progress > opt_.stall_timeout) {
+      d.status = DecisionStatus::Stalled;
+      put(d.reason, "no progress along the motion for ");
+      put_num(d.reason, t - active_.t_progress);
+      put(d.reason, " s (stall_timeout ");
+      put_num(d.reason, opt_.stall_timeout);
+      put(d.reason, " s) at ");
+      put_num(d.reason, 100 * on.progress);
+      put(d.reason, " % of it");
+      if (on.progress > 0.99) put(d.reason, ": the arm is at the end but the action's successor is not observed");
+    }
+  } else {
+    d.tube_distance = 0;
+    d.progress = gripper_action && gripper_changed ? 0.5 : 0.0;
+    if (!gripper_action && !d.motion.empty()) {
+      const OnMotion on = locate(d.motion);
+      if (on.distance <= opt_.tube_radius) d.progress = on.progress, d.tube_distance = on.distance;
+    }
+    if (t - active_.t_moved > opt_.action_timeout) {
+      d.status = DecisionStatus::Stalled;
+      put(d.reason, d.name);
+      put(d.reason, " is not confirmed ");
+      put_num(d.reason, t - active_.t_moved);
+      put(d.reason, " s after the arm left its rest (action_timeout ");
+      put_num(d.reason, opt_.action_timeout);
+      put(d.reason, " s)");
+    }
+  }
+  if (!d.guaranteed) set_reason_not_guaranteed(d, static_cast<long>(tab.human_moves) - static_cast<long>(moves_));
+  return d;
 }
 
 }  // namespace rsc::rt

@@ -540,13 +540,12 @@ bool state_valid(const StrategyTable& t, const AbstractState& v, std::string* wh
   const std::uint32_t n = static_cast<std::uint32_t>(t.objects.size());
   if (v.loc.size() != n) return *why = "wrong number of object locations", false;
   int held = -1;
-  std::vector<char> used(L, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t l = v.loc[i];
     if (l >= L + 1 + G) return *why = "object location code out of range", false;
-    if (l < L) {
-      if (used[l]) return *why = "two objects at one location", false;
-      used[l] = 1;
+    if (l < L) {  // no allocation: the executive checks states on its hot path
+      for (std::uint32_t j = 0; j < i; ++j)
+        if (v.loc[j] == l) return *why = "two objects at one location", false;
     } else if (l > L) {
       if (held >= 0) return *why = "two objects in the hand", false;
       held = static_cast<int>(i);
@@ -581,7 +580,7 @@ bool state_valid(const StrategyTable& t, const AbstractState& v, std::string* wh
 }
 
 // Whether `a` is enabled in `v` (docs/semantics.md "Robot actions"), with canonical fields.
-bool action_enabled(const StrategyTable& t, const AbstractState& v, const Action& a, std::string* why) {
+bool action_enabled(const StrategyTable& t, const AbstractState& v, const Action& a, const char** why) {
   const std::uint32_t L = static_cast<std::uint32_t>(t.locations.size());
   const std::uint32_t G = static_cast<std::uint32_t>(t.grasps.size());
   const std::uint32_t n = static_cast<std::uint32_t>(t.objects.size());
@@ -627,12 +626,13 @@ bool unique_names(const std::vector<std::string>& v) {
 
 // Exposed to executive.cpp (declared there).
 bool detail_action_enabled(const StrategyTable& t, const AbstractState& v, const Action& a) {
-  std::string why;
+  const char* why = nullptr;  // no allocation: on the executive's hot path
   return v.loc.size() == t.objects.size() && action_enabled(t, v, a, &why);
 }
 bool detail_state_valid(const StrategyTable& t, const AbstractState& v, std::string* why) {
-  std::string ignored;
-  return state_valid(t, v, why ? why : &ignored);
+  if (why) return state_valid(t, v, why);
+  std::string ignored;  // empty: allocates only when the state is invalid (a long literal)
+  return state_valid(t, v, &ignored);
 }
 
 std::uint64_t fingerprint(std::string_view bytes) {
@@ -1000,8 +1000,8 @@ std::pair<LoadError, std::string> validate_table(const StrategyTable& t) {
       if (std::tuple(p.state, p.q, p.h) >= std::tuple(r.state, r.q, r.h))
         return {LoadError::BadRow, what + ": rows not sorted by (state, q, h) or duplicated"};
     }
-    std::string why;
-    if (!action_enabled(t, t.states[r.state], r.action, &why)) return {LoadError::BadRow, what + ": " + why};
+    if (const char* wa = nullptr; !action_enabled(t, t.states[r.state], r.action, &wa))
+      return {LoadError::BadRow, what + ": " + wa};
     if (!finite(r.cost) || r.cost < 0) return {LoadError::BadValue, what + ": cost not finite >= 0"};
     if (!nonneg_or_inf(r.value)) return {LoadError::BadValue, what + ": value NaN or negative"};
     for (auto p : r.paths)
@@ -1028,9 +1028,18 @@ LoadResult load_table(std::string_view bytes) {
   const std::uint32_t version = h.u32("version");
   const std::uint32_t crc = h.u32("checksum");
   const std::uint64_t len = h.u64("payload length");
-  if (version != kFormatVersion)
-    return fail(LoadError::UnsupportedVersion, "format version " + std::to_string(version) + ", this runtime reads " +
-                                                   std::to_string(kFormatVersion));
+  if (version < kFormatVersion)  // docs/runtime.md "Versioning": older tables are rewritten by the compiler
+    return fail(LoadError::UnsupportedVersion,
+                "format version " + std::to_string(version) + " is older than the version " +
+                    std::to_string(kFormatVersion) +
+                    " this runtime reads: rewrite the table by compiling its scene again with this release "
+                    "(rsc compile SCENE.rscene -o DIR)");
+  if (version > kFormatVersion)
+    return fail(LoadError::UnsupportedVersion,
+                "format version " + std::to_string(version) + " is newer than the version " +
+                    std::to_string(kFormatVersion) +
+                    " this runtime reads: update the runtime to the release of the rsc that compiled the table, "
+                    "or compile the scene with this release (rsc compile SCENE.rscene -o DIR)");
   if (len != bytes.size() - kHeaderSize)
     return fail(LoadError::BadLength, "header says " + std::to_string(len) + " payload bytes, the file has " +
                                           std::to_string(bytes.size() - kHeaderSize));

@@ -47,13 +47,13 @@ TEST(Allocations, SteadyStateThroughTheCApi) {
   rsc_table* t = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
   ASSERT_NE(t, nullptr);
   rsc_exec* e = rsc_exec_create(t, nullptr);
-  rsc_exec_options o;
+  rsc_exec_options o = RSC_EXEC_OPTIONS_INIT;
   rsc_exec_get_options(e, &o);
   o.max_repeats = 1u << 30;
   rsc_exec_set_options(e, &o);
   double poses[14] = {0.5, 0, 0, 0, 0, 0, 1, 0.2, -0.4, 0, 0, 0, 0, 1};
   double q[2] = {0, 0};
-  rsc_decision d;
+  rsc_decision d = RSC_DECISION_INIT;
   ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, q, 2, -1, -1, nullptr), RSC_OK);
   ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
   const long before = rsc::support::heap_allocations.load();

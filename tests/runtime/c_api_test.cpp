@@ -38,8 +38,18 @@ TEST(CApi, LoadObserveNextAgreesWithCpp) {
   rsc_table_free(ct);  // the executive keeps the table alive
   rsc::rt::Executive cpp(t);
   rsc::rt::AbstractState truth = t.states[t.initial_state];
+  {  // no decision before an observation, in C and C++ alike
+    rsc_decision d = RSC_DECISION_INIT;
+    ASSERT_EQ(rsc_exec_next(ex, &d), RSC_OK);
+    EXPECT_EQ(d.status, RSC_STATUS_NOT_OBSERVED);
+    EXPECT_EQ(cpp.next().status, rsc::rt::DecisionStatus::NotObserved);
+    std::vector<int32_t> locs(truth.loc.begin(), truth.loc.end());
+    rsc_ee ee{static_cast<int32_t>(truth.ee.kind), truth.ee.object, truth.ee.grasp, truth.ee.location};
+    ASSERT_EQ(rsc_exec_observe_symbolic(ex, locs.data(), locs.size(), &ee, &err), RSC_OK);
+    ASSERT_TRUE(cpp.observe_state(truth).ok);
+  }
   for (int stepn = 0; stepn < 20; ++stepn) {
-    rsc_decision d;
+    rsc_decision d = RSC_DECISION_INIT;
     ASSERT_EQ(rsc_exec_next(ex, &d), RSC_OK);
     rsc::rt::Decision dc = cpp.next();
     ASSERT_EQ(d.status, static_cast<int>(dc.status));
@@ -104,7 +114,7 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
   EXPECT_EQ(rsc_exec_observe_continuous(ex, poses, 2, q, 1, -1, -1, nullptr), RSC_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(rsc_exec_observe_continuous(ex, poses, 1, q, 2, -1, -1, nullptr), RSC_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(rsc_exec_observe_symbolic(ex, bad, 1, &home, nullptr), RSC_ERR_INVALID_ARGUMENT);
-  rsc_decision d;
+  rsc_decision d = RSC_DECISION_INIT;
   EXPECT_EQ(rsc_exec_next(ex, &d), RSC_OK);
   EXPECT_EQ(d.status, RSC_STATUS_OK);
   EXPECT_EQ(rsc_table_path_waypoint(t, d.path, 0) != nullptr, d.path >= 0);

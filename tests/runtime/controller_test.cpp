@@ -268,7 +268,7 @@ TEST(CApiContract, PathReadableAfterTheTableIsFreed) {
   rsc_table_free(t);
   double poses[14] = {0.5, 0, 0, 0, 0, 0, 1, -0.3, 0, 0, 0, 0, 0, 1};  // b on sample 1
   ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, f.t.home.data(), 2, -1, -1, nullptr), RSC_OK);
-  rsc_decision d;
+  rsc_decision d = RSC_DECISION_INIT;
   ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
   EXPECT_EQ(d.status, RSC_STATUS_OK);
   EXPECT_EQ(d.guaranteed, 1);
@@ -279,7 +279,7 @@ TEST(CApiContract, PathReadableAfterTheTableIsFreed) {
   EXPECT_EQ(last[0], f.pre1[0]);
   EXPECT_EQ(last[1], f.pre1[1]);
   EXPECT_EQ(rsc_table_num_rows(rsc_exec_table(e)), f.t.rows.size());
-  rsc_observation ob;
+  rsc_observation ob = RSC_OBSERVATION_INIT;
   ASSERT_EQ(rsc_exec_last_observation(e, &ob), RSC_OK);
   EXPECT_EQ(ob.human_moves, 0u);
   int32_t locs[2];
@@ -291,7 +291,7 @@ TEST(CApiContract, PathReadableAfterTheTableIsFreed) {
   EXPECT_EQ(rsc_exec_state(e, locs, 1, &ee), RSC_ERR_INVALID_ARGUMENT);
   EXPECT_STREQ(rsc_exec_state_name(e), state_name(f.t, f.t.states[f.t.initial_state]).c_str());
   EXPECT_EQ(rsc_exec_guarantee_lost(e), 0);
-  rsc_exec_options o;
+  rsc_exec_options o = RSC_EXEC_OPTIONS_INIT;
   ASSERT_EQ(rsc_exec_get_options(e, &o), RSC_OK);
   EXPECT_EQ(o.position_hysteresis, ExecutiveOptions{}.position_hysteresis);
   o.position_hysteresis = -1;

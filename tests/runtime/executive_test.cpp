@@ -33,6 +33,7 @@ TEST(Executive, EveryReachableRowIsAnsweredAsWritten) {
     const Row* want = row_of(t, g.all[s], q, h);
     if (!want) continue;  // no enabled action there
     Executive ex(t);
+    ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
     AbstractState truth = t.states[t.initial_state];
     bool by_observation = checked % 2 == 0;  // alternate action_done() and observing the successor
     for (const auto& e : route) {
@@ -85,6 +86,7 @@ TEST(Executive, HumanMovesAndDfaTrackedOnRandomPlays) {
   int episodes_done = 0, batched = 0;
   for (int ep = 0; ep < 300; ++ep) {
     Executive ex(t);
+    ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
     AbstractState truth = t.states[t.initial_state];
     std::uint32_t q = sample::Game::step(0, g.letter(truth)), moves = 0;
     for (int stepn = 0; stepn < 40; ++stepn) {
@@ -153,6 +155,7 @@ TEST(Executive, HumanMovesAndDfaTrackedOnRandomPlays) {
 TEST(Executive, RobotActionAndHumanMoveInOneObservation) {
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   Decision d = ex.next();  // from v0 = (l0, else | home)
   ASSERT_EQ(d.status, DecisionStatus::Ok);
   AbstractState w = *ex.apply(ex.state(), d.action);
@@ -169,6 +172,7 @@ TEST(Executive, RobotActionAndHumanMoveInOneObservation) {
 TEST(Executive, ExceedingKIsReported) {
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   AbstractState v = ex.state();  // a at l0, b in Else
   // k + 1 = 3 moves: b -> l1, b -> l2, b -> l1
   for (std::uint32_t tgt : {1u, 2u, 1u}) {
@@ -185,6 +189,7 @@ TEST(Executive, ExceedingKIsReported) {
   EXPECT_TRUE(ex.apply(ex.state(), d.action).has_value());
   // k moves exactly: still guaranteed
   Executive ex2(t);
+  ASSERT_TRUE(ex2.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   v = ex2.state();
   for (std::uint32_t tgt : {1u, 2u}) {
     v.loc[1] = tgt;
@@ -200,6 +205,7 @@ TEST(Executive, StateNotInTableGivesNearestEnabledRow) {
   for (const AbstractState& v : g.all) {
     if (std::find(t.states.begin(), t.states.end(), v) != t.states.end()) continue;
     Executive ex(t);
+    ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
     ASSERT_TRUE(ex.observe_state(v).ok);
     if (sample::Game::accepting(ex.dfa_state())) continue;
     Decision d = ex.next();
@@ -216,6 +222,7 @@ TEST(Executive, StateNotInTableGivesNearestEnabledRow) {
 TEST(Executive, DoneWhenAccepting) {
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   AbstractState v = ex.state();
   // the human solves the task: a -> l1 and b -> l0 (two moves, in one observation)
   v.loc = {1, 0};
@@ -229,6 +236,7 @@ TEST(Executive, DoneWhenAccepting) {
 TEST(Executive, BadObservationsAreRefused) {
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   EXPECT_FALSE(ex.observe_symbolic({0}, Ee::home()).ok);
   EXPECT_FALSE(ex.observe_symbolic({0, 99}, Ee::home()).ok);
   EXPECT_FALSE(ex.observe_symbolic({0, -1}, Ee::home()).ok);
@@ -256,6 +264,7 @@ TEST(Gamma, ObjectsByLocationTolerance) {
   bare.position_hysteresis = 0;
   bare.angle_hysteresis = 0;
   Executive ex(t, bare);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   std::string err;
   // l0 = (0.5, 0, 0) tol 0.02; l1 = (0.5, 0.3, 0) tol 0.02
   auto v = ex.classify(obs_at({0.51, 0.0, 0.0}, {0.5, 0.319, 0.0}, {0, 0}), &err);
@@ -272,18 +281,20 @@ TEST(Gamma, ObjectsByLocationTolerance) {
   o.objects[0].quat = {0, 0, std::sin(0.15), std::cos(0.15)};
   EXPECT_EQ(ex.classify(o, &err)->loc[0], 3u);
   // two objects within one location's tolerance: the nearer one is there
-  v = ex.classify(obs_at({0.505, 0, 0}, {0.5, 0.001, 0}, {0, 0}), &err);
+  v = ex.classify(obs_at({0.512, 0, 0}, {0.5, 0.001, 0}, {0, 0}), &err);  // 1.2 cm apart
+  ASSERT_TRUE(v) << err;
   EXPECT_EQ(v->loc, (std::vector<std::uint32_t>{3, 0}));
 }
 
 TEST(Gamma, EndEffectorByNearestConfiguration) {
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   std::string err;
   const std::array<double, 3> l0{0.5, 0, 0}, l1{0.5, 0.3, 0}, els{0.2, -0.4, 0};
   // joint tolerance 0.05 (max norm); (1,0) = l0 top, (1,1) = l0 side, (0,1) = l1 top, (-1,0) = else top
   EXPECT_EQ(ex.classify(obs_at(l0, els, {0.04, -0.04}), &err)->ee, Ee::home());
-  EXPECT_EQ(ex.classify(obs_at(l0, els, {0.06, 0}), &err)->ee, Ee::elsewhere());
+  EXPECT_EQ(ex.classify(obs_at(l0, els, {0.07, 0}), &err)->ee, Ee::elsewhere());  // beyond tolerance + hysteresis
   EXPECT_EQ(ex.classify(obs_at(l0, els, {0.97, 0.02}), &err)->ee, Ee::at(0, 0));
   EXPECT_EQ(ex.classify(obs_at(l0, els, {1.0, 0.96}), &err)->ee, Ee::at(0, 1));
   EXPECT_EQ(ex.classify(obs_at(els, l0, {1.0, 0.96}), &err)->ee, Ee::at(1, 1));
@@ -299,6 +310,7 @@ TEST(Gamma, EndEffectorByNearestConfiguration) {
 TEST(Gamma, HeldObject) {
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   std::string err;
   ContinuousObs o = obs_at({0.3, 0.1, 0.2}, {0.2, -0.4, 0}, {0.0, 1.01});
   o.held_object = 0;
@@ -317,6 +329,7 @@ TEST(Gamma, ContinuousEpisodeFollowsTheStrategy) {
   // Play the strategy with continuous observations built from the table's own geometry.
   const StrategyTable& t = game().t;
   Executive ex(t);
+  ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
   AbstractState truth = t.states[t.initial_state];
   auto pose_of = [&](std::uint32_t code) -> std::array<double, 3> {
     if (code < 3) return t.location_geom[code].xyz;
@@ -399,6 +412,7 @@ TEST(Executive, MissingRowFallsBackToNearestH) {
     StrategyTable t = g.t;
     t.rows.erase(t.rows.begin() + (lo - g.t.rows.data()));
     Executive ex(t);
+    ASSERT_TRUE(ex.observe_state(t.states[t.initial_state]).ok);  // next() needs an observation
     drive(ex, route);
     ASSERT_EQ(ex.human_moves(), t.human_moves - h);
     Decision d = ex.next();
@@ -410,6 +424,7 @@ TEST(Executive, MissingRowFallsBackToNearestH) {
     StrategyTable t2 = g.t;
     t2.rows.erase(t2.rows.begin() + (hi - g.t.rows.data()));
     Executive ex2(t2);
+    ASSERT_TRUE(ex2.observe_state(t2.states[t2.initial_state]).ok);  // next() needs an observation
     drive(ex2, g.route.at({s, q, h + 1}));
     Decision d2 = ex2.next();
     EXPECT_EQ(d2.match, RowMatch::LowerH);

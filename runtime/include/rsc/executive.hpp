@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -47,8 +48,9 @@ struct ExecutiveOptions {
   /// The same for the rotation about the vertical (rad), when the location checks it.
   double angle_hysteresis = 0.05;
   /// The same for the joints (rad, max-norm): the hand stays at its configuration (HOME,
-  /// AT, LOCATION) while within `joint_tolerance + joint_hysteresis` of it.
-  double joint_hysteresis = 0.0;
+  /// AT, LOCATION) while within `joint_tolerance + joint_hysteresis` of it. The default is
+  /// from a measured noise test (docs/runtime.md "Hysteresis").
+  double joint_hysteresis = 0.01;
   /// Observed quaternions must have norm 1 within this (a zero or unnormalised quaternion
   /// is refused: the typical output of a perception system that is not ready).
   double quaternion_norm_tolerance = 1e-3;
@@ -59,10 +61,30 @@ struct ExecutiveOptions {
   /// The same for the position (m): an object farther than this from its place's position
   /// (e.g. near an Else sample, within the sample's wider γ tolerance) needs a planned motion.
   double grasp_position_tolerance = 0.02;
-  /// The same decision at the same (state, DFA state), repeated after observations that
-  /// did not confirm it (and counted no human move, or the guarantee is lost), more than
-  /// this many times gives NoProgress.
+  /// The same decision at the same (state, DFA state), repeated by `next()` after
+  /// observations that did not confirm it (and counted no human move, or the guarantee is
+  /// lost), more than this many times gives NoProgress. `tick()` does not count calls: it
+  /// uses the timeouts below.
   std::uint32_t max_repeats = 3;
+  /// Physically impossible observations are refused (docs/runtime.md "Refused
+  /// observations"): two objects whose frames are closer than this (m) ...
+  double min_object_separation = 0.01;
+  /// ... an object farther than this (m) outside the box of the table's locations and Else
+  /// samples ...
+  double workspace_margin = 1.0;
+  /// ... or higher than this (m) above the highest location or Else sample (nothing it could
+  /// stand on). The held object is not checked.
+  double max_height_above_support = 0.3;
+  /// tick(): the arm is on its motion while its joints are within this max-norm distance
+  /// (rad) of the commanded witness motion (the polyline of its waypoints); farther is
+  /// Diverged.
+  double tube_radius = 0.1;
+  /// tick(): a transit / transfer whose progress along its motion has not grown by 1 % for
+  /// this long (s) after the arm left the start is Stalled.
+  double stall_timeout = 1.0;
+  /// tick(): a grab / drop (and a motion of a NeedsPlanning decision) not confirmed this long
+  /// (s) after the arm left its rest is Stalled.
+  double action_timeout = 5.0;
 };
 
 /// Result of one observation.
@@ -72,7 +94,12 @@ struct ObserveResult {
   AbstractState state;            ///< the abstract state it was mapped to
   bool robot_action_confirmed = false;  ///< the pending action's successor was reached
   std::uint32_t human_moves = 0;  ///< human moves detected in this observation
-  bool unexplained = false;       ///< a change neither the robot nor a human move explains
+  /// An object change neither the robot's action nor a human move of the game explains (an
+  /// object entering or leaving the hand without grab / drop): the guarantee is void from
+  /// here on (`Executive::guarantee_lost()`, `void_reason()`). A hand seen somewhere else
+  /// than the action led is the robot's own doing: the state becomes the observed one and
+  /// the bound of its row still holds (it is not `unexplained`).
+  bool unexplained = false;
 };
 
 enum class DecisionStatus : std::uint8_t {
@@ -86,9 +113,24 @@ enum class DecisionStatus : std::uint8_t {
   /// The same decision was returned over and over with no change in the state: the motion
   /// does not have the effect the table expects (stop and check execution / perception).
   NoProgress = 5,
+  /// tick(): the action of the last new decision is in progress and the arm is within
+  /// `tube_radius` of its motion (`Decision::progress`): keep executing it.
+  Executing = 6,
+  /// tick(): the action in progress stopped advancing (`stall_timeout`, `action_timeout`):
+  /// stop and check the execution.
+  Stalled = 7,
+  /// tick(): the arm is farther than `tube_radius` from the commanded motion
+  /// (`Decision::tube_distance`): stop, or bring it back.
+  Diverged = 8,
+  /// No observation has been accepted since the executive was made or reset: observe first.
+  NotObserved = 9,
+  /// The last observation was refused (`reason` says why): the state is not known to be
+  /// the current one; fix the sensor data and observe again.
+  ObservationRefused = 10,
 };
 
-/// Readable status ("ok", "done", "not guaranteed", "no action", "needs planning", "no progress").
+/// Readable status ("ok", "done", "not guaranteed", "no action", "needs planning", "no progress",
+/// "executing", "stalled", "diverged", "not observed", "observation refused").
 const char* to_string(DecisionStatus s);
 
 /// Why the row was chosen.
@@ -144,6 +186,16 @@ struct Decision {
   std::uint32_t human_moves = 0; ///< human moves counted since reset
   std::uint32_t q = 0;           ///< current DFA state
   std::string reason;            ///< why not Ok (empty when Ok)
+  // --- what the observations since the previous decision did (C: the same fields)
+  bool confirmed = false;           ///< the previous decision's action was confirmed
+  std::uint32_t new_human_moves = 0;  ///< human moves counted (included in human_moves)
+  /// An unexplained change voided the guarantee (ObserveResult::unexplained;
+  /// Executive::void_reason() says what it was); `guaranteed` is false from then on.
+  bool guarantee_voided = false;
+  // --- tick(): the action in progress
+  double progress = 0;       ///< 0..1 along `motion` (grab / drop: 0, 0.5 once the gripper changed)
+  double elapsed = 0;        ///< s since the action's decision
+  double tube_distance = 0;  ///< max-norm distance (rad) of the joints from `motion`
 };
 
 /// Runs one strategy table. Usage per control cycle: observe_*(), next(), execute the
@@ -196,9 +248,29 @@ class Executive {
   /// allocates nothing.
   const Decision& next();
 
-  /// The robot finished the action of the last `next()`: move to its successor.
+  /// The robot finished the action of the last `next()`: move to its successor and keep
+  /// the joints (and poses) of the last observation only where the successor says the arm is
+  /// (at a configuration of the table: its joints): the next motion is chosen from there.
   /// Returns false if no action is pending.
   bool action_done();
+
+  /// One control cycle (docs/runtime.md "The tick model"): the observation `obs` taken at
+  /// time `t` (s, any monotonic clock; non-decreasing). Maps it by γ, confirms the action in
+  /// progress when its successor is reached, counts human moves, and answers: a new action
+  /// (Ok / NotGuaranteed / NeedsPlanning, the same decision again while the arm has not
+  /// left its start: idempotent at rest), Executing (with `progress`) while the arm follows
+  /// the motion, Stalled / Diverged, Done, NoAction, ObservationRefused. No call counting:
+  /// timeouts are in seconds. The result is valid until the next call.
+  const Decision& tick(const ContinuousObs& obs, double t);
+  /// The same with the end-effector value given by the caller (see observe_continuous).
+  const Decision& tick(const ContinuousObs& obs, EeObs ee, double t);
+
+  /// Whether an observation was accepted since construction / reset (next() says
+  /// NotObserved before).
+  [[nodiscard]] bool observed() const { return observed_; }
+  /// Why the guarantee is void (an unexplained change, humans beyond k, an unmatched DFA
+  /// letter), empty while it holds.
+  [[nodiscard]] const std::string& void_reason() const { return void_reason_; }
 
   [[nodiscard]] const AbstractState& state() const { return cur_; }
   /// The result of the last observation (as returned by observe_*).
@@ -208,6 +280,11 @@ class Executive {
   /// True once the guarantee is void for the rest of the episode: humans exceeded k, or the
   /// DFA had no edge for an observed letter.
   [[nodiscard]] bool guarantee_lost() const { return lost_ || moves_ > t_->human_moves; }
+  /// The row the executive answers from for state index `s` (or -1: not in the table), DFA
+  /// state q, and h_left human moves left; -1 if none. The ONE row lookup of the executive
+  /// (exact / higher h / lower h through rules.hpp `find_row`'s ranges, then the nearest
+  /// state); `match` says which.
+  [[nodiscard]] int lookup_row(int s, std::uint32_t q, long h_left, RowMatch* match) const;
   [[nodiscard]] const StrategyTable& table() const { return *t_; }
 
   /// The DFA letter ρ(v): bit i set iff proposition i holds in v.
@@ -225,27 +302,65 @@ class Executive {
                                                                       std::string* error) const;
   /// Max-norm distance between two configurations, continuous joints modulo 2π (as γ uses).
   [[nodiscard]] double jdist(const std::vector<double>& a, const std::vector<double>& b) const;
+  [[nodiscard]] double jdist(std::span<const double> a, std::span<const double> b) const;
   /// The last continuous joints (empty after symbolic observations / reset).
   [[nodiscard]] const std::vector<double>& joints() const { return joints_; }
 
  private:
+  struct Active {  ///< tick(): the action in progress
+    bool on = false;
+    Action action;
+    DecisionStatus first = DecisionStatus::Ok;  ///< the status it was decided with
+    bool moved = false;          ///< the arm left its rest since the decision
+    double t0 = 0;               ///< time of the decision
+    double t_moved = 0;          ///< time the arm left its rest
+    double best_progress = 0;    ///< stall detection: the progress reached ...
+    double t_progress = 0;       ///< ... and when it last grew by 1 %
+    int held_at_start = -1;      ///< the gripper's object at the decision
+    std::size_t segment = 0;     ///< the motion's segment the arm was last nearest
+  };
   void init();
   void feed(const AbstractState& v);
   const ObserveResult& observe(const AbstractState& v);
+  const ObserveResult& refuse(const char* prefix, const std::string* why);
+  bool apply_into(const AbstractState& v, const Action& a, AbstractState& out) const;
   void choose_motion(const Row& r, Decision& d);
   void explain_else_hand(Decision& d) const;
+  const Decision& decide(bool count_repeats);
+  const Decision& tick_impl(const ContinuousObs& obs, const EeObs* ee, double t);
+  void void_guarantee(const char* what, std::uint32_t object);
+  bool gamma(const ContinuousObs& obs, AbstractState& v, std::string* error, std::vector<int>& owner,
+             std::vector<double>& owner_d) const;
+  const Decision& start_action(double t, int held);
+  const Decision& begin(double t, int held);
+  struct OnMotion {
+    double distance = 0;
+    double progress = 0;
+  };
+  OnMotion locate(std::span<const std::vector<double>> m);
+  void set_reason_not_guaranteed(Decision& d, long h_left) const;
 
   std::shared_ptr<const StrategyTable> t_;
   ExecutiveOptions opt_;
   ObserveResult obs_result_;
   Decision decision_;
-  AbstractState scratch_;
-  mutable std::vector<int> owner_;           ///< γ scratch: object at each location
-  mutable std::vector<double> owner_d_;      ///< γ scratch: its distance
-  std::vector<std::string> row_names_;
-  std::vector<char> wrap_;                   ///< per joint: continuous (distances modulo 2π)       ///< readable action of each row
+  AbstractState scratch_, scratch2_, expected_, after_, target_, mid_;
+  std::string active_reason_;                ///< tick(): the reason of the active action's decision
+  std::vector<double> cum_len_;              ///< tick(): cumulative lengths along the active motion
+  std::vector<std::uint32_t> moved_, moved1_, todo_;  ///< observe scratch (object indices)
+  std::vector<int> owner_;                   ///< γ scratch (observe paths only): object at each location
+  std::vector<double> owner_d_;              ///< γ scratch: its distance
+  // nearest-row cache: the last off-table lookup (state, q, h left) and its answer
+  AbstractState near_state_;
+  std::uint32_t near_q_ = 0;
+  long near_h_ = 0;
+  int near_row_ = -2;                        ///< -2: empty
+  RowMatch near_match_ = RowMatch::None;
+  std::span<const std::vector<double>> pending_motion_;  ///< the motion of the last decision
+  std::vector<std::string> row_names_;       ///< readable action of each row
+  std::vector<char> wrap_;                   ///< per joint: continuous (distances modulo 2π)
   std::vector<ObjPose> poses_;               ///< last continuous object poses (empty if none)
-  // no-progress detection: the last decision and what happened since
+  // no-progress detection (next()): the last decision and what happened since
   int last_row_ = -1;
   Action last_action_;
   AbstractState last_state_;
@@ -255,13 +370,25 @@ class Executive {
   std::uint32_t repeats_ = 0;
   std::uint32_t L_ = 0, G_ = 0, n_ = 0;
   std::vector<std::pair<AbstractState, std::uint32_t>> index_;  ///< sorted by state
+  std::vector<std::vector<std::uint32_t>> rows_by_q_;  ///< row indices per DFA state (nearest-row search)
   AbstractState cur_;
   std::uint32_t q_ = 0;
   std::uint32_t moves_ = 0;
   bool lost_ = false;
+  bool observed_ = false;        ///< an observation accepted since reset
+  bool refused_ = false;         ///< the last observation was refused
+  std::string refused_why_;
+  std::string void_reason_;
+  // what happened since the last decision (Decision::confirmed, new_human_moves, guarantee_voided)
+  bool since_confirmed_ = false, since_voided_ = false;
+  std::uint32_t since_moves_ = 0;
   std::optional<Action> pending_;
   std::vector<std::size_t> edge_begin_;    ///< DFA edges of q: [edge_begin_[q], edge_begin_[q+1])
   std::vector<double> joints_;             ///< last continuous joints (empty if none)
+  std::vector<double> rest_joints_;        ///< tick(): the joints at the active action's decision
+  Active active_;
+  double last_t_ = -std::numeric_limits<double>::infinity();
+  std::array<double, 3> ws_lo_{}, ws_hi_{};  ///< the box of the table's places
 };
 
 }  // namespace rsc::rt

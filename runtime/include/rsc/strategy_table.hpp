@@ -316,6 +316,14 @@ LoadResult load_table_file(const std::string& path);
 /// A readable header for `rsc show`: format version, scene, parameters, E_p, sizes.
 std::string describe_table(const StrategyTable& t);
 
+/// The index of the object / location / grasp named `name`, or -1 (docs/runtime.md).
+int find_object(const StrategyTable& t, std::string_view name);
+int find_location(const StrategyTable& t, std::string_view name);
+int find_grasp(const StrategyTable& t, std::string_view name);
+
+/// The runtime's release, "MAJOR.MINOR.PATCH" (semver; CHANGELOG.md).
+const char* runtime_version();
+
 /// Readable action, e.g. "transit(w1,top)", "grab(w1,top)", "transfer(support_1)", "drop(support_1)".
 std::string action_name(const StrategyTable& t, const Action& a);
 
