@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 /* The runtime's release (semver, CHANGELOG.md; docs/runtime.md "Versioning"): the header's
  * and, from rsc_version(), the linked library's. */
@@ -110,7 +111,14 @@ typedef struct rsc_decision {
   double elapsed;        /* s since the action's decision */
   double tube_distance;  /* max-norm distance (rad) of the joints from the motion */
 } rsc_decision;
-#define RSC_DECISION_INIT {sizeof(rsc_decision)}
+/* A zeroed rsc_decision with its size: `rsc_decision d = RSC_DECISION_INIT;` */
+static inline rsc_decision rsc_decision_init(void) {
+  rsc_decision d;
+  memset(&d, 0, sizeof d);
+  d.size = sizeof d;
+  return d;
+}
+#define RSC_DECISION_INIT rsc_decision_init()
 
 /* What the last observation did (size: as rsc_decision). */
 typedef struct rsc_observation {
@@ -119,7 +127,13 @@ typedef struct rsc_observation {
   int32_t unexplained;            /* 1 if an object change neither the robot nor a human move explains voided the guarantee */
   uint32_t human_moves;           /* human moves counted in this observation */
 } rsc_observation;
-#define RSC_OBSERVATION_INIT {sizeof(rsc_observation)}
+static inline rsc_observation rsc_observation_init(void) {
+  rsc_observation o;
+  memset(&o, 0, sizeof o);
+  o.size = sizeof o;
+  return o;
+}
+#define RSC_OBSERVATION_INIT rsc_observation_init()
 
 /* Settings of γ and the safeguards (rsc::rt::ExecutiveOptions; docs/runtime.md "Settings").
  * size: as rsc_decision (get: set it before the call; set: the size of the caller's struct). */
@@ -139,7 +153,13 @@ typedef struct rsc_exec_options {
   double stall_timeout;            /* s */
   double action_timeout;           /* s */
 } rsc_exec_options;
-#define RSC_EXEC_OPTIONS_INIT {sizeof(rsc_exec_options)}
+static inline rsc_exec_options rsc_exec_options_init(void) {
+  rsc_exec_options o;
+  memset(&o, 0, sizeof o);
+  o.size = sizeof o;
+  return o;
+}
+#define RSC_EXEC_OPTIONS_INIT rsc_exec_options_init()
 
 /* The linked library's release, e.g. "0.2.0" (compare with RSC_VERSION_STRING), and its
  * parts; the .rstrat format version it reads. */

@@ -1146,9 +1146,16 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
   const bool gripper_action = a.kind == ActionKind::Grab || a.kind == ActionKind::Drop;
   const double jt = tab.joint_tolerance;
   const double from_rest = rest_joints_.empty() ? 0.0 : jdist(joints_, rest_joints_);
-  // Arrival: the successor observed (grab / drop: the gripper changed and the arm is back
-  // at the pre-grasp it started from).
-  if (scratch_ == target_ && (!gripper_action || from_rest <= jt + opt_.joint_hysteresis)) {
+  // Arrival: the successor observed, and the arm at the end of the motion (within
+  // joint_hysteresis, at least 0.01 rad, of its last waypoint: the next motion starts there)
+  // or, for grab / drop, back within joint_tolerance of where it started (the gripper changed).
+  const std::span<const std::vector<double>> motion = pending_motion_;
+  const bool at_end = gripper_action ? from_rest <= jt
+                      : motion.empty() || active_.first == DecisionStatus::NeedsPlanning
+                          ? true
+                          : jdist(std::span<const double>(joints_), std::span<const double>(motion.back())) <=
+                                std::max(opt_.joint_hysteresis, 0.01);
+  if (scratch_ == target_ && at_end) {
     observe(scratch_);
     return start_action(t, obs.held_object);
   }

@@ -1,7 +1,7 @@
 # Runtime tests: loader/writer, executive (against an independently solved sample game),
 # C API, and the installed-package controller example.
 add_executable(rsc_runtime_tests table_io_test.cpp executive_test.cpp c_api_test.cpp controller_test.cpp
-  contract_test.cpp)
+  contract_test.cpp tick_test.cpp)
 target_link_libraries(rsc_runtime_tests PRIVATE rsc_runtime GTest::gtest_main)
 target_include_directories(rsc_runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 rsc_warnings(rsc_runtime_tests)

@@ -71,7 +71,7 @@ struct ExecutiveOptions {
   double min_object_separation = 0.01;
   /// ... an object farther than this (m) outside the box of the table's locations and Else
   /// samples ...
-  double workspace_margin = 1.0;
+  double workspace_margin = 2.0;
   /// ... or higher than this (m) above the highest location or Else sample (nothing it could
   /// stand on). The held object is not checked.
   double max_height_above_support = 0.3;

@@ -1,0 +1,393 @@
+// The tick model (docs/runtime.md "The tick model", issue 19): one Executive::tick(obs, t)
+// per control cycle. A controller at a fixed rate drives the sample workcell: the arm follows
+// each witness motion at a joint speed, grab and drop approach, close / open the gripper and
+// retreat; the executive is ticked every cycle. Idempotent at rest, Executing with progress
+// along a motion, arrival confirms, grab / drop confirmed from the gripper, Stalled after a
+// timeout in seconds, Diverged outside the tube; the C API gives the same decisions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "rsc/executive.hpp"
+#include "rsc_runtime.h"
+#include "sample_game.hpp"
+
+namespace rsc::rt {
+namespace {
+
+// The sample workcell at a control rate: true poses, joints, gripper; a controller that
+// executes the executive's decisions (motions at `speed` rad/s along the waypoints; grab /
+// drop: 0.1 s approach of 0.1 rad, the gripper, 0.1 s retreat).
+struct Cell {
+  const StrategyTable& t;
+  std::vector<ObjPose> poses;
+  std::vector<double> q;
+  int held = -1, grasp = -1;
+  // the action being executed
+  std::vector<std::vector<double>> path;
+  std::size_t seg = 0;
+  double speed = 1.0;  // rad/s (max-norm)
+  Action act;
+  int phase = -1;  // grab / drop: 0 approach, 1 gripper, 2 retreat, 3 done
+  double phase_t = 0;
+  std::vector<double> rest;
+
+  explicit Cell(const StrategyTable& tab) : t(tab) {
+    std::size_t s = 0;
+    for (std::uint32_t code : t.states[t.initial_state].loc) {
+      const PlaceGeom& g = code < t.locations.size() ? t.location_geom[code] : t.else_samples[s++];
+      poses.push_back({g.xyz, g.quat});
+    }
+    q = t.home;
+  }
+  ContinuousObs obs() const {
+    ContinuousObs o;
+    o.objects = poses;
+    o.joints = q;
+    o.held_object = held;
+    o.held_grasp = grasp;
+    return o;
+  }
+  void start(const Decision& d) {
+    act = d.action;
+    path.assign(1, q);  // from where the arm is (within the tolerances of the motion's start)
+    path.insert(path.end(), d.motion.begin(), d.motion.end());
+    seg = 0;
+    phase = act.kind == ActionKind::Grab || act.kind == ActionKind::Drop ? 0 : -1;
+    phase_t = 0;
+    rest = q;
+  }
+  // Advances the world by dt.
+  void step(double dt) {
+    if (!path.empty() && seg + 1 < path.size()) {
+      double budget = speed * dt;
+      while (budget > 0 && seg + 1 < path.size()) {
+        const auto& b = path[seg + 1];
+        double d = 0;
+        for (std::size_t j = 0; j < q.size(); ++j) d = std::max(d, std::fabs(b[j] - q[j]));
+        if (d <= budget) {
+          q = b, budget -= d, ++seg;
+        } else {
+          for (std::size_t j = 0; j < q.size(); ++j) q[j] += (b[j] - q[j]) * budget / d;
+          budget = 0;
+        }
+      }
+      return;
+    }
+    if (phase < 0 || phase > 2) return;
+    phase_t += dt;
+    if (phase == 0) {  // approach
+      q = rest;
+      q[1] += 0.1 * std::min(1.0, phase_t / 0.1);
+      if (phase_t >= 0.1) phase = 1, phase_t = 0;
+    } else if (phase == 1) {  // gripper
+      if (act.kind == ActionKind::Grab) held = static_cast<int>(act.object), grasp = static_cast<int>(act.grasp);
+      else {
+        poses[act.object] = {t.location_geom[act.location].xyz, t.location_geom[act.location].quat};
+        held = grasp = -1;
+      }
+      phase = 2, phase_t = 0;
+    } else {  // retreat
+      q = rest;
+      q[1] += 0.1 * std::max(0.0, 1.0 - phase_t / 0.1);
+      if (phase_t >= 0.1) q = rest, phase = 3;
+    }
+  }
+};
+
+bool new_action(DecisionStatus s) { return s == DecisionStatus::Ok || s == DecisionStatus::NotGuaranteed; }
+
+struct PlayRun {
+  bool done = false;
+  int actions = 0;
+  std::map<DecisionStatus, int> statuses;
+  std::vector<std::string> names;
+};
+
+PlayRun run_at(double hz, const StrategyTable& t, double seconds = 60) {
+  Cell c(t);
+  Executive ex(t);
+  PlayRun r;
+  const double dt = 1.0 / hz;
+  for (int k = 0; k * dt < seconds; ++k) {
+    const Decision& d = ex.tick(c.obs(), k * dt);
+    ++r.statuses[d.status];
+    if (d.status == DecisionStatus::Done) {
+      r.done = true;
+      break;
+    }
+    if (new_action(d.status) && (r.names.empty() || d.confirmed || r.actions == 0)) {
+      if (r.actions == 0 || d.confirmed) {
+        ++r.actions;
+        r.names.push_back(d.name);
+        c.start(d);
+      }
+    }
+    c.step(dt);
+  }
+  return r;
+}
+
+TEST(Tick, NominalPlayFinishesAtAFixedRate) {
+  const StrategyTable t = sample::make_table();
+  for (double hz : {100.0, 1000.0}) {
+    const PlayRun r = run_at(hz, t);
+    EXPECT_TRUE(r.done) << hz << " Hz";
+    EXPECT_EQ(r.statuses.count(DecisionStatus::NoProgress), 0u);
+    EXPECT_EQ(r.statuses.count(DecisionStatus::Stalled), 0u);
+    EXPECT_EQ(r.statuses.count(DecisionStatus::Diverged), 0u);
+    EXPECT_EQ(r.statuses.count(DecisionStatus::NeedsPlanning), 0u);
+    EXPECT_GT(r.statuses.at(DecisionStatus::Executing), 10);
+    EXPECT_GE(r.actions, 4);
+  }
+  // the same play at either rate
+  EXPECT_EQ(run_at(100, t).names, run_at(1000, t).names);
+}
+
+TEST(Tick, IdempotentAtRest) {
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  const Decision first = ex.tick(c.obs(), 0.0);
+  ASSERT_EQ(first.status, DecisionStatus::Ok) << first.reason;
+  for (int k = 1; k < 5000; ++k) {  // 50 s at 100 Hz: no timeout while the arm has not left its start
+    const Decision& d = ex.tick(c.obs(), 0.01 * k);
+    ASSERT_EQ(d.status, DecisionStatus::Ok) << k << ": " << d.reason;
+    ASSERT_EQ(d.row, first.row);
+    ASSERT_EQ(d.path, first.path);
+    ASSERT_EQ(d.name, first.name);
+    ASSERT_EQ(d.reason, first.reason);
+  }
+}
+
+TEST(Tick, ExecutingWithProgressAndArrivalConfirms) {
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  const Decision first = ex.tick(c.obs(), 0.0);
+  ASSERT_EQ(first.status, DecisionStatus::Ok);
+  ASSERT_EQ(first.action.kind, ActionKind::Transit);
+  c.start(first);
+  double last = 0, time = 0;
+  int executing = 0;
+  for (int k = 1; k < 1000; ++k) {
+    c.step(0.01);
+    time = 0.01 * k;
+    const Decision& d = ex.tick(c.obs(), time);
+    if (d.status == DecisionStatus::Ok && !d.confirmed && executing == 0) {  // not yet off its start
+      EXPECT_EQ(d.name, first.name);
+      continue;
+    }
+    if (d.status == DecisionStatus::Executing) {
+      ++executing;
+      EXPECT_GE(d.progress, last - 1e-9);
+      EXPECT_LE(d.progress, 1.0);
+      EXPECT_LE(d.tube_distance, 1e-9);
+      EXPECT_NEAR(d.elapsed, time, 1e-9);
+      EXPECT_EQ(d.name, first.name);
+      last = d.progress;
+      continue;
+    }
+    ASSERT_TRUE(d.confirmed) << to_string(d.status) << ": " << d.reason;
+    EXPECT_EQ(d.status, DecisionStatus::Ok);
+    EXPECT_EQ(d.action.kind, ActionKind::Grab);
+    EXPECT_TRUE(d.guaranteed);
+    break;
+  }
+  EXPECT_GT(executing, 50);
+  EXPECT_GT(last, 0.9);
+}
+
+TEST(Tick, GrabAndDropConfirmedFromTheGripper) {
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  Decision d = ex.tick(c.obs(), 0.0);
+  c.start(d);
+  double time = 0;
+  bool saw_grab = false, saw_half = false;
+  for (int k = 1; k < 5000 && !saw_grab; ++k) {
+    c.step(0.01);
+    time = 0.01 * k;
+    const Decision& e = ex.tick(c.obs(), time);
+    if (e.confirmed) {
+      if (d.action.kind == ActionKind::Grab) {
+        saw_grab = true;
+        EXPECT_EQ(c.held, static_cast<int>(d.action.object));
+        EXPECT_EQ(e.action.kind, ActionKind::Transfer);
+        EXPECT_EQ(e.status, DecisionStatus::Ok) << "the transfer starts where the grab retreated to: " << e.reason;
+      }
+      d = e;
+      c.start(d);
+    } else if (d.action.kind == ActionKind::Grab && c.held >= 0) {
+      EXPECT_EQ(e.status, DecisionStatus::Executing) << e.reason;  // closed, not yet back
+      saw_half = saw_half || e.progress == 0.5;
+    }
+  }
+  EXPECT_TRUE(saw_grab);
+  EXPECT_TRUE(saw_half);
+}
+
+// The arm leaves its start and stops halfway: Executing, then Stalled once stall_timeout
+// seconds have passed — the same time at 100 Hz and at 1 kHz (not a number of calls).
+double stall_time(double hz) {
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  const Decision first = ex.tick(c.obs(), 0.0);
+  c.start(first);
+  const double dt = 1.0 / hz;
+  for (int k = 1; k * dt < 10; ++k) {
+    if (k * dt < 0.3) c.step(dt);  // moves for 0.3 s, then stops
+    const Decision& d = ex.tick(c.obs(), k * dt);
+    if (d.status == DecisionStatus::Stalled) {
+      EXPECT_NE(d.reason.find("stall_timeout"), std::string::npos) << d.reason;
+      EXPECT_GT(d.progress, 0.0);
+      return k * dt;
+    }
+    if (k * dt > 0.1) {
+      EXPECT_EQ(d.status, DecisionStatus::Executing) << d.reason;  // off its start
+    }
+  }
+  return -1;
+}
+
+TEST(Tick, StalledAfterATimeoutInSeconds) {
+  const double t100 = stall_time(100), t1k = stall_time(1000);
+  const double timeout = ExecutiveOptions{}.stall_timeout;
+  EXPECT_GT(t100, 0.3 + timeout - 0.02);
+  EXPECT_LT(t100, 0.3 + timeout + 0.05);
+  EXPECT_NEAR(t100, t1k, 0.02);
+}
+
+TEST(Tick, DivergedOutsideTheTube) {
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  const Decision first = ex.tick(c.obs(), 0.0);
+  c.start(first);
+  for (int k = 1; k <= 20; ++k) {
+    c.step(0.01);
+    const DecisionStatus s = ex.tick(c.obs(), 0.01 * k).status;
+    ASSERT_EQ(s, k <= 5 ? s : DecisionStatus::Executing);  // Ok while within joint_tolerance of the start
+  }
+  c.q[1] += ExecutiveOptions{}.tube_radius + 0.05;  // pushed off the motion
+  const Decision& d = ex.tick(c.obs(), 0.21);
+  EXPECT_EQ(d.status, DecisionStatus::Diverged) << d.reason;
+  EXPECT_GT(d.tube_distance, ExecutiveOptions{}.tube_radius);
+  EXPECT_NE(d.reason.find("tube_radius"), std::string::npos) << d.reason;
+  c.q[1] -= ExecutiveOptions{}.tube_radius + 0.05;  // back on it
+  EXPECT_EQ(ex.tick(c.obs(), 0.22).status, DecisionStatus::Executing);
+}
+
+TEST(Tick, AHumanMoveMidMotionIsCountedAndTheActionGoesOn) {
+  // The first transit goes to a (at l0); mid-way a human moves b from the Else sample to
+  // l2: one move, and the transit to a goes on (its target did not change).
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  const Decision first = ex.tick(c.obs(), 0.0);
+  ASSERT_EQ(first.action, Action::transit(0, 0)) << first.name;
+  c.start(first);
+  for (int k = 1; k <= 20; ++k) {
+    c.step(0.01);
+    const DecisionStatus s = ex.tick(c.obs(), 0.01 * k).status;
+    ASSERT_EQ(s, k <= 5 ? s : DecisionStatus::Executing);  // Ok while within joint_tolerance of the start
+  }
+  c.poses[1] = {t.location_geom[2].xyz, t.location_geom[2].quat};
+  c.step(0.01);
+  const Decision& d = ex.tick(c.obs(), 0.21);
+  EXPECT_EQ(d.new_human_moves, 1u);
+  EXPECT_EQ(d.human_moves, 1u);
+  EXPECT_EQ(ex.human_moves(), 1u);
+  if (d.action == first.action) {
+    EXPECT_EQ(d.status, DecisionStatus::Executing) << d.reason;
+    EXPECT_GT(d.progress, 0.0);
+  } else {
+    EXPECT_TRUE(d.status == DecisionStatus::Ok || d.status == DecisionStatus::NeedsPlanning) << d.reason;
+  }
+}
+
+TEST(Tick, ARefusedTickIsNotOkAndTheActionResumes) {
+  const StrategyTable t = sample::make_table();
+  Cell c(t);
+  Executive ex(t);
+  const Decision first = ex.tick(c.obs(), 0.0);
+  c.start(first);
+  c.step(0.1);
+  ASSERT_EQ(ex.tick(c.obs(), 0.05).status, DecisionStatus::Executing);
+  ContinuousObs bad = c.obs();
+  bad.objects[0].quat = {0, 0, 0, 0};  // perception not ready
+  const Decision& r = ex.tick(bad, 0.06);
+  EXPECT_EQ(r.status, DecisionStatus::ObservationRefused);
+  EXPECT_NE(r.reason.find("quaternion"), std::string::npos) << r.reason;
+  c.step(0.01);
+  const Decision& d = ex.tick(c.obs(), 0.07);
+  EXPECT_EQ(d.status, DecisionStatus::Executing) << d.reason;
+  EXPECT_EQ(d.name, first.name);
+  // time going backwards is refused too
+  EXPECT_EQ(ex.tick(c.obs(), 0.01).status, DecisionStatus::ObservationRefused);
+}
+
+TEST(Tick, NamesLookUpObjects) {
+  const StrategyTable t = sample::make_table();
+  EXPECT_EQ(find_object(t, "b"), 1);
+  EXPECT_EQ(find_object(t, "c"), -1);
+  EXPECT_EQ(find_location(t, "l2"), 2);
+  EXPECT_EQ(find_grasp(t, "side"), 1);
+  const std::string bytes = write_table(t);
+  rsc_table* ct = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
+  ASSERT_NE(ct, nullptr);
+  EXPECT_EQ(rsc_table_object_index(ct, "a"), 0);
+  EXPECT_EQ(rsc_table_object_index(ct, "zz"), -1);
+  EXPECT_EQ(rsc_table_object_index(ct, nullptr), -1);
+  EXPECT_EQ(rsc_table_location_index(ct, "l1"), 1);
+  EXPECT_EQ(rsc_table_grasp_index(ct, "top"), 0);
+  rsc_table_free(ct);
+}
+
+TEST(Tick, TheCApiTicksTheSameDecisions) {
+  const StrategyTable t = sample::make_table();
+  const std::string bytes = write_table(t);
+  rsc_table* ct = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
+  ASSERT_NE(ct, nullptr);
+  rsc_exec* ce = rsc_exec_create(ct, nullptr);
+  EXPECT_STREQ(rsc_version(), RSC_VERSION_STRING);
+  EXPECT_EQ(rsc_format_version(), kFormatVersion);
+  Cell c(t);
+  Executive ex(t);
+  rsc_decision cd = RSC_DECISION_INIT;
+  rsc_decision small = cd;
+  small.size = 8;
+  double poses[14];
+  bool done = false;
+  int actions = 0;
+  for (int k = 0; k < 6000 && !done; ++k) {
+    const ContinuousObs o = c.obs();
+    for (std::size_t i = 0; i < 2; ++i) {
+      for (int a = 0; a < 3; ++a) poses[7 * i + a] = o.objects[i].xyz[a];
+      for (int a = 0; a < 4; ++a) poses[7 * i + 3 + a] = o.objects[i].quat[a];
+    }
+    ASSERT_EQ(rsc_exec_tick(ce, poses, 2, o.joints.data(), 2, o.held_object, o.held_grasp, 0.01 * k, &cd), RSC_OK);
+    if (k == 0) {
+      EXPECT_EQ(rsc_exec_tick(ce, poses, 2, o.joints.data(), 2, -1, -1, 0.0, &small), RSC_ERR_INVALID_ARGUMENT);
+    }
+    const Decision& d = ex.tick(o, 0.01 * k);
+    ASSERT_EQ(cd.status, static_cast<int>(d.status)) << k;
+    EXPECT_EQ(cd.row, d.row);
+    EXPECT_EQ(cd.progress, d.progress);
+    EXPECT_EQ(cd.confirmed, d.confirmed ? 1 : 0);
+    EXPECT_STREQ(cd.reason, d.reason.c_str());
+    done = d.status == DecisionStatus::Done;
+    if (new_action(d.status) && (actions == 0 || d.confirmed)) ++actions, c.start(d);
+    c.step(0.01);
+  }
+  EXPECT_TRUE(done);
+  rsc_exec_free(ce);
+  rsc_table_free(ct);
+}
+
+}  // namespace
+}  // namespace rsc::rt
