@@ -212,7 +212,7 @@ void Executive::init() {
   obs_result_.error.reserve(256);
   refused_why_.reserve(256);
   void_reason_.reserve(256);
-  for (AbstractState* v : {&scratch_, &scratch2_, &expected_, &after_, &target_, &near_state_, &last_state_,
+  for (AbstractState* v : {&scratch_, &scratch2_, &expected_, &after_, &target_, &mid_, &near_state_, &last_state_,
                            &obs_result_.state})
     v->loc.reserve(n_);
   moved_.reserve(n_ + 1);

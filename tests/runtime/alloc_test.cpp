@@ -1,5 +1,6 @@
-// Real-time use: in the steady state (the observation maps to the current state, the same
-// decision is answered) observe + next allocate nothing, in C++ and through the C API.
+// Real-time use (docs/runtime.md "Real time"): with default options the controller's cycle
+// allocates nothing, in C++ and through the C API: tick at rest, along a whole play, off the
+// table; observe + next at rest and off the table.
 // This binary replaces the global operator new to count allocations.
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "rsc/executive.hpp"
 #include "rsc_runtime.h"
 #include "sample_game.hpp"
+#include "tick_cell.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace rsc::rt {
@@ -22,48 +24,114 @@ ContinuousObs start_obs(const StrategyTable& t, double noise_x) {
   return o;
 }
 
-TEST(Allocations, SteadyStateObserveAndNextAllocateNothing) {
+// With DEFAULT options (no max_repeats or other setting changed): a tick allocates nothing on
+// any path — at rest, along a whole play with its confirmations and new decisions, and in a
+// state off the table (the nearest-row search) — nor does the legacy observe + next.
+template <class F>
+long allocations_of(F&& f) {
+  const long before = rsc::support::heap_allocations.load();
+  f();
+  return rsc::support::heap_allocations.load() - before;
+}
+
+TEST(Allocations, TickAtRestAllocatesNothing) {
   const StrategyTable t = sample::make_table();
   Executive ex(t);
   const ContinuousObs a = start_obs(t, 0.003), b = start_obs(t, -0.004);  // noise within tolerance
-  ASSERT_TRUE(ex.observe_continuous(a).ok);
-  const Decision& first = ex.next();
-  ASSERT_EQ(first.status, DecisionStatus::Ok) << first.reason;
-  ExecutiveOptions o = ex.options();
-  o.max_repeats = 1u << 30;  // the loop repeats one decision on purpose
-  ASSERT_TRUE(ex.set_options(o));
-  const long before = rsc::support::heap_allocations.load();
-  for (int i = 0; i < 1000; ++i) {
-    const ObserveResult& r = ex.observe_continuous(i % 2 ? a : b);
-    const Decision& d = ex.next();
-    ASSERT_TRUE(r.ok);
-    ASSERT_EQ(d.status, DecisionStatus::Ok);
-  }
-  EXPECT_EQ(rsc::support::heap_allocations.load() - before, 0) << "allocations in 1000 steady-state cycles";
+  ASSERT_EQ(ex.tick(a, 0.0).status, DecisionStatus::Ok);
+  EXPECT_EQ(allocations_of([&] {
+              for (int i = 1; i <= 1000; ++i) ASSERT_EQ(ex.tick(i % 2 ? a : b, 1e-3 * i).status, DecisionStatus::Ok);
+            }),
+            0);
 }
 
-TEST(Allocations, SteadyStateThroughTheCApi) {
+TEST(Allocations, ObserveAndNextAtRestAllocateNothing) {
+  const StrategyTable t = sample::make_table();
+  Executive ex(t);
+  const ContinuousObs a = start_obs(t, 0.003), b = start_obs(t, -0.004);
+  ASSERT_TRUE(ex.observe_continuous(a).ok);
+  ASSERT_EQ(ex.next().status, DecisionStatus::Ok);
+  EXPECT_EQ(allocations_of([&] {
+              for (int i = 0; i < 1000; ++i) {
+                ASSERT_TRUE(ex.observe_continuous(i % 2 ? a : b).ok);
+                (void)ex.next();  // Ok, then NoProgress (call counting): neither allocates
+              }
+            }),
+            0);
+}
+
+TEST(Allocations, TickAlongAWholePlayAllocatesNothing) {
+  const StrategyTable t = sample::make_table();
+  tick::Cell c(t);
+  Executive ex(t);
+  ContinuousObs o;
+  c.observe_into(o);
+  ASSERT_EQ(ex.tick(o, 0.0).status, DecisionStatus::Ok);
+  c.start(ex.tick(o, 0.0));
+  long allocs = 0;
+  bool done = false;
+  int actions = 1;
+  for (int k = 1; k < 60000 && !done; ++k) {  // 1 kHz
+    c.step(1e-3);
+    c.observe_into(o);
+    const long before = rsc::support::heap_allocations.load();
+    const Decision& d = ex.tick(o, 1e-3 * k);
+    allocs += rsc::support::heap_allocations.load() - before;
+    done = d.status == DecisionStatus::Done;
+    ASSERT_TRUE(done || d.status == DecisionStatus::Ok || d.status == DecisionStatus::Executing)
+        << to_string(d.status) << ": " << d.reason;
+    if (d.confirmed && d.status == DecisionStatus::Ok) c.start(d), ++actions;
+  }
+  EXPECT_TRUE(done);
+  EXPECT_GE(actions, 4);
+  EXPECT_EQ(allocs, 0) << "allocations in a play of " << actions << " actions";
+}
+
+TEST(Allocations, OffTheTableAllocatesNothing) {
+  // The arm 0.3 rad off home at boot: no row has this state, the nearest one is answered
+  // (a Connect request), tick after tick and by observe + next.
+  const StrategyTable t = sample::make_table();
+  ContinuousObs o = start_obs(t, 0.0);
+  o.joints[0] += 0.3;
+  Executive ex(t);
+  const Decision first = ex.tick(o, 0.0);
+  ASSERT_EQ(first.match, RowMatch::Nearest);
+  EXPECT_EQ(allocations_of([&] {
+              for (int i = 1; i <= 1000; ++i) ASSERT_EQ(ex.tick(o, 1e-3 * i).status, first.status);
+            }),
+            0);
+  Executive ex2(t);
+  ASSERT_TRUE(ex2.observe_continuous(o).ok);
+  ASSERT_EQ(ex2.next().match, RowMatch::Nearest);
+  ContinuousObs o2 = o;
+  o2.objects[0].xyz[0] += 0.001;
+  EXPECT_EQ(allocations_of([&] {
+              for (int i = 0; i < 1000; ++i) {
+                ASSERT_TRUE(ex2.observe_continuous(i % 2 ? o : o2).ok);
+                (void)ex2.next();
+              }
+            }),
+            0);
+}
+
+TEST(Allocations, TickThroughTheCApi) {
   const std::string bytes = write_table(sample::make_table());
   rsc_table* t = rsc_table_load_bytes(bytes.data(), bytes.size(), nullptr);
   ASSERT_NE(t, nullptr);
   rsc_exec* e = rsc_exec_create(t, nullptr);
-  rsc_exec_options o = RSC_EXEC_OPTIONS_INIT;
-  rsc_exec_get_options(e, &o);
-  o.max_repeats = 1u << 30;
-  rsc_exec_set_options(e, &o);
   double poses[14] = {0.5, 0, 0, 0, 0, 0, 1, 0.2, -0.4, 0, 0, 0, 0, 1};
   double q[2] = {0, 0};
   rsc_decision d = RSC_DECISION_INIT;
-  ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, q, 2, -1, -1, nullptr), RSC_OK);
-  ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
-  const long before = rsc::support::heap_allocations.load();
-  for (int i = 0; i < 1000; ++i) {
-    poses[0] = 0.5 + (i % 2 ? 0.003 : -0.004);
-    ASSERT_EQ(rsc_exec_observe_continuous(e, poses, 2, q, 2, -1, -1, nullptr), RSC_OK);
-    ASSERT_EQ(rsc_exec_next(e, &d), RSC_OK);
-    ASSERT_EQ(d.status, RSC_STATUS_OK);
-  }
-  EXPECT_EQ(rsc::support::heap_allocations.load() - before, 0);
+  ASSERT_EQ(rsc_exec_tick(e, poses, 2, q, 2, -1, -1, 0.0, &d), RSC_OK);
+  ASSERT_EQ(d.status, RSC_STATUS_OK);
+  EXPECT_EQ(allocations_of([&] {
+              for (int i = 1; i <= 1000; ++i) {
+                poses[0] = 0.5 + (i % 2 ? 0.003 : -0.004);
+                ASSERT_EQ(rsc_exec_tick(e, poses, 2, q, 2, -1, -1, 1e-3 * i, &d), RSC_OK);
+                ASSERT_EQ(d.status, RSC_STATUS_OK);
+              }
+            }),
+            0);
   rsc_exec_free(e);
   rsc_table_free(t);
 }

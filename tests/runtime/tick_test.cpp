@@ -13,89 +13,10 @@
 #include "rsc/executive.hpp"
 #include "rsc_runtime.h"
 #include "sample_game.hpp"
+#include "tick_cell.hpp"
 
 namespace rsc::rt {
 namespace {
-
-// The sample workcell at a control rate: true poses, joints, gripper; a controller that
-// executes the executive's decisions (motions at `speed` rad/s along the waypoints; grab /
-// drop: 0.1 s approach of 0.1 rad, the gripper, 0.1 s retreat).
-struct Cell {
-  const StrategyTable& t;
-  std::vector<ObjPose> poses;
-  std::vector<double> q;
-  int held = -1, grasp = -1;
-  // the action being executed
-  std::vector<std::vector<double>> path;
-  std::size_t seg = 0;
-  double speed = 1.0;  // rad/s (max-norm)
-  Action act;
-  int phase = -1;  // grab / drop: 0 approach, 1 gripper, 2 retreat, 3 done
-  double phase_t = 0;
-  std::vector<double> rest;
-
-  explicit Cell(const StrategyTable& tab) : t(tab) {
-    std::size_t s = 0;
-    for (std::uint32_t code : t.states[t.initial_state].loc) {
-      const PlaceGeom& g = code < t.locations.size() ? t.location_geom[code] : t.else_samples[s++];
-      poses.push_back({g.xyz, g.quat});
-    }
-    q = t.home;
-  }
-  ContinuousObs obs() const {
-    ContinuousObs o;
-    o.objects = poses;
-    o.joints = q;
-    o.held_object = held;
-    o.held_grasp = grasp;
-    return o;
-  }
-  void start(const Decision& d) {
-    act = d.action;
-    path.assign(1, q);  // from where the arm is (within the tolerances of the motion's start)
-    path.insert(path.end(), d.motion.begin(), d.motion.end());
-    seg = 0;
-    phase = act.kind == ActionKind::Grab || act.kind == ActionKind::Drop ? 0 : -1;
-    phase_t = 0;
-    rest = q;
-  }
-  // Advances the world by dt.
-  void step(double dt) {
-    if (!path.empty() && seg + 1 < path.size()) {
-      double budget = speed * dt;
-      while (budget > 0 && seg + 1 < path.size()) {
-        const auto& b = path[seg + 1];
-        double d = 0;
-        for (std::size_t j = 0; j < q.size(); ++j) d = std::max(d, std::fabs(b[j] - q[j]));
-        if (d <= budget) {
-          q = b, budget -= d, ++seg;
-        } else {
-          for (std::size_t j = 0; j < q.size(); ++j) q[j] += (b[j] - q[j]) * budget / d;
-          budget = 0;
-        }
-      }
-      return;
-    }
-    if (phase < 0 || phase > 2) return;
-    phase_t += dt;
-    if (phase == 0) {  // approach
-      q = rest;
-      q[1] += 0.1 * std::min(1.0, phase_t / 0.1);
-      if (phase_t >= 0.1) phase = 1, phase_t = 0;
-    } else if (phase == 1) {  // gripper
-      if (act.kind == ActionKind::Grab) held = static_cast<int>(act.object), grasp = static_cast<int>(act.grasp);
-      else {
-        poses[act.object] = {t.location_geom[act.location].xyz, t.location_geom[act.location].quat};
-        held = grasp = -1;
-      }
-      phase = 2, phase_t = 0;
-    } else {  // retreat
-      q = rest;
-      q[1] += 0.1 * std::max(0.0, 1.0 - phase_t / 0.1);
-      if (phase_t >= 0.1) q = rest, phase = 3;
-    }
-  }
-};
 
 bool new_action(DecisionStatus s) { return s == DecisionStatus::Ok || s == DecisionStatus::NotGuaranteed; }
 
@@ -107,7 +28,7 @@ struct PlayRun {
 };
 
 PlayRun run_at(double hz, const StrategyTable& t, double seconds = 60) {
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   PlayRun r;
   const double dt = 1.0 / hz;
@@ -148,7 +69,7 @@ TEST(Tick, NominalPlayFinishesAtAFixedRate) {
 
 TEST(Tick, IdempotentAtRest) {
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   const Decision first = ex.tick(c.obs(), 0.0);
   ASSERT_EQ(first.status, DecisionStatus::Ok) << first.reason;
@@ -164,7 +85,7 @@ TEST(Tick, IdempotentAtRest) {
 
 TEST(Tick, ExecutingWithProgressAndArrivalConfirms) {
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   const Decision first = ex.tick(c.obs(), 0.0);
   ASSERT_EQ(first.status, DecisionStatus::Ok);
@@ -202,7 +123,7 @@ TEST(Tick, ExecutingWithProgressAndArrivalConfirms) {
 
 TEST(Tick, GrabAndDropConfirmedFromTheGripper) {
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   Decision d = ex.tick(c.obs(), 0.0);
   c.start(d);
@@ -234,7 +155,7 @@ TEST(Tick, GrabAndDropConfirmedFromTheGripper) {
 // seconds have passed — the same time at 100 Hz and at 1 kHz (not a number of calls).
 double stall_time(double hz) {
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   const Decision first = ex.tick(c.obs(), 0.0);
   c.start(first);
@@ -264,7 +185,7 @@ TEST(Tick, StalledAfterATimeoutInSeconds) {
 
 TEST(Tick, DivergedOutsideTheTube) {
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   const Decision first = ex.tick(c.obs(), 0.0);
   c.start(first);
@@ -286,7 +207,7 @@ TEST(Tick, AHumanMoveMidMotionIsCountedAndTheActionGoesOn) {
   // The first transit goes to a (at l0); mid-way a human moves b from the Else sample to
   // l2: one move, and the transit to a goes on (its target did not change).
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   const Decision first = ex.tick(c.obs(), 0.0);
   ASSERT_EQ(first.action, Action::transit(0, 0)) << first.name;
@@ -312,7 +233,7 @@ TEST(Tick, AHumanMoveMidMotionIsCountedAndTheActionGoesOn) {
 
 TEST(Tick, ARefusedTickIsNotOkAndTheActionResumes) {
   const StrategyTable t = sample::make_table();
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   const Decision first = ex.tick(c.obs(), 0.0);
   c.start(first);
@@ -356,7 +277,7 @@ TEST(Tick, TheCApiTicksTheSameDecisions) {
   rsc_exec* ce = rsc_exec_create(ct, nullptr);
   EXPECT_STREQ(rsc_version(), RSC_VERSION_STRING);
   EXPECT_EQ(rsc_format_version(), kFormatVersion);
-  Cell c(t);
+  tick::Cell c(t);
   Executive ex(t);
   rsc_decision cd = RSC_DECISION_INIT;
   rsc_decision small = cd;
