@@ -87,12 +87,23 @@ if(RSC_PYTHON AND NOT RSC_SANITIZE)
     set_target_properties(rsc_runtime_py PROPERTIES OUTPUT_NAME rsc_runtime
       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
     target_link_libraries(rsc_runtime_py PRIVATE rsc_runtime)
-    set(RSC_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
-      "Where the Python module is installed, relative to the prefix")
+    # The interpreter's own site directory relative to its prefix (docs/runtime.md "Python"):
+    # Debian's python3 reads <prefix>/lib/python3.X/dist-packages for prefix /usr/local
+    # (scheme posix_local), other interpreters <prefix>/lib/python3.X/site-packages.
+    execute_process(COMMAND ${Python_EXECUTABLE} -c
+      "import os, sysconfig\ns = getattr(sysconfig, 'get_default_scheme', getattr(sysconfig, '_get_default_scheme', lambda: 'posix_prefix'))()\nprint('lib/python%s/dist-packages' % sysconfig.get_python_version() if s == 'posix_local' else os.path.relpath(sysconfig.get_path('platlib', s), sysconfig.get_config_var('platbase')))"
+      OUTPUT_VARIABLE _rsc_py_site OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rsc_py_rc)
+    if(NOT _rsc_py_rc EQUAL 0 OR _rsc_py_site STREQUAL "" OR IS_ABSOLUTE "${_rsc_py_site}" OR _rsc_py_site MATCHES "^\\.\\.")
+      set(_rsc_py_site ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages)
+    endif()
+    set(RSC_PYTHON_INSTALL_DIR ${_rsc_py_site} CACHE STRING
+      "Where the Python module is installed, relative to the prefix (the interpreter's site directory)")
+    message(STATUS "rsc: the Python module installs into <prefix>/${RSC_PYTHON_INSTALL_DIR}")
     install(TARGETS rsc_runtime_py LIBRARY DESTINATION ${RSC_PYTHON_INSTALL_DIR} COMPONENT rsc_runtime)
     if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
       set(RSC_PYTHON_MODULE_DIR ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
       set(RSC_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
+      set(RSC_PYTHON_SITE_DIR ${RSC_PYTHON_INSTALL_DIR} PARENT_SCOPE)
     endif()
   else()
     message(STATUS "rsc: Python bindings skipped (python3-dev / pybind11-dev not found)")

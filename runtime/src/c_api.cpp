@@ -248,7 +248,10 @@ rsc_exec* rsc_exec_create(const rsc_table* t, rsc_error** err) {
     return no_result(err, RSC_ERR_INVALID_ARGUMENT, "table is NULL");
   }
   try {
-    return new rsc_exec{rsc_table{t->t}, rsc::rt::Executive(t->t), {}, {}};
+    auto* e = new rsc_exec{rsc_table{t->t}, rsc::rt::Executive(t->t), {}, {}};
+    e->obs.objects.resize(t->t->objects.size());  // sized once: no call allocates
+    e->obs.joints.reserve(t->t->dof);
+    return e;
   } catch (const std::invalid_argument& e) {
     return no_result(err, RSC_ERR_INVALID_ARGUMENT, e.what());
   } catch (...) {

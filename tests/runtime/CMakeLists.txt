@@ -51,4 +51,11 @@ if(RSC_PYTHON_MODULE_DIR)
         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/python_test -DSRC=${PROJECT_SOURCE_DIR}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/python_test.cmake)
   set_tests_properties(runtime.python PROPERTIES TIMEOUT 120)
+  # The documented install: the module lands in <prefix>/<RSC_PYTHON_INSTALL_DIR> and imports
+  # from there (docs/runtime.md "Python").
+  add_test(NAME runtime.python_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/python_install
+      -DSITE=${RSC_PYTHON_SITE_DIR} -DPY=${RSC_PYTHON_EXECUTABLE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.cmake)
+  set_tests_properties(runtime.python_install PROPERTIES TIMEOUT 120)
 endif()
