@@ -114,6 +114,11 @@ int main(int argc, char** argv) {
       case rt::DecisionStatus::Done:
       case rt::DecisionStatus::NoAction:
       case rt::DecisionStatus::NoProgress:
+      case rt::DecisionStatus::NotObserved:
+      case rt::DecisionStatus::ObservationRefused:
+      case rt::DecisionStatus::Executing:  // tick() only: this controller observes at rest
+      case rt::DecisionStatus::Stalled:
+      case rt::DecisionStatus::Diverged:
         std::printf("result: %s: %s\n", rt::to_string(d.status), d.reason.c_str());
         return 1;
     }

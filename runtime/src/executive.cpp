@@ -1164,6 +1164,8 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
   // changed is the world's (human moves, unexplained changes).
   mid_ = scratch_;
   mid_.ee = cur_.ee;
+  for (std::uint32_t i = 0; i < n_; ++i)  // a human moving the object the hand is aligned with: HOVER
+    if (mid_.loc[i] != cur_.loc[i] && mid_.loc[i] <= L_ && cur_.loc[i] <= L_) mid_.ee = ee_after_move(mid_.ee, i, cur_.loc[i]);
   if (a.kind == ActionKind::Grab && mid_.loc[a.object] == target_.loc[a.object]) mid_.loc[a.object] = cur_.loc[a.object];
   if (a.kind == ActionKind::Drop && mid_.loc[a.object] <= L_) mid_.loc[a.object] = cur_.loc[a.object];
   Decision& d = decision_;

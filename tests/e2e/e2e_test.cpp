@@ -165,6 +165,7 @@ TEST(Compile, TableAgreesWithStrategyJson) {
   // The nominal play of the runtime completes the task within the bound.
   rsc::rt::Executive ex(lr.table);
   ex.reset();
+  ASSERT_TRUE(ex.observe_state(lr.table.states[lr.table.initial_state]).ok);  // next() needs an observation
   double spent = 0;
   bool done = false;
   for (int step = 0; step < 100 && !done; ++step) {

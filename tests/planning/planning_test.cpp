@@ -349,7 +349,12 @@ TEST_F(PlanningTest, ClosedLoopEpisodeWithEveryPlannedMotionChecked) {
       }
       case rt::DecisionStatus::NotGuaranteed:
       case rt::DecisionStatus::NoAction:
-      case rt::DecisionStatus::NoProgress: FAIL() << d.name << ": " << rt::to_string(d.status) << ": " << d.reason;
+      case rt::DecisionStatus::NoProgress:
+      case rt::DecisionStatus::Executing:  // tick() only
+      case rt::DecisionStatus::Stalled:
+      case rt::DecisionStatus::Diverged:
+      case rt::DecisionStatus::NotObserved:
+      case rt::DecisionStatus::ObservationRefused: FAIL() << d.name << ": " << rt::to_string(d.status) << ": " << d.reason;
     }
     const rt::Action& a = d.action;
     switch (a.kind) {

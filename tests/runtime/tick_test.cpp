@@ -231,6 +231,38 @@ TEST(Tick, AHumanMoveMidMotionIsCountedAndTheActionGoesOn) {
   }
 }
 
+TEST(Tick, AHumanMovingTheObjectAtTheHandLeavesItHovering) {
+  // After drop(a at l1) the hand is AT(a, top) at l1's pre-grasp and the next action starts;
+  // a human then moves a to l2: the hand hovers at l1 (HOVER(l1, top)), as in the game —
+  // not AT(a) with a elsewhere (which would answer a grab at the wrong place).
+  const StrategyTable t = sample::make_table();
+  tick::Cell c(t);
+  Executive ex(t);
+  Decision d = ex.tick(c.obs(), 0.0);
+  c.start(d);
+  double now = 0;
+  for (int k = 1; k < 20000; ++k) {
+    c.step(0.01);
+    now = 0.01 * k;
+    const Decision& e = ex.tick(c.obs(), now);
+    if (!e.confirmed) continue;
+    const bool after_drop = d.action.kind == ActionKind::Drop;
+    d = e;
+    c.start(d);
+    if (after_drop) break;
+  }
+  ASSERT_EQ(ex.state().ee.kind, EeKind::At) << state_name(t, ex.state());
+  const std::uint32_t i = ex.state().ee.object, from = ex.state().loc[i];
+  const std::uint32_t to = from == 2 ? 1 : 2;
+  ASSERT_EQ(find_object(t, "a"), static_cast<int>(i));
+  c.poses[i] = {t.location_geom[to].xyz, t.location_geom[to].quat};
+  const Decision& e = ex.tick(c.obs(), now + 0.01);
+  EXPECT_EQ(e.new_human_moves, 1u);
+  EXPECT_EQ(ex.state().loc[i], to);
+  EXPECT_EQ(ex.state().ee, Ee::hover(from, 0)) << state_name(t, ex.state());
+  EXPECT_NE(e.action.kind, ActionKind::Grab) << e.name;
+}
+
 TEST(Tick, ARefusedTickIsNotOkAndTheActionResumes) {
   const StrategyTable t = sample::make_table();
   tick::Cell c(t);
