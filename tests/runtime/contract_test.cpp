@@ -7,11 +7,14 @@
 // The tick API has its own tests (tick_test.cpp); allocations are in alloc_test.cpp.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "rsc/executive.hpp"
 #include "sample_game.hpp"
@@ -185,6 +188,32 @@ TEST(Contract, AnOlderTableFormatIsRefusedWithTheCommandThatRewritesIt) {
   EXPECT_EQ(r.error, LoadError::UnsupportedVersion);
   EXPECT_NE(r.message.find("rsc compile"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find(std::to_string(older)), std::string::npos) << r.message;
+}
+
+TEST(Contract, ConstMembersFromSeveralThreadsAgree) {
+  // docs/runtime.md "Threading": const members write nothing, so threads may call them
+  // together (classify used to write mutable scratch: a data race). Four threads classify
+  // alternating observations of two different states; every answer must be its own.
+  const StrategyTable t = sample::make_table();
+  Executive ex(t);
+  ContinuousObs a = sample_obs(t, t.home), b = sample_obs(t, t.home);
+  b.objects[0].xyz = t.location_geom[2].xyz;  // a at l2
+  std::string err;
+  const AbstractState va = *ex.classify(a, &err), vb = *ex.classify(b, &err);
+  ASSERT_NE(va, vb);
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] {
+      AbstractState v;
+      std::string e;
+      for (int i = 0; i < 100000; ++i) {
+        const bool use_a = (i + k) % 2 == 0;
+        if (!ex.classify_into(use_a ? a : b, v, &e) || v != (use_a ? va : vb)) ++wrong;
+      }
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(wrong.load(), 0);
 }
 
 // An arm resting 0.049 rad off home (joint_tolerance 0.05), seen 500 times with uniform

@@ -198,9 +198,10 @@ struct Decision {
   double tube_distance = 0;  ///< max-norm distance (rad) of the joints from `motion`
 };
 
-/// Runs one strategy table. Usage per control cycle: observe_*(), next(), execute the
-/// action's motion, then action_done() (or simply observe again: an observation equal to
-/// the expected successor confirms the action).
+/// Runs one strategy table. Per control cycle: tick(observation, time), execute what the
+/// decision says (docs/runtime.md "The tick model"). At rest, without a time: observe_*(),
+/// next(), execute the action's motion, then action_done() or observe again. Threading:
+/// non-const members from one thread at a time; const members write nothing.
 class Executive {
  public:
   /// Checks the table with `validate_table` and throws std::invalid_argument (with the
@@ -240,7 +241,9 @@ class Executive {
   /// or a pre-grasp) nearest the joints in max-norm within `joint_tolerance`, else ELSE.
   /// Hysteresis (ExecutiveOptions) widens the tolerances for what the current state has.
   [[nodiscard]] std::optional<AbstractState> classify(const ContinuousObs& obs, std::string* error) const;
-  /// The same into `out` (no allocation once `out` has its size); false and `*error` if refused.
+  /// The same into `out`; false and `*error` if refused. Writes nothing of the executive (safe
+  /// from another thread alongside other const calls, docs/runtime.md "Threading"), so it
+  /// uses scratch of its own (it allocates; observe_continuous and tick do not).
   bool classify_into(const ContinuousObs& obs, AbstractState& out, std::string* error) const;
 
   /// The next robot action from the current (state, q, human moves left). The result is a
