@@ -3,7 +3,7 @@
 # build (add_subdirectory(runtime)) and standalone (cmake -S runtime -B build-runtime).
 cmake_minimum_required(VERSION 3.20)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
-  project(rsc_runtime VERSION 0.1.0 LANGUAGES CXX)
+  project(rsc_runtime VERSION 0.2.0 LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   set(CMAKE_CXX_EXTENSIONS OFF)
@@ -16,7 +16,13 @@ else()
   set(RSC_RUNTIME_VERSION ${PROJECT_VERSION})
 endif()
 if(NOT RSC_RUNTIME_VERSION)
-  set(RSC_RUNTIME_VERSION 0.1.0)
+  set(RSC_RUNTIME_VERSION 0.2.0)
+endif()
+# One release number (semver, CHANGELOG.md): the package, rsc_version() and rsc_runtime.h.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/rsc_runtime.h _rsc_h_version REGEX "#define RSC_VERSION_STRING")
+if(NOT _rsc_h_version MATCHES "\"${RSC_RUNTIME_VERSION}\"")
+  message(FATAL_ERROR "rsc_runtime.h says ${_rsc_h_version}, the project version is ${RSC_RUNTIME_VERSION}: "
+                      "bump both (and CHANGELOG.md)")
 endif()
 
 add_library(rsc_runtime STATIC
@@ -31,6 +37,8 @@ target_include_directories(rsc_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(rsc_runtime PUBLIC cxx_std_20)
+set_source_files_properties(src/describe.cpp PROPERTIES
+  COMPILE_DEFINITIONS RSC_RUNTIME_VERSION_STRING="${RSC_RUNTIME_VERSION}")
 # A static C++ library linked by a C-only project (project(x LANGUAGES C)) needs the C++
 # standard library the C linker does not add: name it for non-C++ links (GCC: stdc++, m).
 set(_rsc_cxx_runtime "")
@@ -80,12 +88,23 @@ if(RSC_PYTHON AND NOT RSC_SANITIZE)
     set_target_properties(rsc_runtime_py PROPERTIES OUTPUT_NAME rsc_runtime
       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
     target_link_libraries(rsc_runtime_py PRIVATE rsc_runtime)
-    set(RSC_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
-      "Where the Python module is installed, relative to the prefix")
+    # The interpreter's own site directory relative to its prefix (docs/runtime.md "Python"):
+    # Debian's python3 reads <prefix>/lib/python3.X/dist-packages for prefix /usr/local
+    # (scheme posix_local), other interpreters <prefix>/lib/python3.X/site-packages.
+    execute_process(COMMAND ${Python_EXECUTABLE} -c
+      "import os, sysconfig\ns = getattr(sysconfig, 'get_default_scheme', getattr(sysconfig, '_get_default_scheme', lambda: 'posix_prefix'))()\nprint('lib/python%s/dist-packages' % sysconfig.get_python_version() if s == 'posix_local' else os.path.relpath(sysconfig.get_path('platlib', s), sysconfig.get_config_var('platbase')))"
+      OUTPUT_VARIABLE _rsc_py_site OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rsc_py_rc)
+    if(NOT _rsc_py_rc EQUAL 0 OR _rsc_py_site STREQUAL "" OR IS_ABSOLUTE "${_rsc_py_site}" OR _rsc_py_site MATCHES "^\\.\\.")
+      set(_rsc_py_site ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages)
+    endif()
+    set(RSC_PYTHON_INSTALL_DIR ${_rsc_py_site} CACHE STRING
+      "Where the Python module is installed, relative to the prefix (the interpreter's site directory)")
+    message(STATUS "rsc: the Python module installs into <prefix>/${RSC_PYTHON_INSTALL_DIR}")
     install(TARGETS rsc_runtime_py LIBRARY DESTINATION ${RSC_PYTHON_INSTALL_DIR} COMPONENT rsc_runtime)
     if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
       set(RSC_PYTHON_MODULE_DIR ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
       set(RSC_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
+      set(RSC_PYTHON_SITE_DIR ${RSC_PYTHON_INSTALL_DIR} PARENT_SCOPE)
     endif()
   else()
     message(STATUS "rsc: Python bindings skipped (python3-dev / pybind11-dev not found)")

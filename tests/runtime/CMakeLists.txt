@@ -1,6 +1,7 @@
 # Runtime tests: loader/writer, executive (against an independently solved sample game),
 # C API, and the installed-package controller example.
-add_executable(rsc_runtime_tests table_io_test.cpp executive_test.cpp c_api_test.cpp controller_test.cpp symmetry_test.cpp)
+add_executable(rsc_runtime_tests table_io_test.cpp executive_test.cpp c_api_test.cpp controller_test.cpp
+  contract_test.cpp tick_test.cpp symmetry_test.cpp)
 target_link_libraries(rsc_runtime_tests PRIVATE rsc_runtime GTest::gtest_main)
 target_include_directories(rsc_runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 rsc_warnings(rsc_runtime_tests)
@@ -50,4 +51,11 @@ if(RSC_PYTHON_MODULE_DIR)
         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/python_test -DSRC=${PROJECT_SOURCE_DIR}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/python_test.cmake)
   set_tests_properties(runtime.python PROPERTIES TIMEOUT 120)
+  # The documented install: the module lands in <prefix>/<RSC_PYTHON_INSTALL_DIR> and imports
+  # from there (docs/runtime.md "Python").
+  add_test(NAME runtime.python_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/python_install
+      -DSITE=${RSC_PYTHON_SITE_DIR} -DPY=${RSC_PYTHON_EXECUTABLE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.cmake)
+  set_tests_properties(runtime.python_install PROPERTIES TIMEOUT 120)
 endif()
