@@ -141,6 +141,7 @@ TEST(RuntimeSymmetry, ExecutiveActsOnRealObjects) {
     Executive ex(t);
     AbstractState truth = t.states[t.initial_state];
     std::uint32_t q = sample::Game::step(0, g.letter(truth)), moves = 0;
+    ASSERT_TRUE(ex.observe_symbolic(locs(truth), truth.ee).ok);  // no decision before an observation
     for (int stepn = 0; stepn < 40; ++stepn) {
       if (moves < t.human_moves && rng() % 2 == 0) {
         std::vector<sample::Game::HumanMove> hm;

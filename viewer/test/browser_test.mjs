@@ -282,7 +282,10 @@ try {
     console.log(`${sc.name}:`);
     const dir = join(resolve(args.work), sc.name);
     mkdirSync(dir, { recursive: true });
-    const tc = run(args.rsc, ['compile', sc.scene, '-o', dir, '-q', '--no-svg']);
+    // Unreduced (--symmetry off): the page plays real states and is checked row by row
+    // against strategy.json, whose rows are canonical when the game is solved reduced
+    // (tests/sim/symmetry_sim_test.cpp checks the reduced plays on real objects).
+    const tc = run(args.rsc, ['compile', sc.scene, '-o', dir, '-q', '--no-svg', '--symmetry', 'off']);
     // A run record next to the directory (DIR/sim/NAME.runs.json): `rsc view` embeds it.
     let record = null;
     if (sc.name === 'arch' || sc.script || sc.ball) {
@@ -292,7 +295,7 @@ try {
       run(args.rsc, ['simulate', join(dir, `${sc.name}.rstrat`), '--scene', sc.scene, '--human', human, '--runs', sc.script ? '2' : sc.ball ? '1' : '4', '--seed', '1', '-o', join(dir, 'sim'), '-q'], [0, 7]);
       record = JSON.parse(readFileSync(join(dir, 'sim', `${sc.name}.runs.json`), 'utf8'));
     }
-    const tv = run(args.rsc, ['view', dir, '--scene', sc.scene, '-q']);
+    const tv = run(args.rsc, ['view', dir, '--scene', sc.scene, '-q', '--symmetry', 'off']);
     const html = join(dir, `${sc.name}.html`);
     const size = readFileSync(html).length;
     console.log(`  compile ${tc.toFixed(1)} s, view ${tv.toFixed(1)} s, page ${(size / 1e6).toFixed(2)} MB`);
