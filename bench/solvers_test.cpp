@@ -64,6 +64,26 @@ void compare(palletgen::Variant variant, int n) {
     EXPECT_EQ(red->reduced(), any);
     EXPECT_FALSE(ex->reduced());
     for (const StrategyRow& r : red->rows) EXPECT_EQ(abs->canonical(r.state), r.state);
+    // The pruning's lower bounds (with the per-human-move increment these reach-a-conjunction
+    // tasks get) never exceed the exhaustive value, at the rows' states and after every human
+    // move from them.
+    abs->set_symmetry(false);
+    std::vector<std::pair<StateId, std::uint32_t>> nodes;
+    std::vector<HumanEdge> moves;
+    for (const StrategyRow& r : ex->rows) {
+      nodes.emplace_back(r.state, r.q);
+      abs->human_actions(r.state, moves);
+      for (const HumanEdge& e : moves) nodes.emplace_back(e.to, ex->step(r.q, e.to));
+    }
+    const std::vector<std::vector<double>> lb = game_lower_bounds(*abs, k, nodes);
+    std::size_t tight = 0;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      for (int h = 0; h <= k; ++h) {
+        const double v = ex->human_value(nodes[i].first, nodes[i].second, h);
+        ASSERT_LE(lb[i][static_cast<std::size_t>(h)], v) << abs->state_name(nodes[i].first) << " h " << h;
+        tight += lb[i][static_cast<std::size_t>(h)] >= 0.5 * v ? 1 : 0;
+      }
+    EXPECT_GT(tight, nodes.size() / 2);  // and not trivial: mostly within a factor 2
     if (any && k > 0) {
       EXPECT_LT(red->rows.size(), ex->rows.size());
       EXPECT_LT(red->stats.states, ex->stats.states);

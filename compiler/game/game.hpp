@@ -14,6 +14,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compiler/game/abstraction.hpp"
@@ -171,6 +172,12 @@ class GameSolution {
 /// exceeds opts.max_game_nodes, or the abstraction is not ok().
 std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions& opts,
                                        Diagnostics& diags);
+
+/// The lower bounds LB_0 .. LB_k of the on-the-fly solver (docs/game.md "Solvers") at each
+/// (state, q) of `nodes`, as its pruning uses them; for tests, which check them against the
+/// exhaustive values.
+[[nodiscard]] std::vector<std::vector<double>> game_lower_bounds(const Abstraction& abs, int k,
+                                                                 const std::vector<std::pair<StateId, std::uint32_t>>& nodes);
 
 /// The DFA successor of q on `letter` (Dfa::step).
 [[nodiscard]] std::uint32_t dfa_step(const Dfa& dfa, std::uint32_t q, std::uint64_t letter);

@@ -359,6 +359,14 @@ class GameSearch {
   bool run(double bound, GameSolution& sol, Diagnostics& diags, bool all_layers = false);
   /// LB_k of the start node.
   double start_bound();
+  /// LB_0 .. LB_k of (s, q), as the pruning uses them (rounded down to float).
+  std::vector<double> bounds_of(StateId s, std::uint32_t q) {
+    if (ks_.empty()) reset();
+    const std::uint32_t x = pair_of(s, q);
+    std::vector<double> out;
+    for (int h = 0; h <= k_; ++h) out.push_back(static_cast<double>(lb(x, h)));
+    return out;
+  }
   [[nodiscard]] std::uint32_t start_pair() const { return start_; }
   /// Gives the solution of the last run its pair store (ends the search).
   void export_pairs(GameSolution& sol) {
@@ -831,6 +839,18 @@ std::optional<GameSolution> solve_game_on_the_fly(const Abstraction& abs, const 
   st.solve_seconds = solve;
   st.solver = "on-the-fly";
   return sol;
+}
+
+std::vector<std::vector<double>> game_lower_bounds(const Abstraction& abs, int k,
+                                                   const std::vector<std::pair<StateId, std::uint32_t>>& nodes) {
+  const LowerBound lb(abs);
+  GameOptions o;
+  o.human_moves = k;
+  GameSearch search(abs, o, lb);
+  std::vector<std::vector<double>> out;
+  out.reserve(nodes.size());
+  for (const auto& [s, q] : nodes) out.push_back(search.bounds_of(s, q));
+  return out;
 }
 
 }  // namespace rsc

@@ -98,6 +98,43 @@ TEST(GameSearch, SameValueAndRowValuesAsExhaustiveOnRandomInstances) {
   EXPECT_GT(losing, 50);
 }
 
+// The lower bounds are admissible: LB_h never exceeds the exhaustive value of the HUMAN node
+// (v, q, h) (every node the search enters is a human node), on every explored pair of the
+// random instances and of hand-checked ones; and they are not all trivial.
+TEST(GameSearch, LowerBoundsNeverExceedTheValue) {
+  std::size_t checked = 0, positive = 0;
+  for (int seed = 1; seed <= 80; ++seed) {
+    test::Instance in = test::random_instance(static_cast<std::uint64_t>(seed), seed % 2 == 0 ? 3 : 2);
+    const std::optional<Abstraction> built = Abstraction::build(in.scene, in.cm, in.dfa);
+    ASSERT_TRUE(built);
+    for (int k = 0; k <= 3; ++k) {
+      const std::optional<GameSolution> ex = solve(*built, k, 1e9, GameOptions::Solver::Exhaustive);
+      ASSERT_TRUE(ex);
+      std::vector<std::pair<StateId, std::uint32_t>> nodes;
+      for (const StrategyRow& r : ex->rows) nodes.emplace_back(r.state, r.q);
+      // Every explored pair: the rows' states and their human successors.
+      std::vector<HumanEdge> moves;
+      const std::size_t rows = nodes.size();
+      for (std::size_t i = 0; i < rows; ++i) {
+        built->human_actions(nodes[i].first, moves);
+        for (const HumanEdge& e : moves) nodes.emplace_back(e.to, ex->step(nodes[i].second, e.to));
+      }
+      const std::vector<std::vector<double>> lb = game_lower_bounds(*built, k, nodes);
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        for (int h = 0; h <= k; ++h) {
+          const double v = ex->human_value(nodes[i].first, nodes[i].second, h);
+          ASSERT_LE(lb[i][static_cast<std::size_t>(h)], v)
+              << "seed " << seed << " k " << k << " h " << h << " " << built->state_name(nodes[i].first);
+          ++checked;
+          positive += lb[i][static_cast<std::size_t>(h)] > 0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000u);
+  EXPECT_GT(positive, 1000u);
+}
+
 // The search keeps fewer nodes than the whole game when the bound prunes (it would not
 // be worth its name otherwise), and reports the bounds it tried, the last proving the value.
 TEST(GameSearch, PrunesAndReportsItsBounds) {

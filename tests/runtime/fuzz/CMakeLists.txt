@@ -13,6 +13,9 @@ file(GLOB _rt_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/src/*.cpp)
 add_library(rsc_runtime_fuzzcov STATIC ${_rt_src})
 target_include_directories(rsc_runtime_fuzzcov PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
 target_compile_options(rsc_runtime_fuzzcov PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+# describe.cpp's version string, as runtime/CMakeLists.txt sets it for rsc_runtime (there
+# per source file, in that directory only).
+target_compile_definitions(rsc_runtime_fuzzcov PRIVATE RSC_RUNTIME_VERSION_STRING="${PROJECT_VERSION}")
 rsc_warnings(rsc_runtime_fuzzcov)
 
 add_executable(fuzz_rstrat ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_rstrat.cpp)
