@@ -390,7 +390,14 @@ class GameSearch {
   };
   std::uint32_t pair_of(StateId s, std::uint32_t q);
   void grow_table();
-  void expand(std::uint32_t x);
+  /// The pairs of `keys_` (canonical state, q), in order, into `succ_`: the lookups of one
+  /// expansion, their table slots and keys prefetched first (the table and the key arrays are
+  /// far larger than the caches, and the lookups were half of the search's time).
+  void pairs_of_batch();
+  /// Robot edges of x (once), and its human moves (once, only when x is kept at some h > 0:
+  /// most kept nodes are at h = 0, where the human has no move left).
+  void expand_robot(std::uint32_t x);
+  void expand_human(std::uint32_t x);
   std::uint32_t step(std::uint32_t q, std::uint64_t letter);
   [[nodiscard]] bool accepting(std::uint32_t q) const { return dfa_.accepting[q] != 0; }
   [[nodiscard]] float lb(std::uint32_t x, int h) const { return lb_h_[static_cast<std::size_t>(x) * (k_ + 1) + h]; }
@@ -421,6 +428,8 @@ class GameSearch {
   std::vector<RobotEdge> redges_;
   std::vector<HumanEdge> hedges_;
   std::vector<HumanEdge> look_;
+  std::vector<std::pair<StateId, std::uint32_t>> keys_;  // pairs_of_batch: in
+  std::vector<std::uint32_t> succ_;                      // pairs_of_batch: out
 };
 
 std::uint32_t GameSearch::step(std::uint32_t q, std::uint64_t letter) {
@@ -462,7 +471,7 @@ std::uint32_t GameSearch::pair_of(StateId s, std::uint32_t q) {
   table_[slot] = (tag << 32) | static_cast<std::uint64_t>(x + 1);
   robot_begin_.push_back(kNotYet);
   robot_count_.push_back(0);
-  human_begin_.push_back(0);
+  human_begin_.push_back(kNotYet);
   human_count_.push_back(0);
   for (int h = 0; h <= k_; ++h) {
     g_[h].push_back(kInf);
@@ -507,26 +516,51 @@ std::uint32_t GameSearch::pair_of(StateId s, std::uint32_t q) {
   return x;
 }
 
-void GameSearch::expand(std::uint32_t x) {
+void GameSearch::pairs_of_batch() {
+  succ_.resize(keys_.size());
+  // Room for every key, so that no insertion below rehashes and the prefetched slots stay put.
+  while ((ks_.size() + keys_.size() + 1) * 2 > table_.size()) grow_table();
+  const std::size_t mask = table_.size() - 1;
+  for (const auto& [s, q] : keys_) __builtin_prefetch(&table_[mix(s, q) & mask]);
+  for (const auto& [s, q] : keys_) {
+    const std::uint64_t h = mix(s, q);
+    const std::uint64_t e = table_[h & mask];
+    if (e != 0 && (e >> 32) == (h >> 32)) {
+      const std::uint32_t i = static_cast<std::uint32_t>(e) - 1;
+      __builtin_prefetch(&ks_[i]);
+      __builtin_prefetch(&kq_[i]);
+    }
+  }
+  for (std::size_t i = 0; i < keys_.size(); ++i) succ_[i] = pair_of(keys_[i].first, keys_[i].second);
+}
+
+void GameSearch::expand_robot(std::uint32_t x) {
   if (robot_begin_[x] != kNotYet) return;
   const StateId v = ks_[x];
   const std::uint32_t q = kq_[x];
   abs_.robot_actions(v, redges_);
+  keys_.clear();
+  for (const RobotEdge& e : redges_) keys_.emplace_back(canonical(e.to), step(q, e.label));
+  pairs_of_batch();
   const std::uint64_t rb = robot_.size();
-  for (std::size_t a = 0; a < redges_.size(); ++a) {
-    const RobotEdge& e = redges_[a];
-    const std::uint32_t y = pair_of(canonical(e.to), step(q, e.label));
-    robot_.push_back({y, static_cast<std::uint16_t>(a), e.cost});
-  }
+  for (std::size_t a = 0; a < redges_.size(); ++a)
+    robot_.push_back({succ_[a], static_cast<std::uint16_t>(a), redges_[a].cost});
   robot_begin_[x] = rb;
   robot_count_[x] = static_cast<std::uint16_t>(redges_.size());
-  if (k_ > 0) {
-    abs_.human_actions(v, hedges_);
-    const std::uint64_t hb = human_.size();
-    for (const HumanEdge& e : hedges_) human_.push_back(pair_of(canonical(e.to), step(q, e.label)));
-    human_begin_[x] = hb;
-    human_count_[x] = static_cast<std::uint16_t>(hedges_.size());
-  }
+}
+
+void GameSearch::expand_human(std::uint32_t x) {
+  if (human_begin_[x] != kNotYet) return;
+  const StateId v = ks_[x];
+  const std::uint32_t q = kq_[x];
+  abs_.human_actions(v, hedges_);
+  keys_.clear();
+  for (const HumanEdge& e : hedges_) keys_.emplace_back(canonical(e.to), step(q, e.label));
+  pairs_of_batch();
+  const std::uint64_t hb = human_.size();
+  human_.insert(human_.end(), succ_.begin(), succ_.end());
+  human_begin_[x] = hb;
+  human_count_[x] = static_cast<std::uint16_t>(hedges_.size());
 }
 
 double GameSearch::start_bound() {
@@ -617,7 +651,8 @@ bool GameSearch::run(double bound, GameSolution& sol, Diagnostics& diags, bool a
         }
       }
     }
-    expand(x);
+    expand_robot(x);
+    if (h > 0) expand_human(x);
     const std::uint64_t rb = robot_begin_[x];
     for (std::uint64_t a = rb; a < rb + robot_count_[x]; ++a) {
       const RobotArc arc = robot_[a];
@@ -721,7 +756,7 @@ void GameSearch::solve(GameSolution& sol) {
       const std::vector<double>& Hp = sol.human_val_[static_cast<std::size_t>(h - 1)];
       const std::vector<std::uint8_t>& below = kept_[h - 1];
       for (std::size_t x = 0; x < n; ++x) {
-        if (kept[x] == 0 || robot_begin_[x] == kNotYet) continue;
+        if (kept[x] == 0 || human_begin_[x] == kNotYet) continue;
         for (std::uint64_t j = human_begin_[x]; j < human_begin_[x] + human_count_[x]; ++j) {
           const std::uint32_t y = human_[j];
           const double hy = below[y] != 0 ? Hp[y] : kInf;
