@@ -7,7 +7,8 @@
 // memory (getrusage) per configuration; each configuration runs in its own process.
 //
 //   game_scale                    the default matrix
-//   game_scale N M G K [SAMPLES]  one configuration
+//   game_scale N M G K [SAMPLES [SOLVER]]  one configuration; SOLVER auto (default),
+//                                          on-the-fly or exhaustive
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +32,7 @@ using namespace rsc;
 
 struct BenchConfig {
   int n, m, G, k, samples;
+  GameOptions::Solver solver = GameOptions::Solver::Auto;
 };
 
 int run(const BenchConfig& c) {
@@ -139,6 +141,7 @@ int run(const BenchConfig& c) {
   opts.human_moves = c.k;
   opts.budget = 1e9;
   opts.max_game_nodes = 2'000'000'000ull;
+  opts.solver = c.solver;
   const auto t1 = std::chrono::steady_clock::now();
   auto sol = solve_game(abs, opts, diags);
   const auto t2 = std::chrono::steady_clock::now();
@@ -153,7 +156,7 @@ int run(const BenchConfig& c) {
   std::printf(
       "n=%d m=%d G=%d k=%d samples=%d | valid states %llu, explored states %llu, (v,q) pairs %llu, game nodes %llu, "
       "robot edges %llu, human edges %llu/layer | setup %.3fs explore %.3fs solve %.3fs total %.3fs | E_p %.3f, rows %zu | "
-      "cpu %.3fs | peak RSS %.1f MiB\n",
+      "cpu %.3fs | peak RSS %.1f MiB | %s\n",
       c.n, c.m, c.G, c.k, c.samples, static_cast<unsigned long long>(s.valid_states),
       static_cast<unsigned long long>(s.states), static_cast<unsigned long long>(s.product),
       static_cast<unsigned long long>(s.game_nodes), static_cast<unsigned long long>(s.robot_edges),
@@ -161,7 +164,7 @@ int run(const BenchConfig& c) {
       s.solve_seconds, std::chrono::duration<double>(t2 - t1).count(), sol->value, sol->rows.size(),
       static_cast<double>(ru.ru_utime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec) +
           static_cast<double>(ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_stime.tv_usec),
-      static_cast<double>(ru.ru_maxrss) / 1024.0);
+      static_cast<double>(ru.ru_maxrss) / 1024.0, s.solver.c_str());
   std::fflush(stdout);
   return 0;
 }
@@ -170,8 +173,19 @@ int run(const BenchConfig& c) {
 
 int main(int argc, char** argv) {
   if (argc >= 5) {
-    const BenchConfig c{std::atoi(argv[1]), std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]),
+    BenchConfig c{std::atoi(argv[1]), std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]),
                    argc >= 6 ? std::atoi(argv[5]) : 4};
+    if (argc >= 7) {
+      const std::string s = argv[6];
+      if (s == "on-the-fly") {
+        c.solver = GameOptions::Solver::OnTheFly;
+      } else if (s == "exhaustive") {
+        c.solver = GameOptions::Solver::Exhaustive;
+      } else if (s != "auto") {
+        std::fprintf(stderr, "game_scale: SOLVER is auto, on-the-fly or exhaustive, not `%s`\n", s.c_str());
+        return 2;
+      }
+    }
     return run(c);
   }
   const std::vector<BenchConfig> matrix{{3, 5, 2, 1, 4}, {4, 6, 2, 2, 4}, {5, 7, 2, 2, 4}, {5, 7, 2, 3, 4}, {6, 8, 2, 3, 4}};

@@ -186,7 +186,10 @@ bool GameBuilder::explore(Diagnostics& diags) {
   const std::uint32_t q0 = dfa_step(dfa_, dfa_.initial, abs_.label(v0));
   sol_.start_state = v0;
   sol_.start_q = q0;
-  BigVector<Fwd> fwd;
+  // Forward robot edges (CSR by pair, the action index being the position within the pair's
+  // range): successor pair and cost id.
+  BigVector<std::uint32_t> fwd;
+  BigVector<std::uint16_t> fwd_cost;
   // Reservations are virtual until touched: size them for the whole estimate (capped).
   {
     const std::uint64_t est_pairs = std::min<std::uint64_t>(opts_.max_game_nodes / per_pair + 1, 1u << 26);
@@ -198,6 +201,7 @@ bool GameBuilder::explore(Diagnostics& diags) {
     const auto n_loc = static_cast<std::uint64_t>(abs_.num_locations());
     const std::uint64_t cap = std::uint64_t{1} << 28;  // elements
     fwd.reserve(std::min(cap, est * (n_obj * static_cast<std::uint64_t>(abs_.num_grasps()) + n_loc + 1)));
+    fwd_cost.reserve(fwd.capacity());
   }
   pair_in(block(v0 / R, q0), static_cast<std::uint32_t>(v0 % R));
   std::vector<RobotEdge> redges;
@@ -214,7 +218,15 @@ bool GameBuilder::explore(Diagnostics& diags) {
         const std::uint32_t q2 = step(q, e.label);
         const std::uint64_t lp2 = e.to / R;
         const std::uint32_t b2 = (lp2 == lp && q2 == q) ? b : block(lp2, q2);
-        fwd.push_back({pair_in(b2, static_cast<std::uint32_t>(e.to % R)), static_cast<std::uint16_t>(a), e.cost});
+        const std::uint32_t c = costs_.id(e.cost);
+        if (c == game_detail::CostTable::kMax) {
+          diags.limit_error({}, "game: more than " + std::to_string(game_detail::CostTable::kMax) +
+                                    " distinct action costs, the most the solver's edges can name",
+                            "reduce the number of locations, grasps or Else samples (each pair of them has its own costs)");
+          return false;
+        }
+        fwd.push_back(pair_in(b2, static_cast<std::uint32_t>(e.to % R)));
+        fwd_cost.push_back(static_cast<std::uint16_t>(c));
       }
       if (k > 0) {
         human_targets(b, v);
@@ -273,19 +285,20 @@ bool GameBuilder::explore(Diagnostics& diags) {
   start_ = perm[0];
   // Reverse robot edges by counting sort on the successor.
   rev_begin_.assign(n + 1, 0);
-  for (const Fwd& f : fwd) ++rev_begin_[perm[f.succ] + 1];
+  for (const std::uint32_t succ : fwd) ++rev_begin_[perm[succ] + 1];
   for (std::size_t i = 0; i < n; ++i) rev_begin_[i + 1] += rev_begin_[i];
   rev_.resize(fwd.size());
   {
     std::vector<std::uint64_t> fill(rev_begin_.begin(), rev_begin_.end() - 1);
     for (std::size_t x = 0; x < n; ++x) {
       for (std::uint64_t e = fwd_begin[x]; e < fwd_begin[x + 1]; ++e) {
-        rev_[fill[perm[fwd[e].succ]]++] = {perm[x], fwd[e].action, fwd[e].cost};
+        rev_[fill[perm[fwd[e]]]++] = {perm[x], static_cast<std::uint16_t>(e - fwd_begin[x]), fwd_cost[e]};
       }
     }
   }
   const std::size_t robot_edges = fwd.size();
-  BigVector<Fwd>().swap(fwd);
+  BigVector<std::uint32_t>().swap(fwd);
+  BigVector<std::uint16_t>().swap(fwd_cost);
   GameStats& st = sol_.stats;
   st.product = n;
   st.game_nodes = n * per_pair;
@@ -303,19 +316,11 @@ void GameBuilder::solve() {
   sol_.robot_val_.assign(k + 1, {});  // filled per layer below
   sol_.human_val_.assign(k + 1, {});
   sol_.choice_.assign(k + 1, {});
-  // Per pair within the current layer: robot value, choice, settled bits (bit 0 robot,
-  // bit 1 human), packed for locality.
-  struct Node {
-    double r;      // robot value (candidate until settled)
-    double m;      // best human move into layer h-1 (-inf: none); HUMAN value = max(r, m)
-    std::uint16_t choice;
-    std::uint8_t settled;
-  };
-  BigVector<Node> node;
+  BigVector<LayerNode> node;
   MonotoneQueue pq;
   std::uint64_t finite = 0;
   for (int h = 0; h <= k; ++h) {
-    node.assign(n, Node{kInfinity, -kInfinity, kNone, 0});
+    node.assign(n, LayerNode{kInfinity, -kInfinity, kNone, 0});
     // Best human move into the finished layer h-1 (-inf: none). Block by block, one human
     // target at a time: the pairs of a block and those of a target block are contiguous.
     if (h > 0) {
@@ -351,40 +356,11 @@ void GameBuilder::solve() {
     pq.reset();
     for (std::size_t x = 0; x < n; ++x) {
       if (accepting(sol_.key_q_[x])) {
-        node[x] = Node{0, -kInfinity, kNone, 1};  // robot settled; human pushed
+        node[x] = LayerNode{0, -kInfinity, kNone, 1};  // robot settled; human pushed
         pq.push(0.0, static_cast<std::uint32_t>(x), 1);
       }
     }
-    while (!pq.empty()) {
-      const MonotoneQueue::Entry top = pq.pop();
-      const std::uint32_t x = top.x;
-      Node& nx = node[x];
-      if (top.human == 0) {
-        if ((nx.settled & 1u) != 0 || top.value() != nx.r) continue;
-        nx.settled |= 1u;
-        const double hv = std::max(nx.r, nx.m);
-        if (hv < kInfinity) {
-          pq.push(hv, x, 1);
-        }
-      } else {
-        if ((nx.settled & 2u) != 0) continue;
-        nx.settled |= 2u;
-        ++finite;
-        const double d = std::max(nx.r, nx.m);
-        for (std::uint64_t r = rev_begin_[x]; r < rev_begin_[x + 1]; ++r) {
-          const Rev& re = rev_[r];
-          Node& ny = node[re.pred];
-          if ((ny.settled & 1u) != 0) continue;
-          const double cand = re.cost + d;
-          if (cand < ny.r || (cand == ny.r && re.action < ny.choice)) {
-            const bool improved = cand < ny.r;
-            ny.r = cand;
-            ny.choice = re.action;
-            if (improved) pq.push(cand, re.pred, 0);
-          }
-        }
-      }
-    }
+    finite += propagate_layer(node.data(), rev_begin_.data(), rev_.data(), costs_, pq);
     // Robot nodes never settled keep R = inf and no choice.
     std::vector<double>& R = sol_.robot_val_[h];
     std::vector<double>& H = sol_.human_val_[h];

@@ -145,6 +145,127 @@ class MonotoneQueue {
 };
 
 
+// The distinct action costs F(v, a) of a game, by a 16-bit id: a cost is a rule's cost of the
+// cost map or a primitive's (grasp, place, with or without the relaxation penalty), so a game
+// has at most a few thousand of them, and an edge carries its cost's id instead of the double
+// (the edges are the solvers' largest arrays; the values are the same doubles).
+class CostTable {
+ public:
+  static constexpr std::uint32_t kMax = 0xffff;
+  /// The id of `c`, added if new; kMax when the table is full (the caller refuses the game).
+  std::uint32_t id(double c) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &c, sizeof bits);
+    if (bits == last_bits_ && !costs_.empty()) return last_id_;
+    if ((costs_.size() + 1) * 2 > table_.size()) grow();
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t slot = hash(bits) & mask;; slot = (slot + 1) & mask) {
+      const std::uint32_t e = table_[slot];
+      if (e == 0) {
+        if (costs_.size() >= kMax) return kMax;
+        costs_.push_back(c);
+        table_[slot] = static_cast<std::uint32_t>(costs_.size());
+        break;
+      }
+      std::uint64_t b;
+      std::memcpy(&b, &costs_[e - 1], sizeof b);
+      if (b == bits) {
+        last_bits_ = bits;
+        last_id_ = e - 1;
+        return e - 1;
+      }
+    }
+    last_bits_ = bits;
+    last_id_ = static_cast<std::uint32_t>(costs_.size() - 1);
+    return last_id_;
+  }
+  [[nodiscard]] double operator[](std::uint16_t i) const { return costs_[i]; }
+  [[nodiscard]] std::size_t size() const { return costs_.size(); }
+
+ private:
+  static std::uint64_t hash(std::uint64_t b) {
+    b ^= b >> 33;
+    b *= 0xff51afd7ed558ccdull;
+    b ^= b >> 33;
+    return b;
+  }
+  void grow() {
+    table_.assign(table_.empty() ? 256 : table_.size() * 2, 0);
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t i = 0; i < costs_.size(); ++i) {
+      std::uint64_t b;
+      std::memcpy(&b, &costs_[i], sizeof b);
+      std::size_t slot = hash(b) & mask;
+      while (table_[slot] != 0) slot = (slot + 1) & mask;
+      table_[slot] = static_cast<std::uint32_t>(i + 1);
+    }
+  }
+  std::vector<double> costs_;
+  std::vector<std::uint32_t> table_;  // id + 1, 0 = empty
+  std::uint64_t last_bits_ = 0;
+  std::uint32_t last_id_ = 0;
+};
+
+/// A reverse robot edge: the predecessor pair, its action's index and the action's cost id.
+struct RevEdge {
+  std::uint32_t pred;
+  std::uint16_t action;
+  std::uint16_t cost;
+};
+
+/// Per pair within the layer being solved: robot value (a candidate until settled), the
+/// best human move into layer h - 1 (-inf: none; HUMAN = max(r, m)), the robot's choice and
+/// the settled bits (bit 0 robot, bit 1 human).
+struct LayerNode {
+  double r;
+  double m;
+  std::uint16_t choice;
+  std::uint8_t settled;
+};
+
+/// The propagation of one layer (docs/game.md): both solvers run exactly this, so their
+/// values agree to the last bit. The caller has set every node's m and pushed the accepting
+/// ones (r = 0, robot settled, a HUMAN entry of value 0). Returns the HUMAN nodes settled.
+/// Pops in increasing (value, human, x) order; a HUMAN node relaxes its predecessors. (Its
+/// time goes to cache misses on the popped node, its reverse list and the predecessors;
+/// prefetching the predecessors first was measured slower: 16.8 s against 14.0 s at
+/// game_scale 6/8/2/3.)
+inline std::uint64_t propagate_layer(LayerNode* node, const std::uint64_t* rev_begin, const RevEdge* rev,
+                                     const CostTable& costs, MonotoneQueue& pq) {
+  std::uint64_t finite = 0;
+  while (!pq.empty()) {
+    const MonotoneQueue::Entry top = pq.pop();
+    const std::uint32_t x = top.x;
+    LayerNode& nx = node[x];
+    if (top.human == 0) {
+      if ((nx.settled & 1u) != 0 || top.value() != nx.r) continue;
+      nx.settled |= 1u;
+      const double hv = std::max(nx.r, nx.m);
+      if (hv < kInfinity) pq.push(hv, x, 1);
+      continue;
+    }
+    if ((nx.settled & 2u) != 0) continue;
+    nx.settled |= 2u;
+    ++finite;
+    const double d = std::max(nx.r, nx.m);
+    const std::uint64_t lo = rev_begin[x];
+    const std::uint64_t hi = rev_begin[x + 1];
+    for (std::uint64_t r = lo; r < hi; ++r) {
+      const RevEdge& re = rev[r];
+      LayerNode& ny = node[re.pred];
+      if ((ny.settled & 1u) != 0) continue;
+      const double cand = costs[re.cost] + d;
+      if (cand < ny.r || (cand == ny.r && re.action < ny.choice)) {
+        const bool improved = cand < ny.r;
+        ny.r = cand;
+        ny.choice = re.action;
+        if (improved) pq.push(cand, re.pred, 0);
+      }
+    }
+  }
+  return finite;
+}
+
 }  // namespace game_detail
 
 /// The on-the-fly solver (game_search.cpp); solve_game calls it for GameOptions::Solver::OnTheFly.
@@ -180,18 +301,9 @@ class GameBuilder {
   const GameOptions& opts_;
   GameSolution& sol_;
   std::vector<std::unordered_map<std::uint64_t, std::uint32_t>> step_cache_;
-  // Forward robot edges (CSR by pair): cost; reverse edges: predecessor pair and forward index.
-  struct Fwd {
-    std::uint32_t succ;
-    std::uint16_t action;  // index into Abstraction::robot_actions of the source
-    double cost;
-  };
-  struct Rev {
-    std::uint32_t pred;
-    std::uint16_t action;
-    double cost;
-  };
-  game_detail::BigVector<Rev> rev_;
+  // Reverse robot edges (CSR by successor): predecessor pair, action index, cost id.
+  game_detail::CostTable costs_;
+  game_detail::BigVector<game_detail::RevEdge> rev_;
   // After the renumbering, the pairs of block b are [block_first_[b], block_first_[b + 1]).
   std::vector<std::uint32_t> block_first_;
   game_detail::BigVector<std::uint64_t> rev_begin_;

@@ -386,8 +386,9 @@ class GameSearch {
   struct RobotArc {
     std::uint32_t succ;
     std::uint16_t action;
-    double cost;
+    std::uint16_t cost;  // id in costs_
   };
+  CostTable costs_;
   std::uint32_t pair_of(StateId s, std::uint32_t q);
   void grow_table();
   /// The pairs of `keys_` (canonical state, q), in order, into `succ_`: the lookups of one
@@ -396,7 +397,8 @@ class GameSearch {
   void pairs_of_batch();
   /// Robot edges of x (once), and its human moves (once, only when x is kept at some h > 0:
   /// most kept nodes are at h = 0, where the human has no move left).
-  void expand_robot(std::uint32_t x);
+  /// false when the cost table is full (more than CostTable::kMax distinct action costs).
+  bool expand_robot(std::uint32_t x);
   void expand_human(std::uint32_t x);
   std::uint32_t step(std::uint32_t q, std::uint64_t letter);
   [[nodiscard]] bool accepting(std::uint32_t q) const { return dfa_.accepting[q] != 0; }
@@ -534,8 +536,8 @@ void GameSearch::pairs_of_batch() {
   for (std::size_t i = 0; i < keys_.size(); ++i) succ_[i] = pair_of(keys_[i].first, keys_[i].second);
 }
 
-void GameSearch::expand_robot(std::uint32_t x) {
-  if (robot_begin_[x] != kNotYet) return;
+bool GameSearch::expand_robot(std::uint32_t x) {
+  if (robot_begin_[x] != kNotYet) return true;
   const StateId v = ks_[x];
   const std::uint32_t q = kq_[x];
   abs_.robot_actions(v, redges_);
@@ -543,10 +545,14 @@ void GameSearch::expand_robot(std::uint32_t x) {
   for (const RobotEdge& e : redges_) keys_.emplace_back(canonical(e.to), step(q, e.label));
   pairs_of_batch();
   const std::uint64_t rb = robot_.size();
-  for (std::size_t a = 0; a < redges_.size(); ++a)
-    robot_.push_back({succ_[a], static_cast<std::uint16_t>(a), redges_[a].cost});
+  for (std::size_t a = 0; a < redges_.size(); ++a) {
+    const std::uint32_t c = costs_.id(redges_[a].cost);
+    if (c == CostTable::kMax) return false;
+    robot_.push_back({succ_[a], static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(c)});
+  }
   robot_begin_[x] = rb;
   robot_count_[x] = static_cast<std::uint16_t>(redges_.size());
+  return true;
 }
 
 void GameSearch::expand_human(std::uint32_t x) {
@@ -651,12 +657,17 @@ bool GameSearch::run(double bound, GameSolution& sol, Diagnostics& diags, bool a
         }
       }
     }
-    expand_robot(x);
+    if (!expand_robot(x)) {
+      diags.limit_error({}, "game: more than " + std::to_string(CostTable::kMax) +
+                                " distinct action costs, the most the solver's edges can name",
+                        "reduce the number of locations, grasps or Else samples (each pair of them has its own costs)");
+      return false;
+    }
     if (h > 0) expand_human(x);
     const std::uint64_t rb = robot_begin_[x];
     for (std::uint64_t a = rb; a < rb + robot_count_[x]; ++a) {
       const RobotArc arc = robot_[a];
-      const double ng = g + arc.cost;
+      const double ng = g + costs_[arc.cost];
       if (ng < g_[h][arc.succ]) {
         const double f = ng + static_cast<double>(lb(arc.succ, h));
         if (f <= bound) {
@@ -714,24 +725,13 @@ void GameSearch::solve(GameSolution& sol) {
   sol.robot_val_.assign(k_ + 1, {});
   sol.human_val_.assign(k_ + 1, {});
   sol.choice_.assign(k_ + 1, {});
-  struct Node {
-    double r;
-    double m;
-    std::uint16_t choice;
-    std::uint8_t settled;
-  };
-  struct Rev {
-    std::uint32_t pred;
-    std::uint16_t action;
-    double cost;
-  };
-  std::vector<Node> node;
+  BigVector<LayerNode> node;
   std::vector<std::uint64_t> rev_begin;
-  BigVector<Rev> rev;
+  BigVector<RevEdge> rev;
   MonotoneQueue pq;
   for (int h = 0; h <= k_; ++h) {
     const std::vector<std::uint8_t>& kept = kept_[h];
-    node.assign(n, Node{kInf, -kInfinity, kNone, 0});
+    node.assign(n, LayerNode{kInf, -kInfinity, kNone, 0});
     // Reverse robot edges between kept nodes of this layer, by counting sort on the successor.
     rev_begin.assign(n + 1, 0);
     for (std::size_t x = 0; x < n; ++x) {
@@ -767,37 +767,11 @@ void GameSearch::solve(GameSolution& sol) {
     pq.reset();
     for (std::size_t x = 0; x < n; ++x) {
       if (kept[x] != 0 && accepting(kq_[x])) {
-        node[x] = Node{0, -kInfinity, kNone, 1};
+        node[x] = LayerNode{0, -kInfinity, kNone, 1};
         pq.push(0.0, static_cast<std::uint32_t>(x), 1);
       }
     }
-    while (!pq.empty()) {
-      const MonotoneQueue::Entry top = pq.pop();
-      const std::uint32_t x = top.x;
-      Node& nx = node[x];
-      if (top.human == 0) {
-        if ((nx.settled & 1u) != 0 || top.value() != nx.r) continue;
-        nx.settled |= 1u;
-        const double hv = std::max(nx.r, nx.m);
-        if (hv < kInf) pq.push(hv, x, 1);
-      } else {
-        if ((nx.settled & 2u) != 0) continue;
-        nx.settled |= 2u;
-        const double d = std::max(nx.r, nx.m);
-        for (std::uint64_t r = rev_begin[x]; r < rev_begin[x + 1]; ++r) {
-          const Rev& re = rev[r];
-          Node& ny = node[re.pred];
-          if ((ny.settled & 1u) != 0) continue;
-          const double cand = re.cost + d;
-          if (cand < ny.r || (cand == ny.r && re.action < ny.choice)) {
-            const bool improved = cand < ny.r;
-            ny.r = cand;
-            ny.choice = re.action;
-            if (improved) pq.push(cand, re.pred, 0);
-          }
-        }
-      }
-    }
+    propagate_layer(node.data(), rev_begin.data(), rev.data(), costs_, pq);
     std::vector<double>& R = sol.robot_val_[static_cast<std::size_t>(h)];
     std::vector<double>& H = sol.human_val_[static_cast<std::size_t>(h)];
     std::vector<std::uint16_t>& C = sol.choice_[static_cast<std::size_t>(h)];
