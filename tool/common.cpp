@@ -47,8 +47,8 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o, const std::string& n
       ->check(CLI::Range(0, static_cast<int>(limits::kMaxHumanMoves)));
   cmd.add_option("-E,--budget", o.budget, "Override task.budget" + note)->check(CLI::PositiveNumber);
   cmd.add_option("--game", o.game,
-                 "Game solver (docs/game.md \"Solvers\"): auto (default: exhaustive when it fits the node limit "
-                 "and no objects are interchangeable, else on-the-fly) | on-the-fly (forward search pruned by a "
+                 "Game solver (docs/game.md \"Solvers\"): auto (default: exhaustive when k >= 2, it fits the "
+                 "node limit and no objects are interchangeable, else on-the-fly) | on-the-fly (forward search pruned by a "
                  "lower bound, exact) | exhaustive (the whole reachable game)" + note)
       ->check(CLI::IsMember({"auto", "on-the-fly", "exhaustive"}));
   cmd.add_option("--symmetry", o.symmetry,

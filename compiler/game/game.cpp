@@ -588,7 +588,8 @@ std::optional<GameSolution> solve_game(const Abstraction& abs, const GameOptions
     st.estimate = est > 1.8e19L ? UINT64_MAX : static_cast<std::uint64_t>(est);
   }
   const bool on_the_fly = opts.solver == GameOptions::Solver::OnTheFly ||
-                          (opts.solver == GameOptions::Solver::Auto && (abs.symmetric() || st.estimate > opts.max_game_nodes));
+                          (opts.solver == GameOptions::Solver::Auto &&
+                           (abs.symmetric() || opts.human_moves <= 1 || st.estimate > opts.max_game_nodes));
   if (on_the_fly) {
     std::optional<GameSolution> s = solve_game_on_the_fly(abs, opts, diags);
     if (s) {

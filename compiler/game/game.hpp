@@ -32,8 +32,9 @@ struct GameOptions {
   /// Which solver (docs/game.md "Solvers"). Both give the same value E_p to the last bit
   /// and rows whose values are those of the exhaustive game.
   enum class Solver : std::uint8_t {
-    /// Exhaustive when its estimate fits max_game_nodes and the abstraction has no
-    /// interchangeable objects, else on-the-fly (the default).
+    /// Exhaustive when k >= 2, its estimate fits max_game_nodes and the abstraction has no
+    /// interchangeable objects, else on-the-fly (the default; docs/game.md "Solvers" has the
+    /// measurements behind the rule).
     Auto,
     /// Forward search from the start node, pruned by an admissible lower bound computed from
     /// the cost map and by the bound B <= E, B raised until the value is proved (default).
