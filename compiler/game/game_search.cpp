@@ -666,6 +666,10 @@ bool GameSearch::run(double bound, GameSolution& sol, Diagnostics& diags, bool a
     if (h > 0) expand_human(x);
     const std::uint64_t rb = robot_begin_[x];
     for (std::uint64_t a = rb; a < rb + robot_count_[x]; ++a) {
+      __builtin_prefetch(&g_[h][robot_[a].succ]);
+      __builtin_prefetch(&lb_h_[static_cast<std::size_t>(robot_[a].succ) * (k_ + 1) + h]);
+    }
+    for (std::uint64_t a = rb; a < rb + robot_count_[x]; ++a) {
       const RobotArc arc = robot_[a];
       const double ng = g + costs_[arc.cost];
       if (ng < g_[h][arc.succ]) {
