@@ -31,6 +31,14 @@ struct SimulateArgs {
   int online_milestones = 0;  ///< milestones of the run-time roadmaps; 0 = min(planner.milestones, 1000)
   int record = 20;          ///< runs in NAME.runs.json (run 1 and violating runs); 0 = no file
   bool quiet = false;
+  // tick mode (docs/simulate.md "Tick mode"); tick_rate 0 = the step mode
+  double tick_rate = 0;
+  double joint_speed = 2.0;       ///< rad/s
+  double grab_duration = 0.5;     ///< s
+  double noise_mm = 0;
+  double joint_noise_mrad = 0;
+  double time_limit = 600;        ///< s of simulated time
+  bool human_at_rest = false;     ///< the human's turn at an action's first cycle, not mid-motion
 };
 void add_simulate_options(CLI::App& cmd, SimulateArgs& args);
 int cmd_simulate(const SimulateArgs& args);

@@ -53,6 +53,25 @@ void add_simulate_options(CLI::App& cmd, SimulateArgs& args) {
                  "0: no file)")
       ->check(CLI::Range(0, 100000));
   cmd.add_flag("-q,--quiet", args.quiet, "Print only the summary line and the violations");
+  cmd.add_option("--tick-rate", args.tick_rate,
+                 "Tick mode: tick the executive every cycle at HZ, the arm moving at the control rate (default: step mode)")
+      ->check(CLI::Range(1.0, 100000.0));
+  cmd.add_option("--joint-speed", args.joint_speed, "Tick mode: joint speed in rad/s (max-norm; default 2)")
+      ->check(CLI::Range(1e-3, 100.0));
+  cmd.add_option("--grab-duration", args.grab_duration, "Tick mode: seconds of a grab / drop (default 0.5)")
+      ->check(CLI::Range(0.0, 60.0));
+  cmd.add_option("--noise-mm", args.noise_mm,
+                 "Tick mode: uniform noise +-MM on each coordinate of every observed object position (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--joint-noise-mrad", args.joint_noise_mrad,
+                 "Tick mode: uniform noise +-MRAD on every observed joint (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--time-limit", args.time_limit,
+                 "Tick mode: simulated seconds per run; no Done by then is a violation (default 600)")
+      ->check(CLI::Range(0.1, 1e6));
+  cmd.add_flag("--human-at-rest", args.human_at_rest,
+               "Tick mode: the human moves at the first cycle of an action, before the arm moves (default: at a random "
+               "cycle of its motion)");
 }
 
 int cmd_simulate(const SimulateArgs& args) {
@@ -64,6 +83,21 @@ int cmd_simulate(const SimulateArgs& args) {
   so.threads = args.threads <= 0 ? 1 : args.threads;
   so.online_milestones = args.online_milestones;
   so.record_runs = args.record;
+  const bool tick_option = args.joint_speed != 2.0 || args.grab_duration != 0.5 || args.noise_mm != 0 ||
+                           args.joint_noise_mrad != 0 || args.time_limit != 600 ||
+                           args.human_at_rest;
+  if (args.tick_rate == 0 && tick_option) {
+    std::fprintf(stderr, "rsc simulate: --joint-speed, --grab-duration, --noise-mm, --joint-noise-mrad, --time-limit and "
+                         "--human-at-rest need --tick-rate HZ (tick mode)\n");
+    return code(Exit::Usage);
+  }
+  so.tick.rate = args.tick_rate;
+  so.tick.joint_speed = args.joint_speed;
+  so.tick.primitive_duration = args.grab_duration;
+  so.tick.noise = 1e-3 * args.noise_mm;
+  so.tick.joint_noise = 1e-3 * args.joint_noise_mrad;
+  so.tick.time_limit = args.time_limit;
+  so.tick.human_mid_motion = !args.human_at_rest;
 
   std::unique_ptr<Compiled> compiled;
   std::optional<Scene> scene_holder;
@@ -171,12 +205,14 @@ int cmd_simulate(const SimulateArgs& args) {
   } else {
     std::cout << rep->text;
   }
+  std::cout << rep->timing_text;  // tick mode: wall-clock tick times (not in the report file)
   const std::string stem = safe_stem(scene->name);
   OutputSet out(args.out.empty() ? "out/" + stem + "/sim" : args.out);
   out.add(stem + ".sim.report.txt", rep->text);
   out.add(stem + ".sim.scene.svg", rep->scene_svg);
   out.add(stem + ".sim.cost.svg", rep->cost_svg);
   if (!rep->runs_json.empty()) out.add(stem + ".runs.json", rep->runs_json);
+  if (!rep->timing_text.empty()) out.add(stem + ".sim.timing.txt", rep->timing_text);
   Diagnostics wd;
   if (!out.commit(wd)) {
     print_diags(wd, sources);

@@ -35,9 +35,16 @@ bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std
   w_.frame[static_cast<std::size_t>(i)] = f;
   ++run_.human_moves;
   std::string to = target >= 0 ? scene_.locations[static_cast<std::size_t>(target)].name : where(i);
+  std::string paren = how;
+  if (tick_mode_ && !human_when_.empty()) paren += (paren.empty() ? "" : ", ") + human_when_;
   event(SimEvent::Kind::Human, "human moves " + scene_.objects[static_cast<std::size_t>(i)].name + " from " + from +
-                                   " to " + to + (how.empty() ? "" : " (" + how + ")"));
+                                   " to " + to + (paren.empty() ? "" : " (" + paren + ")"));
   rec_.human(i, from_frame, f, from, to);
+  if (tick_mode_) {  // the next tick observes it (tick.cpp)
+    if (ta_.on && !ta_.primitive && !ta_.arrived) ++run_.tick.human_mid_motion;
+    if (rt_target_ && rt_target_->object == i) rt_target_.reset();
+    return true;
+  }
   return observe("a human move");
 }
 
@@ -164,7 +171,9 @@ void Runner::random_turn() {
   if (scene_.else_region) targets.push_back(-1);
   // Physically possible moves only: nothing may be left resting on an empty location
   // (`supported_by`, docs/architecture.md) — the same rule the game's human obeys.
-  targets.erase(std::remove_if(targets.begin(), targets.end(), [&](int tg) { return !supports_hold_after(i, tg, nullptr); }), targets.end());
+  targets.erase(std::remove_if(targets.begin(), targets.end(),
+                               [&](int tg) { return !supports_hold_after(i, tg, nullptr) || hidden_else_move(i, tg); }),
+                targets.end());
   if (targets.empty()) return;
   const int tg = targets[static_cast<std::size_t>(rng_.below(targets.size()))];
   Eigen::Isometry3d f;
@@ -185,19 +194,28 @@ void Runner::random_turn() {
 void Runner::adversarial_turn() {
   // The spoiling strategy (docs/semantics.md "The game"): at each HUMAN node, pass or move, whichever
   // gives the node of greatest value; ties go to the first (pass, then the moves in order).
+  // Tick mode: the moves of one turn are made at one cycle and observed by the next tick,
+  // so the node after each is the move's own (the state it leads to, the DFA step, h - 1).
+  if (tick_mode_) {
+    adv_v_ = ex_.state();
+    adv_q_ = ex_.dfa_state();
+    adv_h_ = static_cast<int>(t_.human_moves) - static_cast<int>(ex_.human_moves());
+  }
   while (run_.human_moves < static_cast<int>(t_.human_moves)) {
-    const rt::AbstractState v = ex_.state();
-    const std::uint32_t q = ex_.dfa_state();
-    const int h = static_cast<int>(t_.human_moves) - static_cast<int>(ex_.human_moves());
+    const rt::AbstractState v = tick_mode_ ? adv_v_ : ex_.state();
+    const std::uint32_t q = tick_mode_ ? adv_q_ : ex_.dfa_state();
+    const int h = tick_mode_ ? adv_h_ : static_cast<int>(t_.human_moves) - static_cast<int>(ex_.human_moves());
     if (h <= 0 || oracle_.accepting(q)) return;
     double best = oracle_.robot(v, q, h);
     int best_obj = -1, best_tg = -2;
     Eigen::Isometry3d best_f;
+    rt::AbstractState best_to;
     for (const rt::HumanMove& m : oracle_.moves(v)) {
       const double val = oracle_.human(m.to, ex_.step(q, ex_.letter(m.to)), h - 1);
       if (!(val > best)) continue;
       const int i = static_cast<int>(m.object);
       const int tg = m.target < L_ ? static_cast<int>(m.target) : -1;  // -1: Else
+      if (hidden_else_move(i, tg)) continue;
       Eigen::Isometry3d f;
       if (tg < 0) {
         if (!worst_else_sample(i, m.to, f)) continue;
@@ -206,9 +224,11 @@ void Runner::adversarial_turn() {
       }
       if (!placement_ok(i, f)) continue;
       best = val, best_obj = i, best_tg = tg, best_f = f;
+      if (tick_mode_) best_to = m.to;
     }
     if (best_obj < 0) return;
     if (!human_move(best_obj, best_tg, best_f, "value " + fmt(best))) return;
+    if (tick_mode_) adv_q_ = ex_.step(adv_q_, ex_.letter(best_to)), adv_v_ = best_to, --adv_h_;
   }
 }
 

@@ -81,6 +81,13 @@ std::string Runner::blocked_off_sample(std::span<const std::vector<double>> path
 
 bool Runner::follow_planned(const planning::PlanResult& r, const std::string& what, const std::string& reason,
                             int target_object, int target_grasp) {
+  note_planned(r, what, reason, target_object, target_grasp);
+  rec_.planned(reason);
+  return follow(r.path, what + " [run-time planned: " + reason + "]");
+}
+
+void Runner::note_planned(const planning::PlanResult& r, const std::string& what, const std::string& reason,
+                          int target_object, int target_grasp) {
   PlannedMotion pm;
   pm.action = what;
   pm.reason = reason;
@@ -95,8 +102,6 @@ bool Runner::follow_planned(const planning::PlanResult& r, const std::string& wh
   if (target_object >= 0) pm.target_frame = w_.frame[static_cast<std::size_t>(target_object)];
   ++run_.planned_motions;
   run_.planned.push_back(std::move(pm));
-  rec_.planned(reason);
-  return follow(r.path, what + " [run-time planned: " + reason + "]");
 }
 
 bool Runner::plan_failed(const rt::Decision& d, const planning::PlanResult& r) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compiler/sim/sim.hpp"
+#include "rsc/executive.hpp"
 
 namespace rsc {
 
@@ -213,6 +214,24 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
     obstacles.push_back(Json{{"name", ob.name}, {"shape", shape}, {"pose", pose_json(t)}});
   }
   j["obstacles"] = obstacles;
+  if (opts.tick.rate > 0) {  // tick mode (docs/simulate.md "Tick mode"): robot events carry their cycles
+    const TickOptions& to = opts.tick;
+    j["tick"] = Json{{"rate", to.rate},
+                     {"joint_speed", to.joint_speed},
+                     {"primitive_duration", to.primitive_duration},
+                     {"noise", to.noise},
+                     {"joint_noise", to.joint_noise},
+                     {"time_limit", to.time_limit},
+                     {"samples_per_action", to.samples_per_action},
+                     {"statuses", [] {
+                        Json a = Json::array();
+                        for (int s = 0; s <= 10; ++s) a.push_back(rt::to_string(static_cast<rt::DecisionStatus>(s)));
+                        return a;
+                      }()},
+                     {"note", "per robot event, `ticks` holds at most samples_per_action of its cycles, evenly "
+                              "subsampled (first and last kept; `ticks_total` is the count before): [tick, t, status "
+                              "index into `statuses`, progress, q]"}};
+  }
   Json runs = Json::array();
   for (int i : recorded_runs(rep, opts)) {
     const SimRun& run = rep.runs[static_cast<std::size_t>(i)];
@@ -225,6 +244,12 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
     r["cost"] = run.cost;
     r["human_moves"] = run.human_moves;
     r["robot_actions"] = run.robot_actions;
+    if (opts.tick.rate > 0) {
+      Json by = Json::array();
+      for (long c : run.tick.by_status) by.push_back(c);
+      r["ticks"] = run.tick.ticks;
+      r["ticks_by_status"] = by;
+    }
     Json issues = Json::array();
     for (const SimIssueRecord& is : run.issues)
       issues.push_back(Json{{"kind", to_string(is.kind)}, {"violation", is_violation(is.kind)}, {"detail", is.detail}});
@@ -260,6 +285,13 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
           ej["held"] = e.held;
           ej["grasp"] = e.grasp;
           if (!e.planned.empty()) ej["planned"] = e.planned;
+        }
+        if (opts.tick.rate > 0) {
+          Json ticks = Json::array();
+          for (const RecordedTick& tk : e.ticks)
+            ticks.push_back(Json::array({tk.tick, r6(tk.t), tk.status, r6(tk.progress), config_json(tk.q)}));
+          ej["ticks"] = ticks;
+          ej["ticks_total"] = e.ticks_total;
         }
         if (e.collision) {
           const RecordedCollision& c = *e.collision;

@@ -39,6 +39,15 @@ struct RecordedCollision {
   std::string text;           ///< "link `wrist_3_link` touches object `b`"
 };
 
+/// Tick mode: one control cycle of an action (subsampled: docs/simulate.md "Tick mode").
+struct RecordedTick {
+  long tick = 0;           ///< cycle index in the run (0-based)
+  double t = 0;            ///< s
+  int status = 0;          ///< rt::DecisionStatus value
+  double progress = 0;     ///< Decision::progress
+  std::vector<double> q;   ///< the arm's (true) joints at that cycle
+};
+
 /// One event of a run (one per SimEvent of the play, in order), with what a replay needs.
 struct RecordedEvent {
   enum class Kind : std::uint8_t { Human, Robot, Note };
@@ -56,6 +65,8 @@ struct RecordedEvent {
   double cost = 0, total = 0;             ///< executed cost of the action, and of the run so far
   std::string planned;                    ///< run-time planned: the reason, else empty
   std::optional<RecordedCollision> collision;
+  std::vector<RecordedTick> ticks;        ///< tick mode: the action's cycles (subsampled)
+  long ticks_total = 0;                   ///< tick mode: the action's cycles before subsampling
 };
 
 /// Everything a replay needs of one run: the start, then the events.
@@ -83,6 +94,12 @@ class RunRecorder {
   /// The last event is grab/drop `action` of object i with grasp g; `frame` is the object's
   /// frame after a drop.
   void primitive(const std::string& action, int i, int g, const Eigen::Isometry3d& frame, double cost, double total);
+  /// Tick mode: the last event's cycles (`total` before subsampling).
+  void ticks(std::vector<RecordedTick> samples, long total) {
+    if (!rec_ || rec_->events.empty()) return;
+    rec_->events.back().ticks = std::move(samples);
+    rec_->events.back().ticks_total = total;
+  }
   /// The first colliding configuration of segment `segment` (a → b) at `resolution` and
   /// its contact, with `checker` set up as the simulation checks a motion: set_objects with
   /// every object but the held one, in index order, and the held object attached; nullopt

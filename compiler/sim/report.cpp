@@ -1,5 +1,6 @@
 // The report text of `rsc simulate` (compiler/sim/runner.hpp; docs/simulate.md "The report").
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -80,6 +81,41 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   r << "\n";
   r << "human moves per run: mean " << fmt(hmean, 2) << ", max " << hmax << "\n";
   r << "robot actions per run: mean " << fmt(amean, 2) << ", max " << actions_max << "\n";
+  if (o.tick.rate > 0) {  // tick mode (docs/simulate.md "Tick mode"); the tick times are SimReport::timing_text
+    const TickOptions& to = o.tick;
+    long ticks = 0, ticks_max = 0, stalled = 0, diverged = 0, no_progress = 0;
+    int mid = 0, replaced = 0;
+    double secs_max = 0;
+    std::array<long, 11> by{};
+    for (const SimRun& run : rep.runs) {
+      ticks += run.tick.ticks;
+      ticks_max = std::max(ticks_max, run.tick.ticks);
+      secs_max = std::max(secs_max, run.tick.seconds);
+      stalled += run.tick.stalled, diverged += run.tick.diverged, no_progress += run.tick.no_progress;
+      mid += run.tick.human_mid_motion, replaced += run.tick.replaced;
+      for (std::size_t s = 0; s < by.size(); ++s) by[s] += run.tick.by_status[s];
+    }
+    r << "tick mode: " << fmt(to.rate, 1) << " Hz, joint speed " << fmt(to.joint_speed, 2) << " rad/s (max-norm), grab / drop "
+      << fmt(to.primitive_duration, 2) << " s, noise +-" << fmt(1e3 * to.noise, 1) << " mm uniform on object positions and +-"
+      << fmt(1e3 * to.joint_noise, 1) << " mrad on joints, time limit " << fmt(to.time_limit, 1) << " s, human moves "
+      << (to.human_mid_motion ? "at a random cycle of an action's motion" : "at an action's first cycle") << "\n";
+    r << "ticks: " << ticks << " (per run: mean " << fmt(n ? static_cast<double>(ticks) / static_cast<double>(n) : 0.0, 1)
+      << ", max " << ticks_max << "; longest run " << fmt(secs_max, 2) << " s)\n";
+    r << "ticks by status:";
+    bool first = true;
+    for (std::size_t s = 0; s < by.size(); ++s) {
+      if (by[s] == 0) continue;
+      r << (first ? " " : ", ") << rt::to_string(static_cast<rt::DecisionStatus>(s)) << " " << by[s];
+      first = false;
+    }
+    r << "\n";
+    r << "while the arm followed its motion: Stalled " << stalled << ", Diverged " << diverged << ", NoProgress "
+      << no_progress << "\n";
+    long retraced = 0;
+    for (const SimRun& run : rep.runs) retraced += run.tick.retraced;
+    r << "human moves made while the arm was moving: " << mid << "; actions replaced before confirmation: " << replaced
+      << "; grabs / drops reached back along a replaced motion: " << retraced << "\n";
+  }
   if (lost) r << "runs where the executive said not guaranteed: " << lost << "\n";
   r << "unreachable Else poses (the strategy's grasp infeasible at an object's actual Else pose; not a violation): "
     << rep.unreachable << " runs\n";
@@ -87,8 +123,9 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   r << "issues by kind:";
   for (SimIssue k : {SimIssue::Collision, SimIssue::CostOverBound, SimIssue::NotCompleted, SimIssue::NoWitness,
                      SimIssue::ObservationMismatch, SimIssue::Unguaranteed, SimIssue::UnreachableElse, SimIssue::PlanFailed,
-                     SimIssue::PlannedOverBound})
-    r << (k == SimIssue::Collision ? " " : ", ") << to_string(k) << " " << by_kind[k];
+                     SimIssue::PlannedOverBound, SimIssue::TickStatus})
+    if (k != SimIssue::TickStatus || o.tick.rate > 0)  // a kind of the tick mode only
+      r << (k == SimIssue::Collision ? " " : ", ") << to_string(k) << " " << by_kind[k];
   r << "\n";
   r << "summary: " << n << " runs, " << completed << " completed, worst cost " << (plain ? fmt(cworst) : "-") << " vs E_p "
     << fmt(t.value) << ", runs with run-time planned motions: " << rep.planned_runs << " (worst cost "

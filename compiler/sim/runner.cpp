@@ -225,7 +225,7 @@ bool Runner::execute(const rt::Decision& d) {
   return false;
 }
 
-SimRun Runner::run(int index, bool keep_trace) {
+void Runner::start_run(int index, bool keep_trace) {
   run_ = SimRun{};
   keep_trace_ = keep_trace;
   rng_.s = opts_.seed ^ (0xD1B54A32D192ED03ull * (static_cast<std::uint64_t>(index) + 1));
@@ -248,6 +248,11 @@ SimRun Runner::run(int index, bool keep_trace) {
   }
   ex_.reset();
   if (opts_.record_runs > 0) rec_.start(w_.q, w_.frame);  // else the recorder stays off
+}
+
+SimRun Runner::run(int index, bool keep_trace) {
+  start_run(index, keep_trace);
+  if (opts_.tick.rate > 0) return run_tick();
   if (!observe("the start")) {
     run_.record = rec_.finish();
     return std::move(run_);
@@ -297,6 +302,10 @@ SimRun Runner::run(int index, bool keep_trace) {
       break;
     }
   }
+  return end_run(stopped);
+}
+
+SimRun Runner::end_run(bool stopped) {
   const bool within_k = run_.human_moves <= static_cast<int>(t_.human_moves);
   if (run_.guarantee_lost && within_k)
     issue(SimIssue::Unguaranteed, "the executive lost its guarantee although the human moved " +
@@ -307,6 +316,9 @@ SimRun Runner::run(int index, bool keep_trace) {
       if (run_.planned_motions > 0)
         issue(SimIssue::PlannedOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6) + " with " +
                                               std::to_string(run_.planned_motions) + " run-time planned motion(s)");
+      else if (run_.tick.replaced > 0)  // tick mode: motions cut short by human moves on the way (not the game's)
+        issue(SimIssue::PlannedOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6) + " with " +
+                                              std::to_string(run_.tick.replaced) + " action(s) replaced on the way");
       else
         issue(SimIssue::CostOverBound, "executed cost " + fmt(run_.cost, 6) + " > E_p = " + fmt(t_.value, 6));
     }

@@ -80,6 +80,14 @@ class Runner {
   SimRun run(int index, bool keep_trace);
 
  private:
+  /// Tick mode (tick.cpp; docs/simulate.md "Tick mode"): the run at the control rate.
+  SimRun run_tick();
+  /// The world at the start of run `index` (objects at their places, hand empty at home)
+  /// and the run's generator.
+  void start_run(int index, bool keep_trace);
+  /// The checks of a run's outcome (not completed, cost over E_p, guarantee lost within k);
+  /// `stopped`: ended by an issue.
+  SimRun end_run(bool stopped);
   // --- the continuous world
   struct WorldState {
     std::vector<Eigen::Isometry3d> frame;  // object frames (the held one follows the TCP)
@@ -148,11 +156,14 @@ class Runner {
     else checker_->clear_attached();
   }
   // Object i could stand at `f` without touching the robot at its joints or another object.
+  // Tick mode: nor the rest of the arm's commanded motion (a human does not put an object
+  // in the way of an arm on its way).
   bool placement_ok(int i, const Eigen::Isometry3d& f) {
     const Eigen::Isometry3d keep = w_.frame[static_cast<std::size_t>(i)];
     w_.frame[static_cast<std::size_t>(i)] = f;
     set_world_objects(-1);
-    const bool ok = checker_->valid(w_.q);
+    bool ok = checker_->valid(w_.q);
+    if (ok && ta_.on) ok = remaining_path_free();
     w_.frame[static_cast<std::size_t>(i)] = keep;
     return ok;
   }
@@ -194,6 +205,10 @@ class Runner {
   // Moving object i to location `tg` (-1: Else) leaves nothing resting on an empty location
   // (`supported_by`); otherwise false with `why`.
   bool supports_hold_after(int i, int tg, std::string* why) const;
+  // Tick mode: the adversary's current node (the executive's, then the moves made).
+  rt::AbstractState adv_v_;
+  std::uint32_t adv_q_ = 0;
+  int adv_h_ = 0;
   // The adversary's Else sample for object i (moving to abstract state `to`): the free
   // sample where the robot's answer costs most; false if none is free.
   bool worst_else_sample(int i, const rt::AbstractState& to, Eigen::Isometry3d& out);
@@ -201,6 +216,53 @@ class Runner {
   double else_answer_cost(int i, std::uint32_t p, const rt::AbstractState& to);
   // Executes the decision; false ends the run.
   bool execute(const rt::Decision& d);
+  // --- tick mode (tick.cpp)
+  struct TickAction {  // the action the simulated controller executes
+    bool on = false;
+    rt::Decision d;             // its decision (a copy; `motion` views the table)
+    bool primitive = false;     // grab / drop: `path` brings the arm exactly to the pre-grasp, then the gripper
+    std::vector<Config> path;   // commanded joint path, the arm's joints at the start first
+    std::size_t seg = 0;        // the arm is on path[seg] -> path[seg + 1]
+    bool arrived = false;       // at path.back()
+    double gripper = 0;         // s spent at the pre-grasp (primitive)
+    bool gripper_done = false;  // the primitive was executed (execute())
+    bool action_motion = false; // transit / transfer
+    bool faulty = false;        // an injected fault acts on it
+    double drift = 0;           // LeaveTube: rad drifted so far
+    bool collided = false;      // its first collision is reported
+    double t_now = 0;           // s: the time the arm's joints are at
+    std::size_t costed_segments = 0;  // primitive: the first segments (a motion's rest) are costed
+    Config retreat_to;          // primitive: where the approach started
+    double length = 0;          // max-norm length of `path`
+    double moved = 0;           // max-norm length travelled
+    std::vector<Config> executed;  // the joints at each check point: the executed polyline
+    double cost = 0;
+    std::optional<RecordedCollision> hit;
+    std::string planned;        // run-time planned: the reason
+    long tick0 = 0;
+    double t0 = 0;
+    std::vector<RecordedTick> samples;
+  };
+  // The rest of the commanded motion is free with the world as it is (checker objects set).
+  bool remaining_path_free();
+  // The human's move of object i (in Else) to Else during a transit to it: the executive
+  // cannot see a move within Else, so the tick-mode human does not make it.
+  [[nodiscard]] bool hidden_else_move(int i, int target) const;
+  // Starts the decision `d` at tick k, time t; false ends the run.
+  bool tick_start(const rt::Decision& d, long k, double t);
+  // Moves the simulated arm by one cycle; false ends the run.
+  bool tick_advance(double dt, double t);
+  // Collision-checks and costs the motion from the last check point to the joints.
+  void tick_flush();
+  // Ends the action in progress (confirmed, replaced or the run ended): its play line.
+  void tick_finish(long k, double t, const char* how);
+  bool tick_mode_ = false;
+  TickAction ta_;
+  std::vector<Config> rest_of_motion_;  // tick mode: the part of a confirmed motion not yet executed
+  std::vector<Config> retrace_;         // tick mode: back along a replaced motion to its start
+  rt::ContinuousObs obs_;     // the observation of the current cycle (noisy), reused
+  Rng noise_rng_;
+  std::string human_when_;    // tick mode: "during ACTION at t = X s", appended to human moves
   bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
   std::string culprit(const double* a, const double* b);
   // --- run-time motion planning (paper Sec. V-B), through the planning library (online.cpp)
@@ -222,6 +284,9 @@ class Runner {
   // Records the library's planned motion and follows it.
   bool follow_planned(const planning::PlanResult& r, const std::string& what, const std::string& reason,
                       int target_object, int target_grasp);
+  // Counts and keeps the library's planned motion (SimRun::planned).
+  void note_planned(const planning::PlanResult& r, const std::string& what, const std::string& reason,
+                    int target_object, int target_grasp);
   // Reports a failed planning request (UnreachableElse or PlanFailed); returns false.
   bool plan_failed(const rt::Decision& d, const planning::PlanResult& r);
 

@@ -5,6 +5,7 @@
 #include "compiler/sim/sim.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "compiler/sim/record.hpp"
@@ -32,6 +33,7 @@ const char* to_string(SimIssue i) {
     case SimIssue::UnreachableElse: return "unreachable Else pose";
     case SimIssue::PlanFailed: return "run-time planning failed";
     case SimIssue::PlannedOverBound: return "over E_p with run-time planned motions";
+    case SimIssue::TickStatus: return "stalled, diverged or no progress";
   }
   return "?";
 }
@@ -43,7 +45,8 @@ bool is_violation(SimIssue i) {
     case SimIssue::NotCompleted:
     case SimIssue::NoWitness:
     case SimIssue::ObservationMismatch:
-    case SimIssue::Unguaranteed: return true;
+    case SimIssue::Unguaranteed:
+    case SimIssue::TickStatus: return true;
     case SimIssue::UnreachableElse:
     case SimIssue::PlanFailed:
     case SimIssue::PlannedOverBound: return false;
@@ -83,6 +86,16 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     diags.error(where, "the number of runs must be >= 0");
     return std::nullopt;
   }
+  if (const TickOptions& to = opts.tick; to.rate != 0) {
+    const bool ok = std::isfinite(to.rate) && to.rate > 0 && to.rate <= 100000 && std::isfinite(to.joint_speed) &&
+                    to.joint_speed > 0 && std::isfinite(to.primitive_duration) && to.primitive_duration >= 0 &&
+                    std::isfinite(to.noise) && to.noise >= 0 && std::isfinite(to.joint_noise) && to.joint_noise >= 0 &&
+                    std::isfinite(to.time_limit) && to.time_limit > 0 && to.time_limit * to.rate <= 1e9;
+    if (!ok) {
+      diags.error(where, "bad tick-mode options (rate in (0, 100000] Hz, joint speed > 0, durations, noise >= 0, time limit > 0)");
+      return std::nullopt;
+    }
+  }
   SimReport rep;
   rep.bound = t.value;
   rep.runs.resize(static_cast<std::size_t>(opts.runs));
@@ -115,6 +128,26 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     rep.plan_failed += failed ? 1 : 0;
     rep.planned_runs += run.planned_motions > 0 ? 1 : 0;
     rep.planned_over_bound += over ? 1 : 0;
+  }
+  if (opts.tick.rate > 0) {  // the executive's tick times over all runs (wall clock: not in `text`)
+    std::vector<std::uint32_t> ns;
+    for (SimRun& run : rep.runs) {
+      ns.insert(ns.end(), run.tick.tick_ns.begin(), run.tick.tick_ns.end());
+      run.tick.tick_ns = {};
+    }
+    if (!ns.empty()) {
+      std::sort(ns.begin(), ns.end());
+      auto at = [&](double f) {
+        return 1e-3 * ns[std::min(ns.size() - 1, static_cast<std::size_t>(std::ceil(f * static_cast<double>(ns.size()))) -
+                                                     (f > 0 ? 1 : 0))];
+      };
+      rep.tick_p50_us = at(0.5);
+      rep.tick_p99_us = at(0.99);
+      rep.tick_max_us = 1e-3 * ns.back();
+      rep.timing_text = "executive tick time (wall clock, not deterministic): p50 " + sim::fmt(rep.tick_p50_us, 1) +
+                        " us, p99 " + sim::fmt(rep.tick_p99_us, 1) + " us, max " + sim::fmt(rep.tick_max_us, 1) +
+                        " us over " + std::to_string(ns.size()) + " ticks\n";
+    }
   }
   rep.text = sim::report_text(scene, t, opts, rep);
   if (opts.record_runs > 0) rep.runs_json = runs_json(scene, world, t, opts, rep);

@@ -71,6 +71,30 @@ struct HumanModel {
 /// Name of a human model kind: "random", "adversarial" or "scripted" (as `--human` says it).
 const char* to_string(HumanModel::Kind k);
 
+/// Tick mode of the closed loop (`rsc simulate --tick-rate HZ`; docs/simulate.md "Tick
+/// mode"): the arm follows each commanded motion at the control rate and the executive is
+/// ticked every cycle with a (noisy) observation, as a controller drives it.
+struct TickOptions {
+  double rate = 0;                 ///< control rate (Hz); 0: the default step mode (one decision per step)
+  /// rad/s of the joint that moves most (max-norm), along the waypoints. 2 rad/s: a run-time
+  /// planned motion must be confirmed within ExecutiveOptions::action_timeout (5 s).
+  double joint_speed = 2.0;
+  double primitive_duration = 0.5; ///< s of a grab / drop at the pre-grasp; the gripper changes at its end
+  double noise = 0;                ///< m: uniform noise in [-noise, noise] on each coordinate of every object position
+  double joint_noise = 0;          ///< rad: uniform noise in [-joint_noise, joint_noise] on every observed joint
+  double time_limit = 600;         ///< s of simulated time: no Done by then is "task not completed"
+  int samples_per_action = 50;     ///< tick samples kept per action in the run record (evenly subsampled)
+  /// The human's turn of an action comes at a random cycle of its motion (true), or at its
+  /// first cycle, before the arm moves (false: `--human-at-rest`).
+  bool human_mid_motion = true;
+  /// Test hook (no CLI option): from robot action `fault_action` (1-based) on, once half of
+  /// its motion is done, the arm stops (StopArm) or drifts off it at `joint_speed` in
+  /// joint 0 (LeaveTube); the executive must say Stalled / Diverged.
+  enum class Fault : std::uint8_t { None, StopArm, LeaveTube };
+  Fault fault = Fault::None;
+  int fault_action = 1;
+};
+
 struct SimOptions {
   HumanModel human;
   int runs = 100;
@@ -84,6 +108,7 @@ struct SimOptions {
   /// Runs kept in the run record (SimReport::runs_json, docs/simulate.md "Run record"):
   /// run 1 and the violating runs, at most this many; 0 = no record.
   int record_runs = 20;
+  TickOptions tick;  ///< tick mode when tick.rate > 0
 };
 
 /// A motion planned at run time (the abstraction had no witness for it), with the world it
@@ -120,6 +145,7 @@ enum class SimIssue : std::uint8_t {
   UnreachableElse,    ///< an object to fetch lies at an Else pose where the strategy's grasp is infeasible
   PlanFailed,         ///< run-time planning found no collision-free path (paper Sec. V-B)
   PlannedOverBound,   ///< cost > E_p in a run that used run-time planned motions (E_p holds for the samples)
+  TickStatus,         ///< tick mode: the executive said Stalled, Diverged or NoProgress while the arm followed its motion
 };
 
 /// Readable name of an issue ("collision", "cost over bound", ...).
@@ -131,6 +157,20 @@ bool is_violation(SimIssue i);
 struct SimIssueRecord {
   SimIssue kind = SimIssue::Collision;
   std::string detail;
+};
+
+/// Tick mode: what the executive said, per run.
+struct TickStats {
+  long ticks = 0;                 ///< calls of Executive::tick
+  std::array<long, 11> by_status{};  ///< ticks per rt::DecisionStatus value
+  /// Stalled / Diverged / NoProgress answers while the simulated arm followed its motion
+  /// (without an injected fault): each is a failure of the tick model.
+  long stalled = 0, diverged = 0, no_progress = 0;
+  int human_mid_motion = 0;       ///< human moves made while the arm was on its way
+  int replaced = 0;               ///< actions the executive replaced before they were confirmed
+  int retraced = 0;               ///< grabs / drops reached back along a replaced motion
+  double seconds = 0;             ///< simulated time of the run
+  std::vector<std::uint32_t> tick_ns;  ///< wall time of each tick (ns); not deterministic, not in the report text
 };
 
 /// The outcome of one run.
@@ -150,6 +190,7 @@ struct SimRun {
   /// The replayable record of the run (compiler/sim/record.hpp); kept for the runs the run
   /// record holds (run 1 and violating runs), null otherwise.
   std::shared_ptr<RunRecord> record;
+  TickStats tick;  ///< tick mode only
 };
 
 struct SimReport {
@@ -164,6 +205,11 @@ struct SimReport {
   std::string scene_svg;        ///< the scene from above with the first run's TCP trace
   std::string cost_svg;         ///< cost per run against the E_p line
   std::string runs_json;        ///< the run record (rsc-runs/1); empty when record_runs is 0
+  /// Tick mode: the executive's tick times (p50 / p99 / max in µs over all ticks). Wall-clock
+  /// measurements, so NOT deterministic: kept out of `text` and the files that must be
+  /// byte-identical (the tool prints it and writes NAME.sim.timing.txt). Empty otherwise.
+  std::string timing_text;
+  double tick_p50_us = 0, tick_p99_us = 0, tick_max_us = 0;
 };
 
 /// Runs the simulation. `table` is the strategy the Executive runs; `solution` (may be null)
