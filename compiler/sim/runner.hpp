@@ -229,6 +229,8 @@ class Runner {
     bool action_motion = false; // transit / transfer
     bool faulty = false;        // an injected fault acts on it
     double drift = 0;           // LeaveTube: rad drifted so far
+    int drift_joint = -1;       // LeaveTube: the joint that drifts ...
+    double drift_sign = 1;      // ... away from the middle of its range
     bool collided = false;      // its first collision is reported
     double t_now = 0;           // s: the time the arm's joints are at
     std::size_t costed_segments = 0;  // primitive: the first segments (a motion's rest) are costed

@@ -169,6 +169,7 @@ struct TickStats {
   int human_mid_motion = 0;       ///< human moves made while the arm was on its way
   int replaced = 0;               ///< actions the executive replaced before they were confirmed
   int retraced = 0;               ///< grabs / drops reached back along a replaced motion
+  int zero_motions = 0;           ///< transits / transfers without a motion, to where the arm already was
   double seconds = 0;             ///< simulated time of the run
   std::vector<std::uint32_t> tick_ns;  ///< wall time of each tick (ns); not deterministic, not in the report text
 };

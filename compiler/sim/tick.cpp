@@ -179,10 +179,20 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
       } else {
         rt_target_.reset();
         if (d.motion.empty()) {
-          issue(SimIssue::NoWitness, d.name + ": the decision (status " + rt::to_string(d.status) + ") has no motion");
-          return false;
+          // A motion to where the arm already is (within joint_tolerance; e.g. HOVER over an
+          // object a human put back under the hand, which the executive still counts): the
+          // arm goes exactly to the target configuration.
+          const int pos = a.kind == rt::ActionKind::Transfer ? static_cast<int>(a.location) : position_of(w_.frame[a.object]);
+          const std::vector<double>* cfg = pos < 0 ? nullptr : grasp_config(static_cast<std::uint32_t>(pos), a.grasp, a.object);
+          if (!cfg || max_norm(*cfg, w_.q) > jt) {
+            issue(SimIssue::NoWitness, d.name + ": the decision (status " + rt::to_string(d.status) + ") has no motion");
+            return false;
+          }
+          path = {w_.q, *cfg};
+          ++run_.tick.zero_motions;
+        } else {
+          path.assign(d.motion.begin(), d.motion.end());
         }
-        path.assign(d.motion.begin(), d.motion.end());
         if (max_norm(path.front(), w_.q) > 0) path.insert(path.begin(), w_.q);
         const std::string blockers = blocked_off_sample(path);
         if (!blockers.empty()) {
@@ -262,10 +272,21 @@ bool Runner::tick_advance(double dt, double t) {
   if (ta_.faulty && ta_.action_motion && ta_.moved >= 0.5 * ta_.length) {
     if (opts_.tick.fault == TickOptions::Fault::StopArm) {
       budget = 0;
-    } else if (ta_.drift < 0.3) {  // LeaveTube: joint 0 drifts away from the motion, 0.3 rad in all
+    } else if (ta_.drift < 0.3) {  // LeaveTube: the joint the motion moves least drifts off it, 0.3 rad in all
+      if (ta_.drift_joint < 0) {
+        const Config& a = ta_.path[std::min(ta_.seg, ta_.path.size() - 1)];
+        const Config& b = ta_.path[std::min(ta_.seg + 1, ta_.path.size() - 1)];
+        double least = kInfinity;
+        for (std::size_t j = 0; j < a.size(); ++j)  // a joint with room for the drift
+          if (world_.upper()[j] - world_.lower()[j] > 0.7 && std::fabs(b[j] - a[j]) < least)
+            least = std::fabs(b[j] - a[j]), ta_.drift_joint = static_cast<int>(j);
+        const auto j = static_cast<std::size_t>(std::max(0, ta_.drift_joint));
+        ta_.drift_joint = static_cast<int>(j);
+        ta_.drift_sign = w_.q[j] < (world_.lower()[j] + world_.upper()[j]) / 2 ? 1.0 : -1.0;
+      }
+      const auto j = static_cast<std::size_t>(ta_.drift_joint);
       const double step = std::min(budget, 0.3 - ta_.drift);
-      const double mid = (world_.lower()[0] + world_.upper()[0]) / 2;
-      w_.q[0] += w_.q[0] < mid ? step : -step;
+      w_.q[j] += ta_.drift_sign * step;
       ta_.drift += step;
       budget = 0;
     } else {

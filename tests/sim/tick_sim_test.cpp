@@ -1,0 +1,194 @@
+// Tick mode of the closed-loop simulation (`rsc simulate --tick-rate`, docs/simulate.md "Tick
+// mode"): the executive ticked every cycle at 100 Hz with default ExecutiveOptions and ±5 mm
+// perception noise, the arm following each motion at the control rate. On the tiny scene and
+// the arch and line examples: no violation, every run completed, no Stalled / Diverged /
+// NoProgress while the arm follows its motions, the same seed gives the same report; an arm
+// that stops gives Stalled, one that leaves the tube Diverged, a run without Done by the time
+// limit is not completed.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "compiler/sim/sim.hpp"
+#include "rsc/executive.hpp"
+#include "tests/sim/compiled_scene.hpp"
+
+namespace rsc {
+namespace {
+
+using test::compile_scene;
+using test::CompiledScene;
+
+#ifdef RSC_SANITIZED
+constexpr int kRuns = 2;  // ASan / UBSan: a few runs only
+#else
+constexpr int kRuns = 6;
+#endif
+
+SimOptions tick_options(HumanModel::Kind h, int runs) {
+  SimOptions o;
+  o.runs = runs;
+  o.human.kind = h;  // Scripted with no script: no human (nominal)
+  o.tick.rate = 100;
+  o.tick.noise = 0.005;
+  o.tick.joint_noise = 0.002;
+  return o;
+}
+
+SimReport simulate_scene(const CompiledScene& c, const SimOptions& o) {
+  Diagnostics diags;
+  auto rep = simulate(*c.compiled->scene, *c.compiled->world, c.table, &*c.compiled->solution, o, diags);
+  EXPECT_TRUE(rep.has_value()) << diags.render(SourceMap{});
+  return rep ? *rep : SimReport{};
+}
+
+long status_ticks(const SimReport& r, rt::DecisionStatus s) {
+  long n = 0;
+  for (const SimRun& run : r.runs) n += run.tick.by_status[static_cast<std::size_t>(s)];
+  return n;
+}
+
+// No violation, and for `all_complete` every run completed; the tick model's failures 0.
+void expect_clean(const SimReport& r, bool all_complete, const std::string& what) {
+  EXPECT_EQ(r.violations, 0) << what << "\n" << r.text;
+  int completed = 0;
+  for (const SimRun& run : r.runs) {
+    completed += run.completed ? 1 : 0;
+    EXPECT_EQ(run.tick.stalled, 0) << what;
+    EXPECT_EQ(run.tick.diverged, 0) << what;
+    EXPECT_EQ(run.tick.no_progress, 0) << what;
+    EXPECT_GT(run.tick.ticks, 0) << what;
+  }
+  // Runs stopped by an unreachable Else pose (not a violation) are the only others.
+  if (all_complete) EXPECT_EQ(completed, static_cast<int>(r.runs.size())) << what << "\n" << r.text;
+  else EXPECT_EQ(completed + r.unreachable + r.plan_failed, static_cast<int>(r.runs.size())) << what << "\n" << r.text;
+  EXPECT_GT(status_ticks(r, rt::DecisionStatus::Executing), 0) << what;
+  EXPECT_EQ(status_ticks(r, rt::DecisionStatus::Stalled) + status_ticks(r, rt::DecisionStatus::Diverged) +
+                status_ticks(r, rt::DecisionStatus::NoProgress) + status_ticks(r, rt::DecisionStatus::ObservationRefused),
+            0)
+      << what;
+  EXPECT_NE(r.text.find("ticks by status:"), std::string::npos);
+  EXPECT_FALSE(r.timing_text.empty());
+}
+
+class TickSim : public ::testing::TestWithParam<const char*> {
+ protected:
+  static const CompiledScene& scene(const std::string& name) {
+    static std::map<std::string, CompiledScene> cache;
+    auto it = cache.find(name);
+    if (it == cache.end()) {
+      const std::string path = name == "tiny" ? std::string(RSC_SIM_TEST_DIR) + "/tiny.rscene"
+                                              : std::string(RSC_SIM_TEST_DIR) + "/../../examples/" + name + ".rscene";
+      it = cache.emplace(name, compile_scene(path)).first;
+    }
+    return it->second;
+  }
+};
+
+TEST_P(TickSim, NominalAdversarialAndRandomAt100HzWithNoise) {
+  const CompiledScene& c = scene(GetParam());
+  ASSERT_TRUE(c.table);
+  expect_clean(simulate_scene(c, tick_options(HumanModel::Kind::Scripted, 2)), true, "nominal");
+  const SimReport adv = simulate_scene(c, tick_options(HumanModel::Kind::Adversarial, kRuns));
+  expect_clean(adv, true, "adversarial");
+  int moves = 0;
+  for (const SimRun& run : adv.runs) moves += run.human_moves;
+  EXPECT_GT(moves, 0);
+  // The adversary reaches the bound within the tick mode too (never above it).
+  for (const SimRun& run : adv.runs) EXPECT_LE(run.cost, adv.bound + 1e-6);
+  SimOptions rnd = tick_options(HumanModel::Kind::Random, kRuns);
+  rnd.tick.human_mid_motion = false;
+  expect_clean(simulate_scene(c, rnd), false, "random, at rest");
+}
+
+TEST_P(TickSim, SameSeedSameReport) {
+  const CompiledScene& c = scene(GetParam());
+  ASSERT_TRUE(c.table);
+  SimOptions o = tick_options(HumanModel::Kind::Random, 3);
+  o.seed = 7;
+  const SimReport a = simulate_scene(c, o);
+  o.threads = 2;
+  const SimReport b = simulate_scene(c, o);
+  EXPECT_EQ(a.text, b.text);
+  EXPECT_EQ(a.runs_json, b.runs_json);
+  EXPECT_NE(a.runs_json.find("\"ticks\""), std::string::npos);
+  EXPECT_NE(a.runs_json.find("samples_per_action"), std::string::npos);
+  o.seed = 8;
+  EXPECT_NE(simulate_scene(c, o).text, a.text);  // the noise and the human depend on the seed
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, TickSim, ::testing::Values("tiny", "arch", "line"));
+
+class TickSimTiny : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { scene_ = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny.rscene"); }
+  static void TearDownTestSuite() { scene_ = {}; }
+  static int count(const SimReport& r, SimIssue k) {
+    int n = 0;
+    for (const SimRun& run : r.runs)
+      for (const SimIssueRecord& i : run.issues) n += i.kind == k ? 1 : 0;
+    return n;
+  }
+  static CompiledScene scene_;
+};
+CompiledScene TickSimTiny::scene_;
+
+TEST_F(TickSimTiny, AnArmThatStopsIsStalled) {
+  SimOptions o = tick_options(HumanModel::Kind::Scripted, 1);
+  o.tick.fault = TickOptions::Fault::StopArm;
+  const SimReport r = simulate_scene(scene_, o);
+  ASSERT_EQ(r.runs.size(), 1u);
+  EXPECT_EQ(r.violations, 1);
+  EXPECT_FALSE(r.runs[0].completed);
+  EXPECT_EQ(r.runs[0].tick.stalled, 1);
+  EXPECT_EQ(r.runs[0].tick.diverged, 0);
+  EXPECT_EQ(count(r, SimIssue::TickStatus), 1);
+  EXPECT_NE(r.text.find("the executive said stalled"), std::string::npos) << r.text;
+  // Stalled after stall_timeout (1 s) without progress: about 100 ticks at 100 Hz after the stop.
+  EXPECT_GT(r.runs[0].tick.by_status[static_cast<std::size_t>(rt::DecisionStatus::Executing)], 100);
+}
+
+TEST_F(TickSimTiny, AnArmThatLeavesTheTubeDiverges) {
+  SimOptions o = tick_options(HumanModel::Kind::Scripted, 1);
+  o.tick.fault = TickOptions::Fault::LeaveTube;
+  const SimReport r = simulate_scene(scene_, o);
+  ASSERT_EQ(r.runs.size(), 1u);
+  EXPECT_GE(r.violations, 1);
+  EXPECT_FALSE(r.runs[0].completed);
+  EXPECT_EQ(r.runs[0].tick.diverged, 1);
+  EXPECT_NE(r.text.find("the executive said diverged"), std::string::npos) << r.text;
+}
+
+TEST_F(TickSimTiny, NoDoneWithinTheTimeLimitIsNotCompleted) {
+  SimOptions o = tick_options(HumanModel::Kind::Scripted, 1);
+  o.tick.time_limit = 1.0;  // the task takes longer
+  const SimReport r = simulate_scene(scene_, o);
+  EXPECT_EQ(r.violations, 1);
+  EXPECT_FALSE(r.runs[0].completed);
+  EXPECT_EQ(count(r, SimIssue::NotCompleted), 1);
+  EXPECT_EQ(r.runs[0].tick.ticks, 100);
+}
+
+TEST_F(TickSimTiny, HumanMovesComeMidMotion) {
+  SimOptions o = tick_options(HumanModel::Kind::Random, kRuns * 2);
+  const SimReport r = simulate_scene(scene_, o);
+  int mid = 0;
+  for (const SimRun& run : r.runs) {
+    mid += run.tick.human_mid_motion;
+    EXPECT_LE(run.human_moves, static_cast<int>(scene_.table->human_moves));
+  }
+  EXPECT_GT(mid, 0);
+}
+
+TEST_F(TickSimTiny, BadOptionsAreRefused) {
+  SimOptions o = tick_options(HumanModel::Kind::Scripted, 1);
+  o.tick.joint_speed = 0;
+  Diagnostics diags;
+  EXPECT_FALSE(simulate(*scene_.compiled->scene, *scene_.compiled->world, scene_.table, nullptr, o, diags));
+  EXPECT_TRUE(diags.has_errors());
+}
+
+}  // namespace
+}  // namespace rsc
