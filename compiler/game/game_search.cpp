@@ -93,6 +93,57 @@ class LowerBound {
             d[a * P_ + b2] = std::min(d[a * P_ + b2], d[a * P_ + via] + d[via * P_ + b2]);
     }
     shape_.assign(cm.object_shape.begin(), cm.object_shape.end());
+    // Free-hand approaches. Before its first grab an object must be reached by a transit
+    // that ends at its pre-grasp where it stands (docs/semantics.md "Robot actions": grab
+    // needs ee = AT(i, g), which only a transit makes, the hand being elsewhere). Into a
+    // location's pre-grasp it costs at least the cheapest free-hand rule into that endpoint
+    // from any other; into Else (GetCost: the most over the samples), from a position outside
+    // Else, at least the least over such starts of the most over the samples of the cheapest
+    // rule. Per object, the least over its grasps.
+    approach_loc_.assign(static_cast<std::size_t>(n_) * m_, kInf);
+    approach_else_.assign(static_cast<std::size_t>(n_), kInf);
+    if (!cm.roadmaps.empty()) {
+      std::vector<double> into(static_cast<std::size_t>(m_) * g_, kInf);
+      std::vector<double> into_else(static_cast<std::size_t>(g_), kInf);
+      const auto cheapest = [&](std::uint32_t a, std::uint32_t b) {
+        double c = kInf;
+        for (const CostRule& rule : cm.at(0, a, b)) c = std::min(c, rule.cost);
+        return c;
+      };
+      for (int g = 0; g < g_; ++g) {
+        for (int l = 0; l < m_; ++l) {
+          const std::uint32_t b = cm.endpoint(static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g));
+          if (b >= E) continue;
+          double c = kInf;
+          for (std::uint32_t a = 0; a < E; ++a)
+            if (a != b) c = std::min(c, cheapest(a, b));
+          into[static_cast<std::size_t>(l) * g_ + g] = c;
+        }
+        // Starts outside Else: home (endpoint 0) and every location's endpoints.
+        std::vector<std::uint32_t> starts{0};
+        for (int l = 0; l < m_; ++l)
+          for (int g2 = 0; g2 < g_; ++g2) starts.push_back(cm.endpoint(static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(g2)));
+        for (const std::uint32_t a : starts) {
+          if (a >= E) continue;
+          double worst = P_ > m_ ? 0.0 : kInf;
+          for (int p = m_; p < P_; ++p) {
+            const std::uint32_t b = cm.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
+            worst = std::max(worst, b < E ? cheapest(a, b) : kInf);
+          }
+          into_else[static_cast<std::size_t>(g)] = std::min(into_else[static_cast<std::size_t>(g)], worst);
+        }
+      }
+      for (int i = 0; i < n_; ++i) {
+        for (int g = 0; g < g_; ++g) {
+          if (!abs.grasp_applies(i, g)) continue;
+          for (int l = 0; l < m_; ++l) {
+            double& d = approach_loc_[static_cast<std::size_t>(i) * m_ + l];
+            d = std::min(d, into[static_cast<std::size_t>(l) * g_ + g]);
+          }
+          approach_else_[static_cast<std::size_t>(i)] = std::min(approach_else_[static_cast<std::size_t>(i)], into_else[static_cast<std::size_t>(g)]);
+        }
+      }
+    }
     // From Else (any sample) to each location.
     else_dist_.assign(shapes * m_, kInf);
     for (std::size_t sh = 0; sh < shapes; ++sh)
@@ -195,8 +246,10 @@ class LowerBound {
       double tj = kInf;
       const bool single = (nd.objects & (nd.objects - 1)) == 0;
       for (std::uint64_t mask = nd.objects; mask != 0; mask &= mask - 1) {
-        const std::size_t sh = static_cast<std::size_t>(shape_[static_cast<std::size_t>(std::countr_zero(mask))]);
-        tj = std::min(tj, else_dist_[sh * m_ + nd.location]);
+        const int o = std::countr_zero(mask);
+        const std::size_t sh = static_cast<std::size_t>(shape_[static_cast<std::size_t>(o)]);
+        // From Else, the hand (holding f at l_f) must first come into Else.
+        tj = std::min(tj, approach_else_[static_cast<std::size_t>(o)] + else_dist_[sh * m_ + nd.location]);
         for (int p = 0; !single && p < P_; ++p)
           if (p != nd.location) tj = std::min(tj, dist_[(sh * P_ + p) * P_ + nd.location]);
       }
@@ -233,6 +286,11 @@ class LowerBound {
     }
     const int ee = static_cast<int>(s % abs_.ee_radix());
     const int hand_pos = (held >= 0 && ee >= 2 && ee < 2 + m_) ? ee - 2 : -1;  // holding at a pre-place; -1: Else
+    // The empty hand: aligned with an object (AT), or at a pre-grasp a human emptied (HOVER).
+    const int hover_base = 2 + m_ + n_ * g_;
+    const int aligned = (ee >= 2 + m_ && ee < hover_base) ? (ee - 2 - m_) / g_ : -1;
+    const int hover = ee >= hover_base ? (ee - hover_base) / g_ : -1;  // m: an Else sample
+    const bool free_at_else = hover == m_ || (aligned >= 0 && loc[static_cast<std::size_t>(aligned)] == m_);
     double best = kInf;
     for (const Req& r : reqs) {
       double sum = 0;
@@ -248,8 +306,16 @@ class LowerBound {
           const int v = loc[static_cast<std::size_t>(i)];
           int from = v;                                  // standing at a location
           if (v > m_) from = hand_pos;                   // in the hand: where the hand is
-          t = std::min(t, from >= 0 && from < m_ ? dist_[(sh * P_ + from) * P_ + nd.location]
-                                                 : else_dist_[sh * m_ + nd.location]);
+          // The approach to its first grab: none in the hand, aligned with it, or with the
+          // hand over its place (a transit there costs 0), or (Else) the hand in Else.
+          double approach = 0;
+          if (v < m_) {
+            if (aligned != i && hover != v) approach = approach_loc_[static_cast<std::size_t>(i) * m_ + v];
+          } else if (v == m_) {
+            if (!free_at_else) approach = approach_else_[static_cast<std::size_t>(i)];
+          }
+          t = std::min(t, approach + (from >= 0 && from < m_ ? dist_[(sh * P_ + from) * P_ + nd.location]
+                                                             : else_dist_[sh * m_ + nd.location]));
         }
         sum += t + place_cost_;
       }
@@ -340,6 +406,8 @@ class LowerBound {
   std::vector<double> dist_;       // [(shape * P + from) * P + to]
   std::vector<double> else_dist_;  // [shape * m + to]: from the nearest Else sample
   std::vector<int> shape_;         // per object
+  std::vector<double> approach_loc_;   // [object * m + location]: a free-hand transit into its pre-grasp there
+  std::vector<double> approach_else_;  // [object]: a free-hand transit into Else from outside it
   std::vector<std::uint8_t> accepting_;
   std::vector<std::vector<Req>> reqs_;
 };
