@@ -144,12 +144,37 @@ class LowerBound {
         }
       }
     }
-    // From Else (any sample) to each location.
+    // From Else to each location. An object picked up in Else is held at ELSE, which stands
+    // for every sample's pre-place, and leaves it by a transfer to a location p (the robot
+    // never sets an object down in Else): GetCost charges the most over the samples of the
+    // cheapest rule into p, with one grasp; then the closed distances from p.
     else_dist_.assign(shapes * m_, kInf);
-    for (std::size_t sh = 0; sh < shapes; ++sh)
-      for (int l = 0; l < m_; ++l)
-        for (int p = m_; p < P_; ++p)
-          else_dist_[sh * m_ + l] = std::min(else_dist_[sh * m_ + l], dist_[(sh * P_ + p) * P_ + l]);
+    for (std::size_t sh = 0; sh < shapes; ++sh) {
+      for (int g = 0; g < g_ && P_ > m_; ++g) {
+        bool applies = false;
+        for (int o = 0; o < n_; ++o) applies = applies || (cm.object_shape[o] == static_cast<int>(sh) && abs.grasp_applies(o, g));
+        const std::size_t hr = sh * g_ + g;
+        const int r = hr < cm.holding_roadmap.size() ? cm.holding_roadmap[hr] : -1;
+        if (!applies || r < 0) continue;
+        for (int p = 0; p < m_; ++p) {
+          const std::uint32_t ep = cm.endpoint(static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(g));
+          if (ep >= E) continue;
+          double worst = 0;
+          for (int smp = m_; smp < P_; ++smp) {
+            const std::uint32_t es = cm.endpoint(static_cast<std::uint32_t>(smp), static_cast<std::uint32_t>(g));
+            double c = kInf;
+            if (es < E)
+              for (const CostRule& rule : cm.at(static_cast<std::size_t>(r), es, ep)) c = std::min(c, rule.cost);
+            worst = std::max(worst, c);
+          }
+          if (worst == kInf) continue;
+          for (int l = 0; l < m_; ++l) {
+            double& d = else_dist_[sh * m_ + l];
+            d = std::min(d, worst + dist_[(sh * P_ + p) * P_ + l]);
+          }
+        }
+      }
+    }
     // Requirement sets per DFA state, as a least fixed point over the DFA's edges.
     const std::uint32_t Q = dfa.num_states;
     accepting_.assign(Q, 0);
@@ -859,7 +884,7 @@ void GameSearch::solve(GameSolution& sol) {
   }
 }
 
-constexpr double kGrowth = 1.1;
+constexpr double kGrowth = 1.15;
 
 std::optional<GameSolution> solve_game_on_the_fly(const Abstraction& abs, const GameOptions& opts,
                                                   Diagnostics& diags) {
@@ -900,9 +925,11 @@ std::optional<GameSolution> solve_game_on_the_fly(const Abstraction& abs, const 
       bound = v;
       continue;
     }
-    // At least one more node and a tenth more (the kept part grows fast with B, so the last
-    // bound should overshoot the value by little), never more than the pruned value, an
-    // upper bound on the value.
+    // At least one more node and 15 % more (the kept part grows fast with B, so the last
+    // bound should overshoot the value by little; but a step that stops just short of the
+    // value costs a whole run more: 1.15 measured better than 1.1 and 1.2 on palletising and
+    // game_scale, docs/game.md), never more than the pruned value, an upper bound on the
+    // value.
     bound = std::min(v, std::max(search.min_pruned, kGrowth * bound));
   }
   sol->winning = sol->value <= E;
