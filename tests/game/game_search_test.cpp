@@ -112,12 +112,20 @@ TEST(GameSearch, LowerBoundsNeverExceedTheValue) {
       ASSERT_TRUE(ex);
       std::vector<std::pair<StateId, std::uint32_t>> nodes;
       for (const StrategyRow& r : ex->rows) nodes.emplace_back(r.state, r.q);
-      // Every explored pair: the rows' states and their human successors.
+      // The rows' states, their human successors, and the robot successors of both (off the
+      // strategy: where the hand is aligned, hovers or holds in other ways than the rows').
       std::vector<HumanEdge> moves;
+      std::vector<RobotEdge> acts;
       const std::size_t rows = nodes.size();
       for (std::size_t i = 0; i < rows; ++i) {
         built->human_actions(nodes[i].first, moves);
         for (const HumanEdge& e : moves) nodes.emplace_back(e.to, ex->step(nodes[i].second, e.to));
+      }
+      const std::size_t with_moves = nodes.size();
+      for (std::size_t i = 0; i < with_moves; ++i) {
+        if (ex->accepting(nodes[i].second)) continue;
+        built->robot_actions(nodes[i].first, acts);
+        for (const RobotEdge& e : acts) nodes.emplace_back(e.to, ex->step(nodes[i].second, e.to));
       }
       const std::vector<std::vector<double>> lb = game_lower_bounds(*built, k, nodes);
       for (std::size_t i = 0; i < nodes.size(); ++i) {
