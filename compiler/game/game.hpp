@@ -46,9 +46,11 @@ struct GameOptions {
   /// Resource limit: the exhaustive solver refuses when the estimate |valid states| x |live
   /// DFA states| x (k+1) x 2 exceeds this (live: non-accepting states that can still reach an
   /// accepting one; pairs with another DFA state are never expanded), and both solvers stop
-  /// if the explored (kept) game grows beyond it. The exhaustive solver's memory is roughly
-  /// 33 bytes per node (measured: 39.6 M nodes, 1.23 GiB peak, game_scale 6/8/2/3), so the
-  /// default stays below about 5 GiB.
+  /// if the explored game grows beyond it (the on-the-fly solver: the (state, q) pairs it
+  /// generated, kept or only seen, x (k+1) x 2, or its kept nodes x 2). Memory is roughly
+  /// 33 bytes per node for the exhaustive solver (measured: 39.6 M nodes, 1.23 GiB peak,
+  /// game_scale 6/8/2/3) and 40–60 for the on-the-fly one (palletising any N = 8, k = 2:
+  /// 6.9 M nodes, 0.7 GiB), so the default stays below about 5–8 GiB.
   std::uint64_t max_game_nodes = 150'000'000;
   /// Longest spoiling play reported (steps).
   int max_spoil_steps = 200;

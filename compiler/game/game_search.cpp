@@ -729,10 +729,14 @@ bool GameSearch::run(double bound, GameSolution& sol, Diagnostics& diags, bool a
     kept_[h][x] = 1;
     ++kept_nodes;
     ++expanded;
-    if (kept_nodes * per_node > opts_.max_game_nodes) {
-      diags.limit_error({}, "game: the on-the-fly search kept more than " + std::to_string(opts_.max_game_nodes) +
-                                " game nodes (" + std::to_string(kept_nodes) + " (state, q, h) nodes x 2 turns) at bound B = " +
-                                format_value(bound),
+    // The limit bounds memory: the pairs generated (kept or only seen as successors, each
+    // with its arrays for every h) count like the exhaustive solver's nodes.
+    const std::uint64_t generated = static_cast<std::uint64_t>(ks_.size()) * static_cast<std::uint64_t>(k_ + 1) * per_node;
+    if (kept_nodes * per_node > opts_.max_game_nodes || generated > opts_.max_game_nodes) {
+      diags.limit_error({}, "game: the on-the-fly search exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
+                                " game nodes (" + std::to_string(ks_.size()) + " (state, q) pairs generated x " +
+                                std::to_string(k_ + 1) + " human budgets x 2 turns; " + std::to_string(kept_nodes) +
+                                " (state, q, h) nodes kept) at bound B = " + format_value(bound),
                         "reduce the number of objects or locations, the human budget k or the budget E, or raise the node "
                         "limit (GameOptions::max_game_nodes, `rsc compile --max-states`)");
       return false;

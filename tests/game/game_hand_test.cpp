@@ -221,12 +221,13 @@ TEST(GameHand, RefusesAboveNodeLimit) {
   EXPECT_FALSE(solve_game(abs, o, d).has_value());
   ASSERT_TRUE(d.has_errors());
   EXPECT_NE(d.items()[0].message.find("estimated size"), std::string::npos);
-  // The on-the-fly solver refuses what it keeps beyond the limit, with the limit and the option.
+  // The on-the-fly solver refuses what it generates beyond the limit, with the limit and the option.
   o.solver = GameOptions::Solver::OnTheFly;
   Diagnostics d2;
   EXPECT_FALSE(solve_game(abs, o, d2).has_value());
   ASSERT_TRUE(d2.has_errors());
-  EXPECT_NE(d2.items()[0].message.find("kept more than 10 game nodes"), std::string::npos) << d2.items()[0].message;
+  EXPECT_NE(d2.items()[0].message.find("exceeds the limit of 10 game nodes"), std::string::npos) << d2.items()[0].message;
+  EXPECT_NE(d2.items()[0].message.find("pairs generated"), std::string::npos) << d2.items()[0].message;
   EXPECT_NE(d2.items()[0].hint.find("--max-states"), std::string::npos);
 }
 
