@@ -111,11 +111,11 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
     r << "\n";
     r << "while the arm followed its motion: Stalled " << stalled << ", Diverged " << diverged << ", NoProgress "
       << no_progress << "\n";
-    long retraced = 0, zero = 0;
-    for (const SimRun& run : rep.runs) retraced += run.tick.retraced, zero += run.tick.zero_motions;
+    long connects = 0, zero = 0;
+    for (const SimRun& run : rep.runs) connects += run.tick.gripper_connects, zero += run.tick.zero_motions;
     r << "human moves made while the arm was moving: " << mid << "; actions replaced before confirmation: " << replaced
-      << "; grabs / drops reached back along a replaced motion: " << retraced
-      << "; motions without waypoints to where the arm was: " << zero << "\n";
+      << "; grabs / drops decided away from their pre-grasp (a planned Connect there first): " << connects
+      << "; one-waypoint motions to where the arm was: " << zero << "\n";
   }
   if (lost) r << "runs where the executive said not guaranteed: " << lost << "\n";
   r << "unreachable Else poses (the strategy's grasp infeasible at an object's actual Else pose; not a violation): "

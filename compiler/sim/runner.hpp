@@ -261,7 +261,6 @@ class Runner {
   bool tick_mode_ = false;
   TickAction ta_;
   std::vector<Config> rest_of_motion_;  // tick mode: the part of a confirmed motion not yet executed
-  std::vector<Config> retrace_;         // tick mode: back along a replaced motion to its start
   rt::ContinuousObs obs_;     // the observation of the current cycle (noisy), reused
   Rng noise_rng_;
   std::string human_when_;    // tick mode: "during ACTION at t = X s", appended to human moves

@@ -168,8 +168,8 @@ struct TickStats {
   long stalled = 0, diverged = 0, no_progress = 0;
   int human_mid_motion = 0;       ///< human moves made while the arm was on its way
   int replaced = 0;               ///< actions the executive replaced before they were confirmed
-  int retraced = 0;               ///< grabs / drops reached back along a replaced motion
-  int zero_motions = 0;           ///< transits / transfers without a motion, to where the arm already was
+  int gripper_connects = 0;       ///< grabs / drops decided away from their pre-grasp: a Connect there first
+  int zero_motions = 0;           ///< transits / transfers of one waypoint, to where the arm already was
   double seconds = 0;             ///< simulated time of the run
   std::vector<std::uint32_t> tick_ns;  ///< wall time of each tick (ns); not deterministic, not in the report text
 };

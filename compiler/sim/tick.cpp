@@ -88,16 +88,6 @@ void Runner::tick_finish(long k, double t, const char* how) {
   rest_of_motion_.clear();
   if (ta_.action_motion && !ta_.arrived && how && !*how)
     rest_of_motion_.assign(ta_.path.begin() + static_cast<std::ptrdiff_t>(ta_.seg + 1), ta_.path.end());
-  // Motions the executive replaced on the way, one after the other: the way back to where
-  // the first started (docs/simulate.md "Tick mode": a grab / drop decided for where the hand
-  // still counts).
-  if (ta_.action_motion && how && std::string(how) == "replaced by a new decision") {
-    std::vector<Config> back(ta_.executed.rbegin() + 1, ta_.executed.rend());
-    back.insert(back.end(), retrace_.begin(), retrace_.end());
-    retrace_ = std::move(back);
-  } else {
-    retrace_.clear();
-  }
   if (ta_.primitive) {
     run_.cost += ta_.cost;  // the arm brought exactly to the pre-grasp (at most joint_tolerance)
     if (!ta_.gripper_done) event(SimEvent::Kind::Note, ta_.d.name + " abandoned before the gripper acted" + when);
@@ -167,6 +157,7 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
         }
         const planning::PlanResult r = planner_->plan(d, obs_);
         if (!r.ok()) return plan_failed(d, r);
+        ex_.set_planned_motion(r.path);  // the executive tracks it like a witness (tube, progress)
         const bool runtime_target = d.plan.kind == rt::PlanKind::Target && d.plan.target.empty();
         std::string reason = d.reason.substr(0, d.reason.find("; "));
         if (runtime_target && position_of(w_.frame[a.object]) < 0)
@@ -189,9 +180,9 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
             return false;
           }
           path = {w_.q, *cfg};
-          ++run_.tick.zero_motions;
         } else {
           path.assign(d.motion.begin(), d.motion.end());
+          if (d.motion.size() == 1) ++run_.tick.zero_motions;  // one waypoint: where the arm already is
         }
         if (max_norm(path.front(), w_.q) > 0) path.insert(path.begin(), w_.q);
         const std::string blockers = blocked_off_sample(path);
@@ -211,10 +202,35 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
     }
     case rt::ActionKind::Grab:
     case rt::ActionKind::Drop: {
-      // The hand is within the executive's joint_tolerance of the pre-grasp (pre-place): the
-      // arm is brought exactly there (a checked piece), then the gripper acts (execute()
-      // checks the primitive as the step mode does).
+      // The hand is within the executive's tolerance of the pre-grasp (pre-place): the arm is
+      // brought exactly there (a checked piece), then the gripper acts (execute() checks the
+      // primitive as the step mode does). A grab / drop decided with the arm away from it (a
+      // motion replaced part-way) is NeedsPlanning with a Connect to it: planned by the
+      // library first.
+      const double tol = jt + ex_.options().joint_hysteresis + opts_.tick.joint_noise;  // the executive sees noisy joints
       const std::vector<double>* cfg = nullptr;
+      std::vector<Config> connect;
+      if (d.status == S::NeedsPlanning) {
+        if (!planner_) {
+          issue(SimIssue::PlanFailed, d.name + ": " + d.reason + "; the planning library refused the table");
+          return false;
+        }
+        if (d.plan.kind != rt::PlanKind::Connect || d.plan.target.empty()) {
+          issue(SimIssue::NoWitness, d.name + ": a grab / drop asks for planning the table does not explain (executive: " +
+                                         d.reason + ")");
+          return false;
+        }
+        const planning::PlanResult r = planner_->plan(d, obs_);
+        if (!r.ok()) return plan_failed(d, r);
+        ex_.set_planned_motion(r.path);
+        const std::string reason = d.reason.substr(0, d.reason.find("; "));
+        note_planned(r, d.name, reason, -1, -1);
+        ta_.planned = reason;
+        ++run_.tick.gripper_connects;
+        connect.assign(r.path.begin(), r.path.end());
+        rest_of_motion_.clear();
+        rt_target_.reset();
+      }
       if (a.kind == rt::ActionKind::Drop) {
         cfg = w_.held == i ? grasp_config(a.location, a.grasp, a.object) : nullptr;
       } else if (const int p = position_of(w_.frame[a.object]); p >= 0) {
@@ -223,26 +239,22 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
                  same_pose(rt_target_->frame, w_.frame[a.object])) {
         cfg = &rt_target_->q;
       } else {
-        const Config& from = rest_of_motion_.empty() ? w_.q : rest_of_motion_.back();
+        const Config& from = !connect.empty() ? connect.back() : rest_of_motion_.empty() ? w_.q : rest_of_motion_.back();
         for (std::uint32_t pp = L_; pp < P_ && !cfg; ++pp) {
           const std::vector<double>* c = grasp_config(pp, a.grasp, a.object);
-          if (c && max_norm(*c, from) <= jt &&
+          if (c && max_norm(*c, from) <= tol &&
               (world_.position_pose(pp).translation() - w_.frame[a.object].translation()).norm() <=
                   ex_.options().grasp_position_tolerance + std::sqrt(3.0) * opts_.tick.noise)  // it decided from a noisy pose
             cfg = c;
         }
       }
-      // The arm completes the motion the executive confirmed early, then goes exactly to the
-      // pre-grasp (pre-place).
-      std::vector<Config> rest = std::move(rest_of_motion_);
+      // The arm completes the motion the executive confirmed early (or the connecting
+      // motion), then goes exactly to the pre-grasp (pre-place).
+      std::vector<Config> rest = !connect.empty() ? std::move(connect) : std::move(rest_of_motion_);
       rest_of_motion_.clear();
-      if (cfg && rest.empty() && !retrace_.empty() && max_norm(*cfg, w_.q) > jt && max_norm(*cfg, retrace_.back()) <= jt) {
-        rest = std::move(retrace_);  // back along the replaced motion to where the hand counts
-        ++run_.tick.retraced;
-      }
-      retrace_.clear();
+      if (!rest.empty() && max_norm(rest.front(), w_.q) <= 0) rest.erase(rest.begin());
       const Config& from = rest.empty() ? w_.q : rest.back();
-      if (!cfg || max_norm(*cfg, from) > jt) {
+      if (!cfg || max_norm(*cfg, from) > tol) {
         issue(SimIssue::NoWitness, d.name + ": the hand is not within joint_tolerance of the " +
                                        (a.kind == rt::ActionKind::Grab ? "pre-grasp of " + name + " at " + where(i)
                                                                        : "pre-place of " + scene_.locations[a.location].name) +
@@ -254,7 +266,7 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
       path.insert(path.end(), rest.begin(), rest.end());
       ta_.costed_segments = rest.size();
       if (max_norm(path.back(), *cfg) > 0) path.push_back(*cfg);
-      ta_.retreat_to = w_.q;  // where it was decided: the executive confirms with the arm back there
+      ta_.retreat_to = *cfg;  // the executive confirms with the arm back at the pre-grasp (pre-place)
       break;
     }
   }
@@ -446,7 +458,10 @@ SimRun Runner::run_tick() {
         const bool replaced = ta_.on && !d.confirmed;
         st.replaced += replaced ? 1 : 0;
         tick_finish(k, t, replaced ? "replaced by a new decision" : "");
-        if (human_at >= 0) human_now(t);  // the turn of the action that ended, not made yet
+        // The turn of the action that ended, not made yet: after the new action started (the
+        // controller acts on the decision of this cycle's observation; the next tick sees it).
+        const bool pending_turn = human_at >= 0;
+        human_at = -1;
         if (++step > opts_.max_steps) {
           event(SimEvent::Kind::Note, "step limit " + std::to_string(opts_.max_steps) + " reached");
           end = true;
@@ -463,6 +478,7 @@ SimRun Runner::run_tick() {
           stopped = end = true;
           break;
         }
+        if (pending_turn) human_now(t);
         // The human's turn of this action: a uniformly random cycle of its motion (the first
         // cycle of a grab / drop, before the gripper acts).
         const long cycles = static_cast<long>(std::ceil(ta_.length / (to.joint_speed * dt)));

@@ -236,6 +236,12 @@ int rsc_exec_next(rsc_exec* e, rsc_decision* out);
  * size other than the table's, out->size too small) or RSC_ERR_INTERNAL. No allocation. */
 int rsc_exec_tick(rsc_exec* e, const double* poses, size_t n, const double* joints, size_t dof, int32_t held_object,
                   int32_t held_grasp, double t, rsc_decision* out);
+/* rsc_exec_tick: the motion the controller executes for the action in progress when it was
+ * decided RSC_STATUS_NEEDS_PLANNING (n waypoints of dof joint values, row after row: the
+ * joints first, the target last). From the next tick on it is judged like a witness motion
+ * (tube, progress, stall_timeout). Returns 1 if accepted, 0 if no such action is in progress,
+ * n is 0, dof is not the table's or a value is not finite. No allocation up to 256 waypoints. */
+int rsc_exec_set_planned_motion(rsc_exec* e, const double* waypoints, size_t n, size_t dof);
 /* Why the guarantee is void ("" while it holds); valid until the next call on e. */
 const char* rsc_exec_void_reason(const rsc_exec* e);
 /* 1 once an observation was accepted since create / reset. */

@@ -248,6 +248,11 @@ PYBIND11_MODULE(rsc_runtime, m) {
            },
            py::arg("poses"), py::arg("joints"), py::arg("t"), py::arg("held_object") = -1, py::arg("held_grasp") = -1,
            "One control cycle (docs/runtime.md \"The tick model\"): the observation at time t (s), the decision")
+      .def("set_planned_motion",
+           [](Executive& ex, const std::vector<std::vector<double>>& path) { return ex.set_planned_motion(path); },
+           py::arg("path"),
+           "tick(): the motion executed for a NeedsPlanning action in progress (joints first, target last); "
+           "judged like a witness from the next tick on. False if not accepted")
       .def_property_readonly("void_reason", [](const Executive& ex) { return ex.void_reason(); })
       .def_property_readonly("observed", &Executive::observed)
       .def("action_done", &Executive::action_done)

@@ -347,6 +347,15 @@ int rsc_exec_tick(rsc_exec* e, const double* poses, size_t n, const double* join
   }
 }
 
+int rsc_exec_set_planned_motion(rsc_exec* e, const double* waypoints, size_t n, size_t dof) {
+  if (!e) return 0;
+  try {
+    return e->ex.set_planned_motion(waypoints, n, dof) ? 1 : 0;
+  } catch (...) {
+    return 0;
+  }
+}
+
 const char* rsc_exec_void_reason(const rsc_exec* e) { return e ? e->ex.void_reason().c_str() : ""; }
 int rsc_exec_observed(const rsc_exec* e) { return e && e->ex.observed() ? 1 : 0; }
 

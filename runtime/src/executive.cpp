@@ -21,6 +21,7 @@ bool detail_state_valid(const StrategyTable& t, const AbstractState& v, std::str
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kPlannedReserve = 256;  // waypoints of a reported planned motion copied without allocation
 
 
 double dist3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
@@ -228,8 +229,12 @@ void Executive::init() {
   owner_d_.resize(L_);
   joints_.reserve(t_->dof);
   rest_joints_.reserve(t_->dof);
+  start_joints_.reserve(t_->dof);
+  anchor_.reserve(t_->dof);
+  planned_.assign(kPlannedReserve, {});
+  for (std::vector<double>& w : planned_) w.reserve(t_->dof);
   active_reason_.reserve(1024);
-  std::size_t longest_path = 1;
+  std::size_t longest_path = kPlannedReserve;
   for (const WitnessPath& p : t_->paths) longest_path = std::max(longest_path, p.waypoints.size());
   cum_len_.reserve(longest_path);
   poses_.reserve(n_);
@@ -249,6 +254,8 @@ void Executive::reset() {
   near_row_ = -2;
   pending_.reset();
   pending_motion_ = {};
+  pending_pre_ = nullptr;
+  planned_n_ = 0;
   joints_.clear();
   poses_.clear();
   last_row_ = -1;
@@ -696,6 +703,35 @@ const GraspConfig* find_config(const StrategyTable& t, std::uint32_t p, std::uin
 
 }  // namespace
 
+// The table's configuration a grab / drop is executed from: a drop's pre-place of its
+// location; a grab's pre-grasp of the object's observed position (its location or the Else
+// sample it stands on) when the object is within grasp_position_tolerance and
+// grasp_angle_tolerance of that place (else its pre-grasp was planned at run time: none).
+const GraspConfig* Executive::gripper_config(const Action& a) const {
+  const StrategyTable& t = *t_;
+  if (joints_.empty() || t.dof == 0) return nullptr;
+  if (a.kind == ActionKind::Drop) return a.location < L_ ? find_config(t, a.location, a.grasp, a.object) : nullptr;
+  if (a.kind != ActionKind::Grab || a.object >= n_ || a.object >= poses_.size() || a.object >= cur_.loc.size())
+    return nullptr;
+  const std::uint32_t code = cur_.loc[a.object];
+  const ObjPose& pose = poses_[a.object];
+  std::uint32_t p = code;
+  const PlaceGeom* place = nullptr;
+  if (code < L_) {
+    place = &t.location_geom[code];
+  } else if (code == L_) {
+    double bd = kInf;
+    for (std::uint32_t s = 0; s < t.else_samples.size(); ++s) {
+      const double di = dist3(pose.xyz, t.else_samples[s].xyz);
+      if (di <= t.else_samples[s].tolerance && di < bd) bd = di, p = L_ + s, place = &t.else_samples[s];
+    }
+  }
+  if (!place || dist3(place->xyz, pose.xyz) > opt_.grasp_position_tolerance ||
+      rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)
+    return nullptr;
+  return find_config(t, p, a.grasp, a.object);
+}
+
 // The witness of row r for this situation (docs/runtime.md "Motions"): it must end at the
 // configuration the action's target asks for (transit: the pre-grasp of the object's
 // observed position; transfer: the pre-place of the location) and start at the joints.
@@ -704,6 +740,7 @@ void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
   d.path = -1;
   d.motion = {};
   d.plan = PlanRequest{};
+  pending_pre_ = nullptr;
   if (joints_.empty() || t.dof == 0) {  // symbolic observations: the first witness
     if (!r.paths.empty()) {
       d.path = static_cast<int>(r.paths.front());
@@ -749,7 +786,31 @@ void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
     }
     case ActionKind::Transfer: target = find_config(t, a.location, a.grasp, a.object); break;
     case ActionKind::Grab:
-    case ActionKind::Drop: break;
+    case ActionKind::Drop: {
+      // No witness: the grab / drop is executed from its pre-grasp (pre-place). An arm that is
+      // not there (a motion replaced part-way, docs/runtime.md "The tick model") is first
+      // brought there: a Connect to that configuration.
+      const GraspConfig* pre = gripper_config(a);
+      pending_pre_ = pre;
+      if (!pre) return;
+      const double gap = jdist(joints_, pre->q);
+      if (gap <= t.joint_tolerance + opt_.joint_hysteresis) return;
+      plan.kind = PlanKind::Connect;
+      plan.target = pre->q;
+      plan.start_gap = gap;
+      sep(d.reason);
+      put(d.reason, "the arm is ");
+      put_num(d.reason, gap);
+      put(d.reason, a.kind == ActionKind::Grab ? " rad (max-norm) from the pre-grasp of " : " rad (max-norm) from the pre-place of ");
+      put(d.reason, a.kind == ActionKind::Grab ? t.objects[a.object] : t.locations[a.location]);
+      put(d.reason, " (joint_tolerance ");
+      put_num(d.reason, t.joint_tolerance);
+      put(d.reason, " + joint_hysteresis ");
+      put_num(d.reason, opt_.joint_hysteresis);
+      put(d.reason, a.kind == ActionKind::Grab ? "): plan a motion to plan.target, then grab there"
+                                               : "): plan a motion to plan.target, then drop there");
+      return;
+    }
   }
   if (r.paths.empty()) {
     if (target && jdist(joints_, target->q) > t.joint_tolerance) {
@@ -758,6 +819,10 @@ void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
       plan.start_gap = jdist(joints_, target->q);
       sep(d.reason);
       put(d.reason, "the row has no witness motion: plan one to the target configuration");
+    } else if (target) {
+      // The target is where the arm already is (within joint_tolerance): a motion of one
+      // waypoint, the target configuration (docs/runtime.md "Motions").
+      d.motion = std::span<const std::vector<double>>(&target->q, 1);
     }
     return;
   }
@@ -937,6 +1002,7 @@ const Decision& Executive::decide(bool count_repeats) {
   since_moves_ = 0;
   pending_.reset();
   pending_motion_ = {};
+  pending_pre_ = nullptr;
   if (refused_) {
     d.status = DecisionStatus::ObservationRefused;
     put(d.reason, "the last observation was refused (");
@@ -1122,20 +1188,71 @@ const Decision& Executive::begin(double t, int held) {
   active_.first = d.status;
   active_.t0 = t;
   active_.held_at_start = held;
-  rest_joints_ = joints_;
+  start_joints_ = joints_;
+  // A grab / drop is confirmed at its pre-grasp (pre-place), where the arm goes before the
+  // gripper acts and returns to after; without a table configuration (a pre-grasp planned
+  // at run time) where it was decided.
+  const bool gripper = d.action.kind == ActionKind::Grab || d.action.kind == ActionKind::Drop;
+  if (gripper && pending_pre_ && pending_pre_->q.size() == joints_.size()) rest_joints_ = pending_pre_->q;
+  else rest_joints_ = joints_;
+  planned_n_ = 0;
+  active_.at_pre = gripper && jdist(joints_, rest_joints_) <= t_->joint_tolerance + opt_.joint_hysteresis;
   active_reason_ = d.reason;
+  active_target_ = d.status == DecisionStatus::NeedsPlanning ? d.plan.target : std::span<const double>{};
+  measure(d.motion);
+  return d;
+}
+
+void Executive::measure(std::span<const std::vector<double>> m) {
   cum_len_.clear();
   double len = 0;
-  for (std::size_t k = 0; k < d.motion.size(); ++k) {
+  for (std::size_t k = 0; k < m.size(); ++k) {
     if (k > 0) {
       double l2 = 0;
-      for (std::size_t j = 0; j < d.motion[k].size() && j < d.motion[k - 1].size(); ++j)
-        l2 += (d.motion[k][j] - d.motion[k - 1][j]) * (d.motion[k][j] - d.motion[k - 1][j]);
+      for (std::size_t j = 0; j < m[k].size() && j < m[k - 1].size(); ++j)
+        l2 += (m[k][j] - m[k - 1][j]) * (m[k][j] - m[k - 1][j]);
       len += std::sqrt(l2);
     }
     cum_len_.push_back(len);
   }
-  return d;
+}
+
+std::span<const std::vector<double>> Executive::tracked_motion() const {
+  if (active_.reported) return {planned_.data(), planned_n_};
+  if (active_.first == DecisionStatus::NeedsPlanning) return {};
+  return pending_motion_;
+}
+
+bool Executive::set_planned_motion(const double* waypoints, std::size_t n, std::size_t dof) {
+  if (!active_.on || !pending_ || active_.first != DecisionStatus::NeedsPlanning || n == 0 || !waypoints ||
+      dof != t_->dof || dof == 0)
+    return false;
+  for (std::size_t k = 0; k < n * dof; ++k)
+    if (!std::isfinite(waypoints[k])) return false;
+  if (planned_.size() < n) planned_.resize(n);  // beyond kPlannedReserve: allocates (once)
+  for (std::size_t k = 0; k < n; ++k) planned_[k].assign(waypoints + k * dof, waypoints + (k + 1) * dof);
+  planned_n_ = n;
+  active_.reported = true;
+  active_.segment = 0;
+  active_.best_progress = 0;
+  active_.t_progress = std::max(active_.t_progress, last_t_);
+  measure(tracked_motion());
+  return true;
+}
+
+bool Executive::set_planned_motion(std::span<const std::vector<double>> path) {
+  if (!active_.on || !pending_ || active_.first != DecisionStatus::NeedsPlanning || path.empty()) return false;
+  for (const std::vector<double>& w : path)
+    if (w.size() != t_->dof || !all_finite(w)) return false;
+  if (planned_.size() < path.size()) planned_.resize(path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) planned_[k].assign(path[k].begin(), path[k].end());
+  planned_n_ = path.size();
+  active_.reported = true;
+  active_.segment = 0;
+  active_.best_progress = 0;
+  active_.t_progress = std::max(active_.t_progress, last_t_);
+  measure(tracked_motion());
+  return true;
 }
 
 const Decision& Executive::start_action(double t, int held) {
@@ -1188,16 +1305,31 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
   const bool gripper_action = a.kind == ActionKind::Grab || a.kind == ActionKind::Drop;
   const double jt = tab.joint_tolerance;
   const double from_rest = rest_joints_.empty() ? 0.0 : jdist(joints_, rest_joints_);
+  const double from_start = start_joints_.empty() ? 0.0 : jdist(joints_, start_joints_);
   // Arrival: the successor observed, and the arm at the end of the motion (within
   // joint_hysteresis, at least 0.01 rad, of its last waypoint: the next motion starts there)
-  // or, for grab / drop, back within joint_tolerance of where it started (the gripper changed).
-  const std::span<const std::vector<double>> motion = pending_motion_;
-  const bool at_end = gripper_action ? from_rest <= jt
-                      : motion.empty() || active_.first == DecisionStatus::NeedsPlanning
-                          ? true
-                          : jdist(std::span<const double>(joints_), std::span<const double>(motion.back())) <=
-                                std::max(opt_.joint_hysteresis, 0.01);
-  if (scratch_ == target_ && at_end) {
+  // or, for grab / drop, back within joint_tolerance of its pre-grasp / pre-place (the
+  // gripper changed).
+  const std::span<const std::vector<double>> motion = tracked_motion();
+  const double grip_tol = jt + opt_.joint_hysteresis;  // a grab / drop at its pre-grasp (as γ's AT)
+  bool at_end = true;
+  if (gripper_action) {
+    at_end = from_rest <= grip_tol;
+  } else if (!motion.empty()) {  // a witness or a reported planned motion: at its last waypoint
+    at_end = jdist(std::span<const double>(joints_), std::span<const double>(motion.back())) <=
+             std::max(opt_.joint_hysteresis, 0.01);
+  } else if (active_.first == DecisionStatus::NeedsPlanning) {
+    // An unreported planned motion: at the requested target configuration, or, for a
+    // pre-grasp planned at run time (no target: γ knows no configuration there), where the
+    // caller says the hand is (tick(obs, ee, t)). Not γ's AT at an Else sample's pre-grasp
+    // the arm passes on its way (the object is off that sample by more than the grasp
+    // tolerances: that is why it was planned).
+    at_end = !active_target_.empty() ? jdist(std::span<const double>(joints_), active_target_) <= grip_tol : ee != nullptr;
+  }
+  // The successor reached, possibly with human moves since (e.g. the object moved away just
+  // as the arm arrived at its pre-grasp: the robot's action happened, then the human's move,
+  // which leaves the hand hovering there, docs/semantics.md): observe() counts them.
+  if (at_end && (scratch_ == target_ || explain(target_, scratch_, L_, after_, moved1_) == 0)) {
     observe(scratch_);
     return start_action(t, obs.held_object);
   }
@@ -1223,7 +1355,7 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
                              d.action == a;
     const bool same_end = old_motion.empty() == d.motion.empty() &&
                           (old_motion.empty() || jdist(old_motion.back(), d.motion.back()) <= jt);
-    const bool at_rest = !active_.moved && from_rest <= jt;
+    const bool at_rest = !active_.moved && from_start <= jt;
     if (at_rest || !same_action || !same_end || !apply_into(cur_, a, target_)) return begin(t, obs.held_object);
     // The same action to the same end: it goes on (its start time and progress kept).
     d.motion = old_motion;
@@ -1243,7 +1375,7 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
     since_moves_ = 0;
   }
   const bool gripper_changed = obs.held_object != active_.held_at_start;
-  if (!active_.moved && from_rest <= jt && !gripper_changed) {  // at rest: the decision as it was made
+  if (!active_.moved && from_start <= jt && !gripper_changed) {  // at rest: the decision as it was made
     d.status = active_.first;
     if (d.status == DecisionStatus::Ok && !d.guaranteed) d.status = DecisionStatus::NotGuaranteed;
     d.progress = 0;
@@ -1255,14 +1387,20 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
   }
   if (!active_.moved) {
     active_.moved = true;
-    active_.t_moved = active_.t_progress = t;
+    active_.t_moved = active_.t_progress = active_.t_anchor = t;
     active_.best_progress = 0;
+    active_.t_at_pre = t;  // action_timeout counts from leaving the rest (or reaching the pre-grasp)
+    anchor_ = joints_;
   }
+  // A grab / drop starts at its pre-grasp (pre-place): until the arm has been there (a
+  // connecting motion first, when it was decided away from it) it is judged as a motion.
+  if (gripper_action && !active_.at_pre && (from_rest <= grip_tol || gripper_changed))
+    active_.at_pre = true, active_.t_at_pre = t;
   d.reason.clear();
   d.status = DecisionStatus::Executing;
-  const bool tracked = !gripper_action && !d.motion.empty() && active_.first != DecisionStatus::NeedsPlanning;
-  if (tracked) {
-    const OnMotion on = locate(d.motion);
+  const bool motion_phase = !gripper_action || !active_.at_pre;
+  if (motion_phase && !motion.empty()) {  // a witness, or a reported planned motion
+    const OnMotion on = locate(motion);
     d.progress = on.progress;
     d.tube_distance = on.distance;
     if (on.progress > active_.best_progress + 0.01) active_.best_progress = on.progress, active_.t_progress = t;
@@ -1286,19 +1424,44 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
       put(d.reason, " % of it");
       if (on.progress > 0.99) put(d.reason, ": the arm is at the end but the action's successor is not observed");
     }
-  } else {
+  } else if (motion_phase) {
+    // A motion planned at run time that was not reported (set_planned_motion), or the way
+    // to a grab's / drop's pre-grasp: judged by the arm moving, not by a fixed timer.
     d.tube_distance = 0;
-    d.progress = gripper_action && gripper_changed ? 0.5 : 0.0;
-    if (!gripper_action && !d.motion.empty()) {
+    d.progress = 0;
+    if (!gripper_action && !d.motion.empty() && cum_len_.size() == d.motion.size()) {
       const OnMotion on = locate(d.motion);
       if (on.distance <= opt_.tube_radius) d.progress = on.progress, d.tube_distance = on.distance;
     }
-    if (t - active_.t_moved > opt_.action_timeout) {
+    const double eps = std::max(0.01, 2 * opt_.joint_hysteresis);
+    if (jdist(joints_, anchor_) > eps) {
+      anchor_ = joints_;
+      active_.t_anchor = t;
+    } else if (t - active_.t_anchor > opt_.stall_timeout) {
+      d.status = DecisionStatus::Stalled;
+      put(d.reason, "the arm has not moved by ");
+      put_num(d.reason, eps);
+      put(d.reason, " rad for ");
+      put_num(d.reason, t - active_.t_anchor);
+      put(d.reason, " s (stall_timeout ");
+      put_num(d.reason, opt_.stall_timeout);
+      if (gripper_action) {
+        put(d.reason, " s) on its way to the action's pre-grasp / pre-place, ");
+        put_num(d.reason, from_rest);
+        put(d.reason, " rad (max-norm) from it");
+      } else {
+        put(d.reason, " s) on a planned motion the executive does not know (report it: set_planned_motion)");
+      }
+    }
+  } else {  // grab / drop at its pre-grasp: the gripper
+    d.tube_distance = 0;
+    d.progress = gripper_changed ? 0.5 : 0.0;
+    if (t - active_.t_at_pre > opt_.action_timeout) {
       d.status = DecisionStatus::Stalled;
       put(d.reason, d.name);
       put(d.reason, " is not confirmed ");
-      put_num(d.reason, t - active_.t_moved);
-      put(d.reason, " s after the arm left its rest (action_timeout ");
+      put_num(d.reason, t - active_.t_at_pre);
+      put(d.reason, " s after the arm reached its pre-grasp / pre-place (action_timeout ");
       put_num(d.reason, opt_.action_timeout);
       put(d.reason, " s)");
     }

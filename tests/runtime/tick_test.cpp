@@ -263,6 +263,283 @@ TEST(Tick, AHumanMovingTheObjectAtTheHandLeavesItHovering) {
   EXPECT_NE(e.action.kind, ActionKind::Grab) << e.name;
 }
 
+// A controller that follows every decision, as docs/runtime.md "The tick model" says: a
+// NeedsPlanning decision is "planned" as straight segments (to the witness's start and along
+// it, or to plan.target) and reported with set_planned_motion; a grab / drop is executed from
+// the end of that motion.
+struct Controller {
+  tick::Cell& c;
+  Executive& ex;
+  Decision cur;
+  bool on = false;
+  void command(const Decision& d) {
+    cur = d;
+    on = true;
+    if (d.status != DecisionStatus::NeedsPlanning) {
+      c.start(d);
+      return;
+    }
+    std::vector<std::vector<double>> path{c.q};
+    if (!d.motion.empty()) path.insert(path.end(), d.motion.begin(), d.motion.end());
+    else path.emplace_back(d.plan.target.begin(), d.plan.target.end());
+    EXPECT_TRUE(ex.set_planned_motion(path)) << d.name;
+    c.act = d.action;
+    c.path = path;
+    c.seg = 0;
+    const bool gripper = d.action.kind == ActionKind::Grab || d.action.kind == ActionKind::Drop;
+    c.phase = gripper ? 0 : -1;
+    c.phase_t = 0;
+    c.rest = path.back();
+  }
+  bool is_new(const Decision& d) const {
+    if (d.status != DecisionStatus::Ok && d.status != DecisionStatus::NotGuaranteed &&
+        d.status != DecisionStatus::NeedsPlanning)
+      return false;
+    return !on || d.confirmed || !(d.action == cur.action) || d.row != cur.row ||
+           (d.status == DecisionStatus::NeedsPlanning) != (cur.status == DecisionStatus::NeedsPlanning);
+  }
+  // Ticks from `time` on until Done (true) or a failure status / the time limit (false).
+  bool finish(double& time, std::map<DecisionStatus, int>* seen = nullptr, double limit = 120) {
+    for (; time < limit; time += 0.01) {
+      const Decision& d = ex.tick(c.obs(), time);
+      if (seen) ++(*seen)[d.status];
+      if (d.status == DecisionStatus::Done) return true;
+      if (d.status == DecisionStatus::Stalled || d.status == DecisionStatus::Diverged ||
+          d.status == DecisionStatus::NoAction || d.status == DecisionStatus::ObservationRefused) {
+        ADD_FAILURE() << to_string(d.status) << " at " << time << " during " << cur.name << ": " << d.reason;
+        return false;
+      }
+      if (is_new(d)) command(d);
+      c.step(0.01);
+    }
+    return false;
+  }
+};
+
+// Every human move (an object to a free location) halfway along each transit / transfer of
+// the nominal play whose new decision is a grab / drop: the hand still counts where the
+// motion started (docs/runtime.md "The tick model"), so the grab / drop is at that motion's
+// start while the arm is halfway. The executive asks for a Connect to that pre-grasp /
+// pre-place (NeedsPlanning, plan.target the table's configuration) — never an Ok grab / drop
+// the arm cannot execute from where it is — confirms it with the arm back at the pre-grasp,
+// counts the move once, and the play finishes guaranteed.
+TEST(Tick, AGrabOrDropDecidedMidMotionFirstBringsTheArmToItsPreGrasp) {
+  const StrategyTable t = sample::make_table();
+  int found = 0;
+  for (int m = 0; m < 8; ++m)
+    for (std::uint32_t o = 0; o < 2; ++o)
+      for (std::uint32_t l = 0; l <= 3; ++l)  // l = 3: the Else sample
+        for (double at : {0.25, 0.5, 0.75}) {
+        tick::Cell c(t);
+        Executive ex(t);
+        Controller ctl{c, ex};
+        int motions = 0;
+        double time = 0;
+        bool moved = false;
+        for (; time < 60 && !moved; time += 0.01) {
+          const Decision& d = ex.tick(c.obs(), time);
+          if (d.status == DecisionStatus::Done) break;
+          if (ctl.is_new(d)) {
+            ctl.command(d);
+            if (d.action.kind == ActionKind::Transit || d.action.kind == ActionKind::Transfer) ++motions;
+          }
+          if (motions == m + 1 && d.status == DecisionStatus::Executing && d.progress >= at &&
+              (ctl.cur.action.kind == ActionKind::Transit || ctl.cur.action.kind == ActionKind::Transfer) &&
+              static_cast<int>(o) != c.held && ex.state().loc[o] != l) {
+            bool free = true;
+            for (std::uint32_t j = 0; j < 2; ++j) free = free && (j == o || ex.state().loc[j] != l);
+            if (!free) break;
+            const PlaceGeom& g = l < 3 ? t.location_geom[l] : t.else_samples[0];
+            c.poses[o] = {g.xyz, g.quat};  // the human move, mid-motion
+            moved = true;
+          }
+          c.step(0.01);
+        }
+        if (!moved) continue;
+        const Decision d = ex.tick(c.obs(), time);
+        ASSERT_EQ(d.new_human_moves, 1u);
+        ++found;
+        if ((d.action.kind == ActionKind::Grab || d.action.kind == ActionKind::Drop) &&
+            d.status != DecisionStatus::Executing) {  // decided away from the arm: a Connect first
+          EXPECT_EQ(d.status, DecisionStatus::NeedsPlanning) << d.name << ": " << d.reason;
+          EXPECT_EQ(d.plan.kind, PlanKind::Connect);
+        }
+        time += 0.01;
+        if (ctl.is_new(d)) ctl.command(d);
+        c.step(0.01);
+        const std::uint32_t moves = ex.human_moves();
+        std::map<DecisionStatus, int> seen;
+        EXPECT_TRUE(ctl.finish(time, &seen)) << "motion " << m << ", object " << o << " to " << l << " at " << at;
+        EXPECT_EQ(ex.human_moves(), moves);  // counted once
+        EXPECT_FALSE(ex.guarantee_lost());
+      }
+  EXPECT_GT(found, 20);
+}
+
+// A grab decided while the arm is not at its pre-grasp (the hand counts AT(a, top), as after
+// a motion a human move replaced part-way, but the joints are elsewhere): NeedsPlanning with a
+// Connect to the table's pre-grasp — never an Ok grab the arm cannot execute from where it
+// is — idempotent at rest; the arm goes there (reported or not), grabs and is back at the
+// pre-grasp: confirmed there (not where the grab was decided), and the play finishes.
+TEST(Tick, AGrabDecidedAwayFromItsPreGraspFirstBringsTheArmThere) {
+  const StrategyTable t = sample::make_table();
+  for (bool report : {true, false}) {
+    tick::Cell c(t);
+    Executive ex(t);
+    Controller ctl{c, ex};
+    c.q = {0.4, 0.5};  // far from every configuration
+    const Decision d = ex.tick(c.obs(), Ee::at(0, 0), 0.0);
+    ASSERT_EQ(d.action, Action::grab(0, 0)) << d.name << ": " << d.reason;
+    ASSERT_EQ(d.status, DecisionStatus::NeedsPlanning) << d.reason;
+    EXPECT_EQ(d.plan.kind, PlanKind::Connect);
+    const std::vector<double> pre{1.0, 0.0};  // the top pre-grasp at l0, where a stands
+    ASSERT_EQ(d.plan.target.size(), 2u);
+    EXPECT_EQ(std::vector<double>(d.plan.target.begin(), d.plan.target.end()), pre);
+    EXPECT_NEAR(d.plan.start_gap, 0.6, 1e-12);
+    EXPECT_TRUE(d.motion.empty());
+    EXPECT_NE(d.reason.find("from the pre-grasp of a"), std::string::npos) << d.reason;
+    for (int k = 1; k < 300; ++k) EXPECT_EQ(ex.tick(c.obs(), 0.01 * k).status, DecisionStatus::NeedsPlanning);
+    if (report) {
+      ctl.command(d);
+    } else {
+      ctl.cur = d, ctl.on = true;
+      c.act = d.action;
+      c.path = {c.q, pre};
+      c.seg = 0;
+      c.phase = 0, c.phase_t = 0;
+      c.rest = pre;
+    }
+    double time = 3.0;
+    bool grabbed = false;
+    for (; time < 10 && !grabbed; time += 0.01) {
+      c.step(0.01);
+      const Decision& e = ex.tick(c.obs(), time);
+      if (e.confirmed) {
+        grabbed = true;
+        EXPECT_EQ(c.held, 0);
+        EXPECT_LE(ex.jdist(c.q, pre), t.joint_tolerance + ExecutiveOptions{}.joint_hysteresis);
+        EXPECT_EQ(e.action.kind, ActionKind::Transfer) << e.name;
+        EXPECT_EQ(e.status, DecisionStatus::Ok) << "the transfer starts at the pre-grasp: " << e.reason;
+        ctl.command(e);
+      } else {  // (NeedsPlanning until the arm is joint_tolerance off where it was decided)
+        ASSERT_TRUE(e.status == DecisionStatus::Executing || (time < 3.1 && e.status == DecisionStatus::NeedsPlanning))
+            << to_string(e.status) << ": " << e.reason;
+      }
+    }
+    ASSERT_TRUE(grabbed);
+    EXPECT_TRUE(ctl.finish(time));
+  }
+}
+
+// An Ok transit to where the arm already is (the row has no witness, the target within
+// joint_tolerance): a motion of one waypoint, the target configuration, confirmed there.
+TEST(Tick, ATransitToWhereTheArmIsHasOneWaypoint) {
+  StrategyTable t = sample::make_table();
+  tick::Cell c(t);
+  Executive ex0(t);
+  const Decision first = ex0.tick(c.obs(), 0.0);
+  ASSERT_EQ(first.action.kind, ActionKind::Transit);
+  for (Row& r : t.rows)
+    if (r.action == first.action) r.paths.clear();  // no witness for it
+  Executive ex(t);
+  // Within joint_tolerance of a's top pre-grasp, the hand counted at home (as a hand still
+  // counts where a motion replaced part-way started).
+  c.q = {1.0 - 0.03, 0.0};
+  const Decision d = ex.tick(c.obs(), Ee::home(), 0.0);
+  ASSERT_EQ(d.action, first.action) << d.name;
+  ASSERT_EQ(d.status, DecisionStatus::Ok) << d.reason;
+  ASSERT_EQ(d.motion.size(), 1u);
+  EXPECT_EQ(d.motion[0], (std::vector<double>{1.0, 0.0}));
+  EXPECT_EQ(d.path, -1);
+  c.start(d);
+  bool confirmed = false;
+  for (int k = 1; k < 100 && !confirmed; ++k) {
+    c.step(0.01);
+    confirmed = ex.tick(c.obs(), 0.01 * k).confirmed;
+  }
+  EXPECT_TRUE(confirmed);
+}
+
+// A motion planned at run time is judged by its progress, not by a fixed timer: a long
+// detour reported with set_planned_motion and followed at 1 rad/s (about 9 s, more than
+// action_timeout) is Executing all the way with progress, and arrives; an unreported one is
+// judged by the arm moving (Stalled only once it stops for stall_timeout s).
+double planned_detour(bool report, bool stop_halfway, std::map<DecisionStatus, int>& seen, std::string* why) {
+  const StrategyTable t = sample::make_table();
+  tick::Cell c(t);
+  Executive ex(t);
+  c.q = {0.3, 0.0};  // off home by more than joint_tolerance + joint_hysteresis: a Connect
+  const Decision d = ex.tick(c.obs(), 0.0);
+  EXPECT_EQ(d.status, DecisionStatus::NeedsPlanning) << d.reason;
+  EXPECT_EQ(d.plan.kind, PlanKind::Connect);
+  if (d.motion.empty()) return -1;
+  // A long way round (16 rad), never near a configuration of the table.
+  std::vector<std::vector<double>> path{c.q, {0.3, -2.5}, {2.5, -2.5}, {2.5, 2.5}, {-0.5, 2.5}, {-0.5, 0.0}};
+  path.insert(path.end(), d.motion.begin(), d.motion.end());
+  if (report) EXPECT_TRUE(ex.set_planned_motion(path));
+  c.act = d.action;
+  c.path = path;
+  c.seg = 0;
+  c.phase = -1;
+  double last_progress = -1;
+  for (int k = 1; k < 3000; ++k) {
+    const double time = 0.01 * k;
+    if (!stop_halfway || time < 4.0) c.step(0.01);
+    const Decision& e = ex.tick(c.obs(), time);
+    ++seen[e.status];
+    if (e.status == DecisionStatus::Executing && report) {
+      EXPECT_GE(e.progress, last_progress - 1e-9);
+      EXPECT_LE(e.tube_distance, 1e-9);
+      last_progress = e.progress;
+    }
+    if (e.confirmed || e.status == DecisionStatus::Stalled || e.status == DecisionStatus::Diverged) {
+      if (why) *why = e.reason;
+      if (e.confirmed) EXPECT_EQ(e.action.kind, ActionKind::Grab);
+      return e.confirmed ? time : -time;
+    }
+  }
+  return 0;
+}
+
+TEST(Tick, APlannedMotionIsJudgedByItsProgressNotATimer) {
+  std::map<DecisionStatus, int> seen;
+  std::string why;
+  const double arrived = planned_detour(true, false, seen, &why);
+  EXPECT_GT(arrived, ExecutiveOptions{}.action_timeout) << why;  // longer than the old fixed timer
+  EXPECT_EQ(seen.count(DecisionStatus::Stalled), 0u) << why;
+  EXPECT_GT(seen[DecisionStatus::Executing], 500);
+  seen.clear();
+  const double unreported = planned_detour(false, false, seen, &why);
+  EXPECT_GT(unreported, ExecutiveOptions{}.action_timeout) << why;
+  EXPECT_EQ(seen.count(DecisionStatus::Stalled), 0u) << why;
+  // Stopping halfway: Stalled stall_timeout s later, reported or not.
+  for (bool report : {true, false}) {
+    seen.clear();
+    const double stalled = planned_detour(report, true, seen, &why);
+    EXPECT_LT(stalled, 0) << report;
+    // (progress is measured in steps of 1 % of the motion: 0.16 s at 1 rad/s here)
+    EXPECT_GT(-stalled, 4.0 + ExecutiveOptions{}.stall_timeout - 0.2) << report << ": " << why;
+    EXPECT_LT(-stalled, 4.0 + ExecutiveOptions{}.stall_timeout + 0.05) << report << ": " << why;
+  }
+  // Not accepted without a NeedsPlanning action in progress, or with a wrong size.
+  const StrategyTable t = sample::make_table();
+  tick::Cell c(t);
+  Executive ex(t);
+  const std::vector<std::vector<double>> path{{0.0, 0.0}, {1.0, 0.0}};
+  EXPECT_FALSE(ex.set_planned_motion(path));
+  ex.tick(c.obs(), 0.0);  // an Ok transit from home
+  EXPECT_FALSE(ex.set_planned_motion(path));
+  c.q = {0.3, 0.0};
+  Executive ex2(t);
+  ex2.tick(c.obs(), 0.0);
+  const std::vector<std::vector<double>> bad{{0.0, 0.0, 0.0}};
+  EXPECT_FALSE(ex2.set_planned_motion(bad));
+  EXPECT_TRUE(ex2.set_planned_motion(path));
+  const double flat[] = {0.3, 0.0, 1.0, 0.0};
+  EXPECT_TRUE(ex2.set_planned_motion(flat, 2, 2));
+  EXPECT_FALSE(ex2.set_planned_motion(flat, 2, 3));
+}
+
 TEST(Tick, ARefusedTickIsNotOkAndTheActionResumes) {
   const StrategyTable t = sample::make_table();
   tick::Cell c(t);

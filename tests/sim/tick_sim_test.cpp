@@ -103,6 +103,23 @@ TEST_P(TickSim, NominalAdversarialAndRandomAt100HzWithNoise) {
   expect_clean(simulate_scene(c, rnd), false, "random, at rest");
 }
 
+// Random humans whose moves land mid-motion (the default of the tick mode): a grab / drop
+// decided after a motion the executive replaced part-way is brought to its pre-grasp first
+// (a Connect, docs/runtime.md "The tick model"), planned motions are tracked like witnesses;
+// no violation, every run completes or stops at a reported unreachable Else pose.
+TEST_P(TickSim, RandomHumanMidMotion) {
+  const CompiledScene& c = scene(GetParam());
+  ASSERT_TRUE(c.table);
+  SimOptions rnd = tick_options(HumanModel::Kind::Random, kRuns * 2);
+  ASSERT_TRUE(rnd.tick.human_mid_motion);
+  const SimReport r = simulate_scene(c, rnd);
+  expect_clean(r, false, "random, mid-motion");
+  EXPECT_EQ(r.plan_failed, 0) << r.text;
+  int mid = 0;
+  for (const SimRun& run : r.runs) mid += run.tick.human_mid_motion;
+  EXPECT_GT(mid, 0);
+}
+
 TEST_P(TickSim, SameSeedSameReport) {
   const CompiledScene& c = scene(GetParam());
   ASSERT_TRUE(c.table);

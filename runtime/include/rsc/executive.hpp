@@ -83,8 +83,11 @@ struct ExecutiveOptions {
   /// tick(): a transit / transfer whose progress along its motion has not grown by 1 % for
   /// this long (s) after the arm left the start is Stalled.
   double stall_timeout = 1.0;
-  /// tick(): a grab / drop (and a motion of a NeedsPlanning decision) not confirmed this long
-  /// (s) after the arm left its rest is Stalled.
+  /// tick(): a grab / drop not confirmed this long (s) after the arm reached its pre-grasp
+  /// (pre-place) is Stalled. A run-time planned motion has no fixed timer: it is tracked like
+  /// a witness once reported (`Executive::set_planned_motion`), and otherwise Stalled when the
+  /// joints have not moved by `max(0.01, 2 joint_hysteresis)` rad for `stall_timeout` s
+  /// (docs/runtime.md "The tick model").
   double action_timeout = 5.0;
 };
 
@@ -153,6 +156,9 @@ enum class PlanKind : std::uint8_t {
   /// A witness ends at the target but none starts at the arm's joints (the arm is off the
   /// table's configurations, e.g. not quite at home): plan a connecting motion from the
   /// joints to the start of `motion` (or directly to `target`), then follow `motion`.
+  /// For a grab / drop (no witness: `motion` is empty): the arm is not at the pre-grasp
+  /// (pre-place) the action needs, e.g. a motion replaced part-way by a human move — plan a
+  /// motion from the joints to `target` (that configuration), then grab / drop there.
   Connect = 2,
 };
 
@@ -268,6 +274,15 @@ class Executive {
   const Decision& tick(const ContinuousObs& obs, double t);
   /// The same with the end-effector value given by the caller (see observe_continuous).
   const Decision& tick(const ContinuousObs& obs, EeObs ee, double t);
+  /// tick(): the motion the controller executes for the action in progress when it was
+  /// decided NeedsPlanning (e.g. `planning::PlanResult::path`: the joints first, the target
+  /// last). From the next tick on the executive judges it as a witness motion: the tube,
+  /// `progress`, `stall_timeout` (docs/runtime.md "The tick model"). The path is copied (no
+  /// allocation for up to 256 waypoints). False, and nothing changes, if no NeedsPlanning
+  /// action is in progress, the path is empty, or a waypoint has the wrong size or is not finite.
+  bool set_planned_motion(std::span<const std::vector<double>> path);
+  /// The same from `n` waypoints of `dof` values each, row after row (the C API's form).
+  bool set_planned_motion(const double* waypoints, std::size_t n, std::size_t dof);
 
   /// Whether an observation was accepted since construction / reset (next() says
   /// NotObserved before).
@@ -324,6 +339,10 @@ class Executive {
     double t_progress = 0;       ///< ... and when it last grew by 1 %
     int held_at_start = -1;      ///< the gripper's object at the decision
     std::size_t segment = 0;     ///< the motion's segment the arm was last nearest
+    bool reported = false;       ///< a planned motion was reported (set_planned_motion)
+    bool at_pre = false;         ///< grab / drop: the arm reached its pre-grasp (pre-place)
+    double t_at_pre = 0;         ///< ... at this time (action_timeout counts from there)
+    double t_anchor = 0;         ///< an unreported planned motion: when the arm last moved
   };
   void init();
   void feed(const AbstractState& v);
@@ -347,6 +366,13 @@ class Executive {
     double progress = 0;
   };
   OnMotion locate(std::span<const std::vector<double>> m);
+  /// The motion tick() judges the active action by: the reported planned motion, the
+  /// decision's witness (not for a NeedsPlanning decision), or none.
+  [[nodiscard]] std::span<const std::vector<double>> tracked_motion() const;
+  void measure(std::span<const std::vector<double>> m);  ///< cum_len_ of m
+  /// The pre-grasp (grab) / pre-place (drop) configuration of the table the action needs
+  /// where the object is observed, or nullptr (e.g. a pre-grasp planned at run time).
+  [[nodiscard]] const GraspConfig* gripper_config(const Action& a) const;
   void set_reason_not_guaranteed(Decision& d, long h_left) const;
 
   std::shared_ptr<const StrategyTable> t_;
@@ -400,7 +426,13 @@ class Executive {
   std::optional<Action> pending_;
   std::vector<std::size_t> edge_begin_;    ///< DFA edges of q: [edge_begin_[q], edge_begin_[q+1])
   std::vector<double> joints_;             ///< last continuous joints (empty if none)
-  std::vector<double> rest_joints_;        ///< tick(): the joints at the active action's decision
+  std::vector<double> rest_joints_;        ///< tick(): where a grab / drop is confirmed (its pre-grasp)
+  std::vector<double> start_joints_;       ///< tick(): the joints at the active action's decision
+  std::vector<double> anchor_;             ///< tick(): an unreported planned motion's last moved joints
+  std::vector<std::vector<double>> planned_;  ///< tick(): the reported planned motion (planned_n_ used)
+  std::size_t planned_n_ = 0;
+  const GraspConfig* pending_pre_ = nullptr;  ///< the last decision's grab / drop configuration
+  std::span<const double> active_target_;      ///< tick(): plan.target of the active NeedsPlanning action
   Active active_;
   double last_t_ = -std::numeric_limits<double>::infinity();
   std::array<double, 3> ws_lo_{}, ws_hi_{};  ///< the box of the table's places

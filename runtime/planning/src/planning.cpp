@@ -518,10 +518,28 @@ PlanResult Planner::plan_impl(const rt::Decision& d, const WorldState& observed)
   if (d.status != rt::DecisionStatus::NeedsPlanning || d.plan.kind == rt::PlanKind::None)
     return m.bad(name + ": the decision does not ask for planning (status " + rt::to_string(d.status) + ")");
   const rt::Action& a = d.action;
-  if (a.kind != rt::ActionKind::Transit && a.kind != rt::ActionKind::Transfer)
-    return m.bad(name + ": only transit and transfer actions have motions to plan");
   if (a.object >= t.objects.size() || a.grasp >= t.grasps.size() || d.plan.object != a.object || d.plan.grasp != a.grasp)
     return m.bad(name + ": the planning request's object or grasp is not the action's");
+  if (a.kind == rt::ActionKind::Grab || a.kind == rt::ActionKind::Drop) {
+    // The arm is away from the pre-grasp (pre-place) the grab / drop is executed from (a
+    // motion replaced part-way, docs/runtime.md "The tick model"): a path there.
+    if (d.plan.kind != rt::PlanKind::Connect || d.plan.target.empty())
+      return m.bad(name + ": a grab / drop has no motion to plan but a Connect to its pre-grasp / pre-place (plan.target)");
+    if (d.plan.target.size() != m.dof()) return m.bad(name + ": plan.target has the wrong size");
+    const bool drop = a.kind == rt::ActionKind::Drop;
+    motion::ObservedObjects obs;
+    std::string why;
+    if (!m.observed(observed, drop ? static_cast<int>(a.grasp) : -1, obs, why)) return m.bad(name + ": " + why);
+    if (!drop && obs.held >= 0)
+      return m.bad(name + ": a grab needs the hand empty, the observation holds " + t.objects[static_cast<std::size_t>(obs.held)]);
+    if (drop && (obs.held != static_cast<int>(a.object) || obs.grasp != static_cast<int>(a.grasp)))
+      return m.bad(name + ": a drop needs " + t.objects[a.object] + " held with " + t.grasps[a.grasp]);
+    PlanResult r = m.plan_to({d.plan.target.begin(), d.plan.target.end()}, observed.joints, obs, name);
+    if (r.ok()) r.reason += drop ? " (back to the pre-place, then the drop)" : " (back to the pre-grasp, then the grab)";
+    return r;
+  }
+  if (a.kind != rt::ActionKind::Transit && a.kind != rt::ActionKind::Transfer)
+    return m.bad(name + ": only transit and transfer actions have motions to plan");
   motion::ObservedObjects obs;
   std::string why;
   if (!m.observed(observed, a.kind == rt::ActionKind::Transfer ? static_cast<int>(a.grasp) : -1, obs, why))

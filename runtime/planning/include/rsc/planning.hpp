@@ -150,7 +150,9 @@ class Planner {
   ///   and the held object at the pre-grasp, the straight approach, the lift), then a path
   ///   from the joints to it.
   /// * Connect (the arm is off the witness's start): a path to the start of
-  ///   `decision.motion`, followed by it, or directly to `plan.target`.
+  ///   `decision.motion`, followed by it, or directly to `plan.target`. For a grab / drop
+  ///   (the arm away from its pre-grasp / pre-place, docs/runtime.md "The tick model"): a
+  ///   path to `plan.target`, then the controller grabs / drops there.
   PlanResult plan(const rt::Decision& decision, const WorldState& observed);
 
   /// A collision-free path from the joints of `observed` to `target` (dof values), with the
