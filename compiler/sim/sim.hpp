@@ -76,8 +76,8 @@ const char* to_string(HumanModel::Kind k);
 /// ticked every cycle with a (noisy) observation, as a controller drives it.
 struct TickOptions {
   double rate = 0;                 ///< control rate (Hz); 0: the default step mode (one decision per step)
-  /// rad/s of the joint that moves most (max-norm), along the waypoints. 2 rad/s: a run-time
-  /// planned motion must be confirmed within ExecutiveOptions::action_timeout (5 s).
+  /// rad/s of the joint that moves most (max-norm), along the waypoints (planned motions are
+  /// reported to the executive and tracked like witnesses: no fixed timer).
   double joint_speed = 2.0;
   double primitive_duration = 0.5; ///< s of a grab / drop at the pre-grasp; the gripper changes at its end
   double noise = 0;                ///< m: uniform noise in [-noise, noise] on each coordinate of every object position

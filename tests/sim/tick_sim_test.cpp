@@ -1,7 +1,8 @@
 // Tick mode of the closed-loop simulation (`rsc simulate --tick-rate`, docs/simulate.md "Tick
 // mode"): the executive ticked every cycle at 100 Hz with default ExecutiveOptions and ±5 mm
 // perception noise, the arm following each motion at the control rate. On the tiny scene and
-// the arch and line examples: no violation, every run completed, no Stalled / Diverged /
+// the arch and line examples: no violation, every run completed (random humans, at rest or
+// mid-motion: completed or stopped at a reported unreachable Else pose), no Stalled / Diverged /
 // NoProgress while the arm follows its motions, the same seed gives the same report; an arm
 // that stops gives Stalled, one that leaves the tube Diverged, a run without Done by the time
 // limit is not completed.
