@@ -76,8 +76,8 @@ const char* to_string(HumanModel::Kind k);
 /// ticked every cycle with a (noisy) observation, as a controller drives it.
 struct TickOptions {
   double rate = 0;                 ///< control rate (Hz); 0: the default step mode (one decision per step)
-  /// rad/s of the joint that moves most (max-norm), along the waypoints. 2 rad/s: a run-time
-  /// planned motion must be confirmed within ExecutiveOptions::action_timeout (5 s).
+  /// rad/s of the joint that moves most (max-norm), along the waypoints (planned motions are
+  /// reported to the executive and tracked like witnesses: no fixed timer).
   double joint_speed = 2.0;
   double primitive_duration = 0.5; ///< s of a grab / drop at the pre-grasp; the gripper changes at its end
   double noise = 0;                ///< m: uniform noise in [-noise, noise] on each coordinate of every object position
@@ -168,8 +168,8 @@ struct TickStats {
   long stalled = 0, diverged = 0, no_progress = 0;
   int human_mid_motion = 0;       ///< human moves made while the arm was on its way
   int replaced = 0;               ///< actions the executive replaced before they were confirmed
-  int retraced = 0;               ///< grabs / drops reached back along a replaced motion
-  int zero_motions = 0;           ///< transits / transfers without a motion, to where the arm already was
+  int gripper_connects = 0;       ///< grabs / drops decided away from their pre-grasp: a Connect there first
+  int zero_motions = 0;           ///< transits / transfers of one waypoint, to where the arm already was
   double seconds = 0;             ///< simulated time of the run
   std::vector<std::uint32_t> tick_ns;  ///< wall time of each tick (ns); not deterministic, not in the report text
 };
