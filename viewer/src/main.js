@@ -693,6 +693,9 @@ function runIssueText(run) {
 }
 function setupRuns(doc, source) {
   RUNS = null;
+  TICKS = [];
+  $('tick-panel').hidden = true;
+  delete document.body.dataset.tickRun;
   for (const c of runObstacles.children.slice()) runObstacles.remove(c);
   $('runs').innerHTML = '';
   $('run-log').innerHTML = '';
@@ -708,18 +711,36 @@ function setupRuns(doc, source) {
     return false;
   }
   RUNS = doc;
+  // Tick samples (tick mode): a run whose samples are malformed replays its steps, and the
+  // summary says where and why.
+  const tickErrors = [];
+  TICKS = doc.runs.map((run) => {
+    try {
+      return tickSamples(doc, run);
+    } catch (e) {
+      tickErrors.push(`run ${run.run}, ${e.message}`);
+      return null;
+    }
+  });
+  delete document.body.dataset.tickError;
+  if (tickErrors.length) document.body.dataset.tickError = tickErrors[0];
+  const tickRuns = TICKS.filter((t) => t).length;
   $('runs-source').textContent = source;
   const extra = drawRunObstacles(doc);
   const same = doc.E_p === D.value || (doc.E_p !== null && D.value !== null && Math.abs(doc.E_p - D.value) <= 1e-9 * Math.max(1, Math.abs(D.value)));
   $('runs-summary').textContent = `${doc.runs_simulated} runs simulated (${doc.human} human, seed ${doc.seed}), ` +
     `${doc.violations} with violations; ${doc.runs.length} recorded (run 1 and violating runs)` +
     (same ? '' : ` — simulated with another strategy (E_p ${fmt(doc.E_p)})`) +
-    (extra.length ? ` — obstacles only in the runs' world: ${extra.join(', ')}` : '');
+    (extra.length ? ` — obstacles only in the runs' world: ${extra.join(', ')}` : '') +
+    (tickRuns ? ` — tick mode at ${doc.tick.rate} Hz: ${tickRuns} run${tickRuns === 1 ? '' : 's'} with tick samples` : '') +
+    (tickErrors.length ? ` — malformed tick samples, ${tickErrors.length === 1 ? 'that run replays' : `${tickErrors.length} runs replay`} ` +
+      `its steps only: ${tickErrors[0]}${tickErrors.length > 1 ? ` (and ${tickErrors.length - 1} more)` : ''}` : '');
   doc.runs.forEach((run, i) => {
     const li = document.createElement('li');
     if (run.violation) li.className = 'violation';
     const issues = runIssueText(run);
     const b = button(`${run.violation ? '⚠ ' : ''}run ${run.run}: cost ${fmt(run.cost)}, ${run.completed ? 'completed' : 'not completed'}` +
+      (TICKS[i] && Number.isInteger(run.ticks) ? `, ${run.ticks} ticks` : '') +
       `, ${run.human_moves} human move${run.human_moves === 1 ? '' : 's'}${issues ? ` — ${issues}` : ''}`,
       run.issues.map((x) => `${x.kind}: ${x.detail}`).join('\n') || 'no issues', () => replayRun(i));
     b.dataset.run = String(i);
@@ -765,6 +786,7 @@ async function replayRun(i) {
   setConfig(run.start.q);
   placeFrames(runState);
   runLog(run);
+  setupTickPanel(i);
   $('run-buttons').hidden = false;
   await continueRun();
 }
@@ -791,6 +813,7 @@ async function continueRunSteps() {
   document.body.dataset.run = 'running';
   runStatus(`replaying run ${run.run}…`);
   const items = $('run-log').children;
+  const T = TICKS[runState.index];
   let ev = runState.event + 1;
   for (; ev < run.events.length && !stopRequested; ++ev) {
     const e = run.events[ev];
@@ -802,6 +825,50 @@ async function continueRunSteps() {
       runState.frames[e.object] = e.to;
       placeFrames(runState);
       await sleep(200);
+    } else if (e.kind === 'robot' && T && T.first.has(ev)) {
+      // Tick mode: through the recorded cycles at their times (from where the arm is:
+      // the previous sample, or the sample scrubbed to).
+      const a = T.first.get(ev), b = T.last.get(ev);
+      const from = runState.resume !== undefined && runState.resume >= a && runState.resume <= b ? runState.resume : Math.max(a - 1, 0);
+      runState.resume = undefined;
+      if (from === a) setConfig(T.samples[a].q);
+      if (e.path) {
+        runState.held = e.held;
+        runState.grasp = e.grasp;
+        placeFrames(runState);
+      }
+      const c = e.collision;
+      let to = b;
+      if (c) {  // the cycle nearest the recorded colliding configuration
+        for (let k = a; k <= b; ++k) if (jointDist(T.samples[k].q, c.q) < jointDist(T.samples[to].q, c.q)) to = k;
+      }
+      T.stoppedAt = undefined;
+      await playTicks(T, from, Math.max(to, from));
+      if (T.stoppedAt !== undefined) {
+        runState.resume = T.stoppedAt;
+        break;
+      }
+      if (c) {
+        setConfig(c.q);
+        runState.total += e.cost;
+        showCollision(e, c);
+        runState.status = 'collision';
+        document.body.dataset.run = 'collision';
+        busy = false;
+        $('run-continue').disabled = false;
+        render();
+        return;
+      }
+      if (e.primitive === 'grab') {
+        runState.held = e.object;
+        runState.grasp = e.grasp;
+      } else if (e.primitive === 'drop') {
+        runState.held = -1;
+        runState.grasp = -1;
+        runState.frames[e.object] = e.pose;
+      }
+      placeFrames(runState);
+      runState.total += e.cost;
     } else if (e.kind === 'robot' && e.primitive) {
       if (e.primitive === 'grab') {
         runState.held = e.object;
@@ -842,6 +909,7 @@ async function continueRunSteps() {
     runState.status = 'stopped';
     document.body.dataset.run = 'stopped';
     runStatus(`run ${run.run} stopped at event ${ev}`);
+    if (T) $('run-continue').disabled = false;  // a tick replay goes on from where it stopped
   } else {
     runState.status = 'done';
     document.body.dataset.run = 'done';
@@ -870,12 +938,246 @@ function showCollision(e, c) {
   if (items[runState.event]) items[runState.event].classList.add('collision');
   runStatus(`collision in ${e.action}, segment ${c.segment + 1} of ${e.path.length - 1} at ${Math.round(c.t * 100)}%: ${c.text}`, 'collision');
 }
+// --- tick samples of a tick-mode record (docs/simulate.md "Tick mode") ------------------
+// A run simulated with `rsc simulate --tick-rate HZ` carries, per robot event, at most 50 of
+// its control cycles [tick, t, status, progress, q] (evenly subsampled, first and last
+// kept). Such a run replays in time: the arm goes through the recorded joints q at their
+// times t (linear between samples, at the Play panel's speed: 1× is real time), the panel
+// shows t, the tick and the executive's status, and the run's status strip can be scrubbed.
+let TICKS = [];       // per recorded run: null (step mode, or malformed samples) or {samples, first, last, end}
+let tickPlay = null;  // the tick playback in progress: {T, to, time, j, resolve}
+const tickColours = {
+  executing: '#3a9d4f', ok: '#2f6fb5', done: '#17603a', 'not guaranteed': '#e0a020', 'needs planning': '#8e44ad',
+  'no action': '#8a8f99', 'no progress': '#c0392b', stalled: '#e67e22', diverged: '#c0102b',
+  'not observed': '#8a8f99', 'observation refused': '#c0102b',
+};
+const tickColour = (name) => tickColours[name] || '#556';
+const statusClass = (name) => `st-${String(name).replace(/[^a-z]+/gi, '-')}`;
+// The samples of run `run` (ri: its index in the record), flattened in event order, or null
+// when no event has any; throws with the place and the reason when they are malformed.
+function tickSamples(doc, run) {
+  if (!Array.isArray(run.events) || !run.events.some((e) => e && e.ticks !== undefined)) return null;
+  const hdr = doc.tick;
+  if (!hdr || typeof hdr !== 'object' || !(hdr.rate > 0) || !Array.isArray(hdr.statuses)) {
+    throw new Error('the record has tick samples but no header `tick` with `rate` and `statuses`');
+  }
+  const nj = R.joints.length;
+  const samples = [], first = new Map(), last = new Map();
+  let prevT = -Infinity, prevTick = -1;
+  run.events.forEach((e, ev) => {
+    if (!e || e.ticks === undefined) return;
+    const where = `event ${ev + 1}${e.action ? ` (${actionName(e)})` : ''}`;
+    if (!Array.isArray(e.ticks)) throw new Error(`${where}: \`ticks\` is not an array`);
+    if (e.ticks_total !== undefined && !(Number.isInteger(e.ticks_total) && e.ticks_total >= e.ticks.length)) {
+      throw new Error(`${where}: \`ticks_total\` ${JSON.stringify(e.ticks_total)} is not a count of at least ${e.ticks.length}`);
+    }
+    e.ticks.forEach((s, k) => {
+      const bad = (why) => new Error(`${where}, sample ${k + 1}: ${why}`);
+      if (!Array.isArray(s) || s.length !== 5) throw bad('not [tick, t, status, progress, q]');
+      const [tick, t, status, progress, q] = s;
+      if (!Number.isInteger(tick) || tick < 0) throw bad(`tick ${JSON.stringify(tick)} is not a cycle number`);
+      if (typeof t !== 'number' || !Number.isFinite(t)) throw bad(`t ${JSON.stringify(t)} is not a time`);
+      if (!Number.isInteger(status) || status < 0 || status >= hdr.statuses.length) throw bad(`status ${JSON.stringify(status)} is not an index into tick.statuses`);
+      if (typeof progress !== 'number' || !Number.isFinite(progress)) throw bad(`progress ${JSON.stringify(progress)} is not a number`);
+      if (!Array.isArray(q) || q.length !== nj || !q.every((v) => typeof v === 'number' && Number.isFinite(v))) throw bad(`q is not ${nj} joint values`);
+      if (t < prevT || tick < prevTick) throw bad(`tick ${tick} at t ${t} goes back in time (after tick ${prevTick} at t ${prevT})`);
+      prevT = t;
+      prevTick = tick;
+      if (!first.has(ev)) first.set(ev, samples.length);
+      last.set(ev, samples.length);
+      samples.push({ ev, tick, t, status, name: String(hdr.statuses[status]), progress, q });
+    });
+  });
+  if (!samples.length) return null;
+  return { samples, first, last, rate: hdr.rate, end: samples[samples.length - 1].t, total: run.ticks };
+}
+// The action without the run-time planning reason the record may append in brackets.
+const actionName = (e) => String(e.action || '').replace(/ \[.*$/, '');
+function tickLabel(s) {
+  return s.name === 'executing' ? `executing ${Math.round(s.progress * 100)}%` : s.name;
+}
+// Shows the arm and the panel at time `time`, sample j (the last at or before it).
+function showTickAt(T, j, time) {
+  const s = T.samples[j];
+  const run = RUNS.runs[runState.index];
+  const e = run.events[s.ev];
+  const atSample = Math.abs(time - s.t) < 1e-9;
+  const tick = atSample ? s.tick : Math.floor(time * T.rate + 1e-9);
+  const evTotal = e.ticks_total !== undefined ? e.ticks_total : e.ticks.length;
+  $('tick-time').textContent = `t ${time.toFixed(2)} s · tick ${tick}` +
+    (Number.isInteger(T.total) ? ` of ${T.total}` : '') + ` · ${actionName(e) || `event ${s.ev + 1}`}: ` +
+    `${evTotal} tick${evTotal === 1 ? '' : 's'}, ${e.ticks.length} recorded`;
+  const st = $('tick-status');
+  st.textContent = tickLabel(s);
+  st.className = `tick-status ${statusClass(s.name)}`;
+  st.style.background = tickColour(s.name);
+  const x = (1000 * time) / Math.max(T.end, 1e-9);
+  const cur = $('tick-strip').querySelector('.cursor');
+  if (cur) { cur.setAttribute('x1', x); cur.setAttribute('x2', x); }
+  for (const r of $('tick-strip').querySelectorAll('rect.event')) r.classList.toggle('current', r.dataset.ev === String(s.ev));
+  $('tick-scrub').value = String(j);
+  const b = document.body.dataset;
+  b.tick = String(tick);
+  b.tickT = String(time);
+  b.tickIndex = atSample ? String(j) : '';
+  b.tickStatus = s.name;
+  b.tickEvent = String(s.ev);
+}
+const SVGNS = 'http://www.w3.org/2000/svg';
+function svgEl(tag, attrs) {
+  const el = document.createElementNS(SVGNS, tag);
+  for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+  return el;
+}
+// The tick panel of run i: hidden for a step-mode run; else the run's status strip (one band
+// per sample interval in its status's colour, decisions marked, robot events above).
+function setupTickPanel(i) {
+  const T = TICKS[i];
+  const panel = $('tick-panel');
+  panel.hidden = !T;
+  document.body.dataset.tickRun = T ? '1' : '0';
+  for (const k of ['tick', 'tickT', 'tickIndex', 'tickStatus', 'tickEvent']) delete document.body.dataset[k];
+  if (!T) return;
+  const svg = $('tick-strip');
+  svg.innerHTML = '';
+  const X = (t) => (1000 * t) / Math.max(T.end, 1e-9);
+  const run = RUNS.runs[i];
+  for (const [ev, a] of T.first) {
+    const b = T.last.get(ev);
+    const x0 = X(T.samples[a].t), x1 = Math.max(X(T.samples[b].t), x0 + 2);
+    const r = svgEl('rect', { x: x0, y: 0, width: x1 - x0, height: 9, class: 'event' });
+    r.dataset.ev = String(ev);
+    const tt = svgEl('title', {});
+    tt.textContent = `event ${ev + 1}: ${actionName(run.events[ev]) || run.events[ev].text}`;
+    r.appendChild(tt);
+    svg.appendChild(r);
+  }
+  T.samples.forEach((s, j) => {
+    const n = T.samples[j + 1];
+    const x0 = X(s.t), x1 = n && n.ev === s.ev ? X(n.t) : x0 + 2;
+    svg.appendChild(svgEl('rect', { x: x0, y: 11, width: Math.max(x1 - x0, 1), height: 19, fill: tickColour(s.name), class: 'sample' }));
+  });
+  // Decisions and faults (anything but executing) stand out as marks over the strip.
+  T.samples.forEach((s) => {
+    if (s.name !== 'executing') svg.appendChild(svgEl('rect', { x: X(s.t) - 2, y: 9, width: 4, height: 23, fill: tickColour(s.name), class: 'mark' }));
+  });
+  svg.appendChild(svgEl('line', { x1: 0, x2: 0, y1: 0, y2: 32, class: 'cursor' }));
+  const scrub = $('tick-scrub');
+  scrub.max = String(T.samples.length - 1);
+  scrub.value = '0';
+  // Ticks by status over the whole run (ticks_by_status, indexed like tick.statuses).
+  const legend = $('tick-legend');
+  legend.innerHTML = '';
+  const by = Array.isArray(run.ticks_by_status) ? run.ticks_by_status : [];
+  const names = RUNS.tick.statuses;
+  by.forEach((c, k) => {
+    if (!(c > 0)) return;
+    const sp = document.createElement('span');
+    sp.className = 'legend';
+    const sw = document.createElement('span');
+    sw.className = 'swatch';
+    sw.style.background = tickColour(String(names[k]));
+    sp.append(sw, `${names[k]} ${c}`);
+    legend.appendChild(sp);
+  });
+  $('tick-rate').textContent = `${T.rate} Hz, ${Number.isInteger(T.total) ? T.total : '?'} ticks (${(T.end).toFixed(2)} s recorded)`;
+  showTickAt(T, 0, T.samples[0].t);
+}
+// Plays the samples of T from the arm's current place (sample `from`) to sample `to`.
+function playTicks(T, from, to) {
+  return new Promise((resolve) => {
+    if (speed === 0 || to <= from) {
+      setConfig(T.samples[to].q);
+      showTickAt(T, to, T.samples[to].t);
+      resolve();
+      return;
+    }
+    tickPlay = { T, to, j: from, time: T.samples[from].t, resolve };
+  });
+}
+function stepTicks(dt) {
+  if (!tickPlay) return;
+  const p = tickPlay, sm = p.T.samples;
+  p.time += dt * speed;
+  const done = () => { tickPlay = null; p.resolve(); };
+  if (p.time >= sm[p.to].t || speed === 0) {
+    setConfig(sm[p.to].q);
+    showTickAt(p.T, p.to, sm[p.to].t);
+    done();
+    return;
+  }
+  while (p.j + 1 < p.to && sm[p.j + 1].t <= p.time) p.j += 1;
+  const a = sm[p.j], b = sm[p.j + 1];
+  const u = b.t > a.t ? (p.time - a.t) / (b.t - a.t) : 1;
+  setConfig(a.q.map((v, k) => v + (b.q[k] - v) * u));
+  showTickAt(p.T, p.j, p.time);
+  if (stopRequested) {
+    p.T.stoppedAt = p.j;
+    done();
+  }
+}
+// The world before event `upTo` of the run (objects, held object, cost so far).
+function applyEvents(run, upTo) {
+  const rs = { frames: run.start.objects.slice(), held: -1, grasp: -1, total: 0 };
+  for (let ev = 0; ev < upTo; ++ev) {
+    const e = run.events[ev];
+    if (e.kind === 'human' && e.object !== undefined) rs.frames[e.object] = e.to;
+    else if (e.kind === 'robot' && e.primitive === 'grab') { rs.held = e.object; rs.grasp = e.grasp; }
+    else if (e.kind === 'robot' && e.primitive === 'drop') { rs.held = -1; rs.grasp = -1; rs.frames[e.object] = e.pose; }
+    else if (e.kind === 'robot' && e.path) { rs.held = e.held; rs.grasp = e.grasp; }
+    if (e.kind === 'robot' && typeof e.cost === 'number') rs.total += e.cost;
+  }
+  return rs;
+}
+// Scrubbing: the run as it was at sample j (the replay stops there; "continue" goes on).
+async function seekTick(j) {
+  if (!runState || !TICKS[runState.index]) return;
+  if (busy) {
+    stopRequested = true;
+    while (busy) await new Promise((r) => setTimeout(r, 10));
+  }
+  const T = TICKS[runState.index];
+  j = Math.max(0, Math.min(T.samples.length - 1, j));
+  const s = T.samples[j];
+  const run = RUNS.runs[runState.index];
+  clearCollision();
+  const rs = applyEvents(run, s.ev);
+  const e = run.events[s.ev];
+  if (e.path) { rs.held = e.held; rs.grasp = e.grasp; }
+  Object.assign(runState, rs, { event: s.ev - 1, resume: j, status: 'stopped', collision: null });
+  placeFrames(runState);
+  setConfig(s.q);
+  showTickAt(T, j, s.t);
+  const items = $('run-log').children;
+  for (const li of items) li.classList.remove('current');
+  if (items[s.ev]) { items[s.ev].classList.add('current'); items[s.ev].scrollIntoView({ block: 'nearest' }); }
+  document.body.dataset.run = 'stopped';
+  runStatus(`run ${run.run} at tick ${s.tick} (t ${s.t.toFixed(2)} s), event ${s.ev + 1} ${actionName(e)}: ${tickLabel(s)}`, statusClass(s.name));
+  $('run-continue').disabled = false;
+}
+function setupTickScrub() {
+  const svg = $('tick-strip');
+  const at = (ev) => {
+    const T = runState && TICKS[runState.index];
+    if (!T) return;
+    const r = svg.getBoundingClientRect();
+    const time = (Math.max(0, Math.min(r.width, ev.clientX - r.left)) / Math.max(r.width, 1)) * T.end;
+    // The sample nearest that time.
+    let best = 0;
+    T.samples.forEach((s, k) => { if (Math.abs(s.t - time) < Math.abs(T.samples[best].t - time)) best = k; });
+    seekTick(best);
+  };
+  svg.addEventListener('pointerdown', (ev) => { svg.setPointerCapture(ev.pointerId); at(ev); });
+  svg.addEventListener('pointermove', (ev) => { if (ev.buttons & 1) at(ev); });
+  $('tick-scrub').addEventListener('input', (ev) => seekTick(Number(ev.target.value)));
+}
 function materialColour(meshes) {
   return meshes.length ? `#${meshes[0].material.color.getHexString()}` : null;
 }
 function setupRunsPanel() {
   $('run-continue').onclick = () => continueRun();
   $('run-stop').onclick = () => { stopRequested = true; };
+  setupTickScrub();
   $('runs-file').onchange = async (ev) => {
     const f = ev.target.files[0];
     if (!f) return;
@@ -898,6 +1200,7 @@ function frame(now) {
   const dt = Math.min((now - last) / 1000, 0.1);
   last = now;
   stepAnimation(dt);
+  stepTicks(dt);
   resize();
   controls.update();
   renderer.render(scene, camera);
@@ -950,6 +1253,10 @@ window.rscView = {
     replay: replayRun,
     resume: continueRun,
     state() { return runState && { ...runState, frames: undefined }; },
+    /// Tick mode: the samples of recorded run i as the page read them (null: none), and
+    /// seek(j): the run at sample j, as scrubbing the strip does.
+    ticks(i) { return TICKS[i] ? TICKS[i].samples.map((s) => ({ ...s, q: s.q.slice() })) : null; },
+    seek: seekTick,
     red() { return redParts.slice(); },
     colour(name) {
       const i = W.objects.findIndex((o) => o.name === name);

@@ -43,7 +43,8 @@ try {
 
 const root = resolve(args.root);
 const scenes = [
-  { name: 'arch', scene: join(root, 'examples/arch.rscene') },
+  // Its runs are also simulated in tick mode (--tick-rate 100): the tick replay.
+  { name: 'arch', scene: join(root, 'examples/arch.rscene'), ticks: true },
   { name: 'line', scene: join(root, 'examples/line.rscene') },
   { name: 'five', scene: join(root, 'viewer/test/five.rscene') },
   // k = 0; the script moves b onto l3 while the robot carries a there: a real collision.
@@ -197,6 +198,7 @@ async function checkRuns(page, sc, dir, record) {
     check((await page.evaluate(() => window.rscView.runs.red())).length === 0, 'nothing is drawn red');
   }
   if (sc.ball) await checkBallRun(page, sc, dir, record);
+  if (sc.ticks) await checkTickRun(page, sc, dir, record);
   if (sc.clean && colliding >= 0) {
     // A hand-edited record whose collision names an object the scene lacks: the replay ends
     // with the reason, and the page is not left busy.
@@ -224,6 +226,120 @@ async function checkRuns(page, sc, dir, record) {
     check(await page.$eval('body', (b) => b.dataset.runsLoaded) === 'error' &&
       (await page.$eval('#runs-summary', (e) => e.textContent)).includes('not of this page'), 'a record of another scene is refused');
   }
+}
+
+// Loads a run record through the page's file input; returns what the page says of it.
+async function loadRecord(page, file) {
+  await page.evaluate(() => { delete document.body.dataset.runsLoaded; });
+  await (await page.$('#runs-file')).uploadFile(file);
+  await page.waitForFunction(() => document.body.dataset.runsLoaded !== undefined, { timeout: 10000 });
+  return { loaded: await page.$eval('body', (b) => b.dataset.runsLoaded), summary: await page.$eval('#runs-summary', (e) => e.textContent) };
+}
+const tickState = (page) => page.evaluate(() => {
+  const b = document.body.dataset;
+  return { run: b.tickRun, tick: b.tick, index: b.tickIndex, status: b.tickStatus, event: b.tickEvent,
+    shown: document.getElementById('tick-status').textContent, time: document.getElementById('tick-time').textContent,
+    panel: !document.getElementById('tick-panel').hidden, config: window.rscView.tcp().config };
+});
+
+// Tick mode (`rsc simulate --tick-rate`, docs/viewer.md "Tick replay"): the table simulated
+// at 100 Hz with observation noise. The page reads every robot event's samples, replays the
+// run through them (the arm ends at the last sample's joints), draws the status strip, and
+// scrubbing it (a click on the strip, the slider) shows the sample's tick, status and joints;
+// "continue" plays on from there. A record with a malformed `ticks` says so in the summary
+// and replays its steps; the step-mode record still replays without the tick panel.
+async function checkTickRun(page, sc, dir, stepRecord) {
+  const tdir = join(dir, 'ticks');
+  run(args.rsc, ['simulate', join(dir, `${sc.name}.rstrat`), '--scene', sc.scene, '--tick-rate', '100', '--noise-mm', '5',
+    '--runs', '2', '--seed', '1', '--record', '2', '-o', tdir, '-q'], [0, 7]);
+  const file = join(tdir, `${sc.name}.runs.json`);
+  const rec = JSON.parse(readFileSync(file, 'utf8'));
+  const r0 = rec.runs[0];
+  const samples = [];
+  r0.events.forEach((e, ev) => (e.ticks || []).forEach((s) => samples.push({ ev, tick: s[0], t: s[1], status: rec.tick.statuses[s[2]], progress: s[3], q: s[4] })));
+  const { loaded, summary } = await loadRecord(page, file);
+  check(loaded === `${sc.name}.runs.json` && summary.includes('tick mode at 100 Hz'), `a tick-mode record loads: "${summary}"`);
+  check(samples.length > 0 && JSON.stringify(await page.evaluate(() => window.rscView.runs.ticks(0).map((s) => [s.ev, s.tick, s.t, s.name, s.q])))
+    === JSON.stringify(samples.map((s) => [s.ev, s.tick, s.t, s.status, s.q])), `the page reads run ${r0.run}'s ${samples.length} tick samples as recorded`);
+  await page.evaluate(() => window.rscView.setSpeed(0));
+  await page.click('#runs button[data-run="0"]');
+  const st = await waitRun(page);
+  const last = samples[samples.length - 1];
+  const ts = await tickState(page);
+  check(['done', 'collision'].includes(st.status) && ts.run === '1' && ts.panel, `run ${r0.run} replays through its ticks (${st.status}), the tick panel shown`);
+  if (st.status === 'done') {
+    check(dist(ts.config, last.q) < 1e-9 && ts.tick === String(last.tick) && ts.status === last.status,
+      `the replay ends at the last sample: tick ${ts.tick}, ${ts.status}, the arm at its joints`);
+    const sum = r0.events.reduce((a, e) => a + (e.kind === 'robot' && e.cost ? e.cost : 0), 0);
+    check(close(st.total, sum), `the replay's cost ${fmt(st.total)} is the sum over its robot events ${fmt(sum)} (the run's ${fmt(r0.cost)})`);
+  }
+  const strip = await page.$eval('#tick-strip', (s) => ({ samples: s.querySelectorAll('rect.sample').length, marks: s.querySelectorAll('rect.mark').length, events: s.querySelectorAll('rect.event').length }));
+  const robotEvents = new Set(samples.map((s) => s.ev)).size;
+  check(strip.samples === samples.length && strip.events === robotEvents && strip.marks === samples.filter((s) => s.status !== 'executing').length,
+    `the status strip has one band per sample (${strip.samples}), ${strip.events} robot events, ${strip.marks} decision marks`);
+  // Scrub: click the strip where a sample lies (one far enough from its neighbours in time).
+  const box = await (await page.$('#tick-strip')).boundingBox();
+  const end = last.t;
+  const px = end / box.width;  // seconds per pixel
+  const mid = Math.floor(samples.length / 2);
+  let j = -1;
+  for (let d = 0; d < samples.length && j < 0; ++d) {
+    for (const k of [mid + d, mid - d]) {
+      if (k > 0 && k + 1 < samples.length && samples[k].t - samples[k - 1].t > 2 * px && samples[k + 1].t - samples[k].t > 2 * px) { j = k; break; }
+    }
+  }
+  if (j >= 0) {
+    const s = samples[j];
+    await page.mouse.click(box.x + (s.t / end) * box.width, box.y + box.height / 2);
+    await page.waitForFunction((k) => document.body.dataset.tickIndex === String(k), { timeout: 5000 }, j).catch(() => {});
+    const at = await tickState(page);
+    const label = s.status === 'executing' ? `executing ${Math.round(s.progress * 100)}%` : s.status;
+    check(at.index === String(j) && at.tick === String(s.tick) && at.status === s.status && at.shown === label && at.time.includes(`tick ${s.tick}`) && dist(at.config, s.q) < 1e-9,
+      `clicking the strip at t ${s.t} s shows sample ${j + 1}: tick ${at.tick}, "${at.shown}", the arm at its joints ("${at.time}")`);
+  } else {
+    check(false, 'a sample to click on the strip');
+  }
+  if (args.screenshots) {  // the arm mid-motion at the clicked sample
+    mkdirSync(args.screenshots, { recursive: true });
+    await new Promise((r) => setTimeout(r, 500));
+    const shot = join(args.screenshots, 'viewer-ticks.png');
+    await page.screenshot({ path: shot });
+    console.log(`  screenshot ${shot}`);
+  }
+  // The slider to a decision (the first sample that is not executing past the start).
+  const k = Math.max(1, samples.findIndex((s, i) => i > 0 && s.status !== 'executing'));
+  await page.$eval('#tick-scrub', (el, v) => { el.value = String(v); el.dispatchEvent(new Event('input')); }, k);
+  await page.waitForFunction((v) => document.body.dataset.tickIndex === String(v), { timeout: 5000 }, k).catch(() => {});
+  const atK = await tickState(page);
+  const runText = await page.$eval('#run-status', (e) => e.textContent);
+  check(atK.tick === String(samples[k].tick) && atK.status === samples[k].status && runText.includes(`tick ${samples[k].tick}`) && dist(atK.config, samples[k].q) < 1e-9,
+    `the slider to sample ${k + 1} shows tick ${atK.tick}, status ${atK.status}: "${runText}"`);
+  // "continue" plays on from the scrubbed sample to where the full replay ended.
+  await page.click('#run-continue');
+  const st2 = await waitRun(page);
+  check(st2.status === st.status && close(st2.total, st.total), `"continue" from there replays to the same end (${st2.status}, cost ${fmt(st2.total)})`);
+  // A malformed `ticks` array: the summary says where, the run replays its steps.
+  const bad = JSON.parse(JSON.stringify(rec));
+  const be = bad.runs[0].events.findIndex((e) => e.ticks && e.ticks.length > 1);
+  bad.runs[0].events[be].ticks[1] = [1, 'soon'];
+  const badFile = join(tdir, 'malformed-ticks.runs.json');
+  writeFileSync(badFile, JSON.stringify(bad));
+  const m = await loadRecord(page, badFile);
+  check(m.loaded === 'malformed-ticks.runs.json' && m.summary.includes(`malformed tick samples`) && m.summary.includes(`run ${r0.run}, event ${be + 1}`) &&
+    m.summary.includes('sample 2: not [tick, t, status, progress, q]') && await page.$eval('#error', (e) => e.hidden), `a malformed ticks array is named in the summary: "${m.summary}"`);
+  await page.click('#runs button[data-run="0"]');
+  const st3 = await waitRun(page);
+  check(['done', 'collision'].includes(st3.status) && (await tickState(page)).run === '0', `that run replays its steps without the tick panel (${st3.status})`);
+  // The step-mode record again: no tick panel, the replay as before.
+  const stepFile = join(dir, 'sim', `${sc.name}.runs.json`);
+  const sr = await loadRecord(page, stepFile);
+  check(sr.loaded === `${sc.name}.runs.json` && !sr.summary.includes('tick'), 'the step-mode record loads again');
+  const sRun = stepRecord.runs.findIndex((r) => !r.violation);
+  await page.click(`#runs button[data-run="${sRun}"]`);
+  const st4 = await waitRun(page);
+  const ts4 = await tickState(page);
+  check(st4.status === 'done' && close(st4.total, stepRecord.runs[sRun].cost) && ts4.run === '0' && !ts4.panel,
+    `step-mode run ${stepRecord.runs[sRun].run} still replays to its recorded cost ${fmt(st4.total)}, no tick panel`);
 }
 
 // The table of `sc` simulated in its world plus a ball on the TCP's way, halfway along the
