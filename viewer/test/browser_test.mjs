@@ -13,6 +13,9 @@
 //     them; for hop (a scripted human moving b into the held block's way) the replay stops
 //     at the recorded collision with the arm at the recorded configuration and the colliding
 //     part drawn red, and a clean record loaded through the file input replays to the end.
+//   * tick-mode records (`rsc simulate --tick-rate`, arch): the replay goes through the recorded
+//     cycles, the status strip is drawn, scrubbing shows a sample's tick, status and joints; a
+//     malformed `ticks` is named in the runs summary; the step-mode record still replays.
 // Usage: node browser_test.mjs --rsc RSC --root SRC --work DIR [--screenshots DIR] [--only NAME]
 // Exits 77 (skipped) only when chromium or puppeteer-core is absent.
 import { execFileSync } from 'node:child_process';
