@@ -794,6 +794,7 @@ async function replayRun(i) {
 // replay with its reason instead of leaving the page busy.
 async function continueRun() {
   if (busy || !runState) return;
+  stopRequested = false;
   try {
     await continueRunSteps();
   } catch (e) {

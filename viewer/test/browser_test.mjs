@@ -276,6 +276,21 @@ async function checkTickRun(page, sc, dir, stepRecord) {
     const sum = r0.events.reduce((a, e) => a + (e.kind === 'robot' && e.cost ? e.cost : 0), 0);
     check(close(st.total, sum), `the replay's cost ${fmt(st.total)} is the sum over its robot events ${fmt(sum)} (the run's ${fmt(r0.cost)})`);
   }
+  // Animated (1× is real time): stop mid-run, then "continue" instantly to the same end.
+  await page.evaluate(() => window.rscView.setSpeed(1));
+  await page.click('#runs button[data-run="0"]');
+  await page.waitForFunction(() => Number(document.body.dataset.tickT) > 0.3, { timeout: 20000 });
+  await page.click('#run-stop');
+  const stS = await waitRun(page);
+  const tsS = await tickState(page);
+  const tS = Number(await page.$eval('body', (b) => b.dataset.tickT));
+  check(stS.status === 'stopped' && tS > 0.3 && tS < last.t && tsS.time.includes(`t ${tS.toFixed(2)} s`),
+    `the animated tick replay stops mid-run at t ${tS.toFixed(2)} s ("${tsS.time}", ${tsS.shown})`);
+  await page.evaluate(() => window.rscView.setSpeed(0));
+  await page.click('#run-continue');
+  const stC = await waitRun(page);
+  check(stC.status === st.status && close(stC.total, st.total) && dist((await tickState(page)).config, st.status === 'done' ? last.q : ts.config) < 1e-9,
+    `"continue" after the stop ends where the instant replay did (${stC.status}, cost ${fmt(stC.total)})`);
   const strip = await page.$eval('#tick-strip', (s) => ({ samples: s.querySelectorAll('rect.sample').length, marks: s.querySelectorAll('rect.mark').length, events: s.querySelectorAll('rect.event').length }));
   const robotEvents = new Set(samples.map((s) => s.ev)).size;
   check(strip.samples === samples.length && strip.events === robotEvents && strip.marks === samples.filter((s) => s.status !== 'executing').length,
