@@ -295,7 +295,9 @@ async function checkTickRun(page, sc, dir, stepRecord) {
   const robotEvents = new Set(samples.map((s) => s.ev)).size;
   check(strip.samples === samples.length && strip.events === robotEvents && strip.marks === samples.filter((s) => s.status !== 'executing').length,
     `the status strip has one band per sample (${strip.samples}), ${strip.events} robot events, ${strip.marks} decision marks`);
-  // Scrub: click the strip where a sample lies (one far enough from its neighbours in time).
+  // Scrub: click the strip where a sample lies, preferably one far enough from its neighbours
+  // in time to be hit exactly; where the samples are denser than the pixels (many decisions),
+  // the page takes the sample nearest the clicked time, which must lie within a pixel of it.
   const box = await (await page.$('#tick-strip')).boundingBox();
   const end = last.t;
   const px = end / box.width;  // seconds per pixel
@@ -306,16 +308,19 @@ async function checkTickRun(page, sc, dir, stepRecord) {
       if (k > 0 && k + 1 < samples.length && samples[k].t - samples[k - 1].t > 2 * px && samples[k + 1].t - samples[k].t > 2 * px) { j = k; break; }
     }
   }
-  if (j >= 0) {
+  if (j < 0) j = mid;
+  {
     const s = samples[j];
+    const before = (await tickState(page)).index;
     await page.mouse.click(box.x + (s.t / end) * box.width, box.y + box.height / 2);
-    await page.waitForFunction((k) => document.body.dataset.tickIndex === String(k), { timeout: 5000 }, j).catch(() => {});
+    await page.waitForFunction((b) => document.body.dataset.tickIndex !== b, { timeout: 5000 }, before).catch(() => {});
     const at = await tickState(page);
-    const label = s.status === 'executing' ? `executing ${Math.round(s.progress * 100)}%` : s.status;
-    check(at.index === String(j) && at.tick === String(s.tick) && at.status === s.status && at.shown === label && at.time.includes(`tick ${s.tick}`) && dist(at.config, s.q) < 1e-9,
-      `clicking the strip at t ${s.t} s shows sample ${j + 1}: tick ${at.tick}, "${at.shown}", the arm at its joints ("${at.time}")`);
-  } else {
-    check(false, 'a sample to click on the strip');
+    const c = Number(at.index);
+    const got = samples[c];
+    const label = got && (got.status === 'executing' ? `executing ${Math.round(got.progress * 100)}%` : got.status);
+    check(got !== undefined && Math.abs(got.t - s.t) <= 1.5 * px && at.tick === String(got.tick) && at.status === got.status &&
+          at.shown === label && at.time.includes(`tick ${got.tick}`) && dist(at.config, got.q) < 1e-9,
+      `clicking the strip at t ${s.t} s shows sample ${c + 1} (t ${got && got.t} s, within a pixel): tick ${at.tick}, "${at.shown}", the arm at its joints ("${at.time}")`);
   }
   if (args.screenshots) {  // the arm mid-motion at the clicked sample
     mkdirSync(args.screenshots, { recursive: true });
