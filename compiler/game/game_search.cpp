@@ -34,6 +34,8 @@ using namespace game_detail;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Bytes a game node costs the exhaustive solver (GameOptions::max_game_nodes).
+constexpr std::uint64_t kBytesPerNode = 33;
 
 // An admissible lower bound on the robot's cost from (state, q) to an accepting DFA state,
 // with no human move (docs/game.md "Solvers"). Every accepting run ends on a letter that
@@ -484,6 +486,16 @@ class GameSearch {
   CostTable costs_;
   std::uint32_t pair_of(StateId s, std::uint32_t q);
   void grow_table();
+  /// Bytes of the search's arrays (by capacity) and of what solving its pairs adds: per pair
+  /// the values and choices of every h and a layer's working node, per robot edge its
+  /// reverse.
+  [[nodiscard]] std::uint64_t footprint() const {
+    const std::uint64_t n = ks_.capacity();
+    const auto k1 = static_cast<std::uint64_t>(k_ + 1);
+    return n * (sizeof(StateId) + 4 + 8 + 2 + 8 + 2) + lb_h_.capacity() * 4 + k1 * n * 9 + table_.capacity() * 8 +
+           robot_.capacity() * sizeof(RobotArc) + human_.capacity() * 4 + n * (18 * k1 + sizeof(LayerNode) + 8) +
+           robot_.size() * sizeof(RevEdge);
+  }
   /// The pairs of `keys_` (canonical state, q), in order, into `succ_`: the lookups of one
   /// expansion, their table slots and keys prefetched first (the table and the key arrays are
   /// far larger than the caches, and the lookups were half of the search's time).
@@ -729,14 +741,17 @@ bool GameSearch::run(double bound, GameSolution& sol, Diagnostics& diags, bool a
     kept_[h][x] = 1;
     ++kept_nodes;
     ++expanded;
-    // The limit bounds memory: the pairs generated (kept or only seen as successors, each
-    // with its arrays for every h) count like the exhaustive solver's nodes.
-    const std::uint64_t generated = static_cast<std::uint64_t>(ks_.size()) * static_cast<std::uint64_t>(k_ + 1) * per_node;
-    if (kept_nodes * per_node > opts_.max_game_nodes || generated > opts_.max_game_nodes) {
+    // The limit bounds memory. The exhaustive solver needs about kBytesPerNode a node; the
+    // search's arrays (every pair generated, kept or only seen as a successor, with its
+    // values for every h, its edges, and what solving them takes) may use as much.
+    const std::uint64_t budget_bytes = opts_.max_game_nodes * kBytesPerNode;
+    if (kept_nodes * per_node > opts_.max_game_nodes || ((expanded & 1023u) == 0 && footprint() > budget_bytes)) {
       diags.limit_error({}, "game: the on-the-fly search exceeds the limit of " + std::to_string(opts_.max_game_nodes) +
-                                " game nodes (" + std::to_string(ks_.size()) + " (state, q) pairs generated x " +
-                                std::to_string(k_ + 1) + " human budgets x 2 turns; " + std::to_string(kept_nodes) +
-                                " (state, q, h) nodes kept) at bound B = " + format_value(bound),
+                                " game nodes (" + std::to_string(kept_nodes) + " (state, q, h) nodes kept, " +
+                                std::to_string(ks_.size()) + " (state, q) pairs generated, " +
+                                std::to_string(footprint() >> 20) + " MiB of arrays against the " +
+                                std::to_string(budget_bytes >> 20) + " MiB the limit stands for at " +
+                                std::to_string(kBytesPerNode) + " B a node) at bound B = " + format_value(bound),
                         "reduce the number of objects or locations, the human budget k or the budget E, or raise the node "
                         "limit (GameOptions::max_game_nodes, `rsc compile --max-states`)");
       return false;
@@ -813,10 +828,7 @@ bool GameSearch::run(double bound, GameSolution& sol, Diagnostics& diags, bool a
   std::vector<StateId> states(ks_);
   std::sort(states.begin(), states.end());
   st.states = static_cast<std::uint64_t>(std::unique(states.begin(), states.end()) - states.begin());
-  const std::uint64_t n = ks_.size();
-  const std::uint64_t b = n * (sizeof(StateId) + 4 + 8 + 2 + 8 + 2 + 4 * (k_ + 1) + 9 * (k_ + 1) + 18 * (k_ + 1)) +
-                          table_.size() * 8 + robot_.size() * sizeof(RobotArc) * 2 + human_.size() * 4;
-  bytes = std::max(bytes, b);
+  bytes = std::max(bytes, footprint());
   start_ = x0;
   return true;
 }
