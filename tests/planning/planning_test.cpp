@@ -392,6 +392,38 @@ TEST_F(PlanningTest, Deterministic) {
   EXPECT_EQ(other->roadmaps_built(), 1u) << "one roadmap (free hand), built on first use";
 }
 
+// Perception noise can report an object resting in Else a few millimetres below the table.
+// The planner plans it as resting on its support (PlannerOptions::support_snap): the
+// pre-grasp is the one at the true resting pose. Without the snap the held object's lift
+// sweeps through the table and the grasp is called infeasible.
+TEST_F(PlanningTest, AnObjectSeenBelowItsSupportIsPlannedResting) {
+  const int black = object("black");
+  rt::Executive ex(table_);
+  rt::ContinuousObs o = start();
+  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  std::optional<rt::Decision> d = drive(ex, o);
+  ASSERT_TRUE(d);
+  ASSERT_EQ(static_cast<int>(d->plan.object), black) << d->name;
+  const rt::ObjPose resting = o.objects[static_cast<std::size_t>(black)];
+  rt::ContinuousObs low = o;
+  low.objects[static_cast<std::size_t>(black)].xyz[2] -= 0.005;
+  const PlanResult r = planner_->plan(*d, low);
+  ASSERT_TRUE(r.ok()) << planning::to_string(r.status) << ": " << r.reason;
+  check_pregrasp(r, resting, static_cast<int>(d->plan.grasp));
+  std::string diag;
+  planning::PlannerOptions off;
+  off.support_snap = 0;
+  std::unique_ptr<Planner> literal = Planner::load(kArch, table_, &diag, off);
+  ASSERT_TRUE(literal) << diag;
+  EXPECT_TRUE(literal->plan(*d, o).ok()) << "resting exactly: no snap needed";
+  const PlanResult r0 = literal->plan(*d, low);
+  EXPECT_EQ(r0.status, PlanStatus::ApproachCollides) << r0.reason;
+  // Farther below than the snap (2 cm: not noise) the pose is taken as seen.
+  rt::ContinuousObs sunk = o;
+  sunk.objects[static_cast<std::size_t>(black)].xyz[2] -= 0.02;
+  EXPECT_FALSE(planner_->plan(*d, sunk).ok());
+}
+
 TEST_F(PlanningTest, InfeasibleTargetsSayWhy) {
   const int black = object("black"), w1 = object("w1");
   rt::Executive ex(table_);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -173,6 +174,19 @@ struct Planner::Impl {
         return false;
       }
       out.frame.push_back(iso(p.xyz, p.quat));
+      // Resting on its support (PlannerOptions::support_snap).
+      Eigen::Isometry3d& f = out.frame.back();
+      double best = std::numeric_limits<double>::infinity(), z0 = 0;
+      for (std::uint32_t q = 0; q < world->num_positions(); ++q) {
+        const Eigen::Vector3d c = world->position_pose(q).translation();
+        const double d = std::hypot(c.x() - f.translation().x(), c.y() - f.translation().y());
+        if (d < best) {
+          best = d;
+          z0 = c.z();
+        }
+      }
+      if (std::isfinite(best) && f.translation().z() < z0 && z0 - f.translation().z() <= opt.support_snap)
+        f.translation().z() = z0;
     }
     return true;
   }

@@ -52,6 +52,12 @@ struct PlannerOptions {
   /// since the decision; observe and decide again (status BadRequest).
   double stale_distance = 0.02;
   double stale_angle = 0.2;
+  /// An object observed below the surface it stands over by at most this much (m) is planned
+  /// as resting on it: its frame (the bottom centre) is raised to the height of the nearest
+  /// position's frame (a location's or an Else sample's, by horizontal distance). Perception
+  /// noise then cannot sink an object into its support and make its grasp's lift collide
+  /// with it; an object cannot physically be lower. 0 turns it off.
+  double support_snap = 0.01;
 };
 
 /// The outcome of one planning request.
