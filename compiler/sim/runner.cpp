@@ -104,6 +104,25 @@ bool Runner::follow(const std::vector<std::vector<double>>& path, const std::str
   return true;
 }
 
+
+bool Runner::unplannable(const rt::Decision& d) {
+  if (!planner_) {
+    issue(SimIssue::PlanFailed, d.name + ": " + d.reason + "; the planning library refused the table");
+    return true;
+  }
+  // A request the world does not explain means the table lacks a witness: a Target with the
+  // table's own target configuration (no witness of the row ends there), or a Connect from
+  // joints exactly at a configuration of the table (none starts there).
+  bool at_table_config = max_norm(w_.q, t_.home) <= kExact;
+  for (const rt::GraspConfig& c : t_.grasp_configs) at_table_config = at_table_config || max_norm(w_.q, c.q) <= kExact;
+  if ((d.plan.kind == rt::PlanKind::Target && !d.plan.target.empty()) ||
+      (d.plan.kind == rt::PlanKind::Connect && at_table_config)) {
+    issue(SimIssue::NoWitness, d.name + ": the table has no witness motion for it (executive: " + d.reason + ")");
+    return true;
+  }
+  return false;
+}
+
 bool Runner::execute(const rt::Decision& d) {
   const rt::Action& a = d.action;
   const int i = static_cast<int>(a.object);
@@ -115,20 +134,7 @@ bool Runner::execute(const rt::Decision& d) {
       // ends, docs/runtime.md "Motions"); NeedsPlanning asks the planning library for
       // exactly what `d.plan` says (rsc/planning.hpp) and follows its path.
       if (d.status == rt::DecisionStatus::NeedsPlanning) {
-        if (!planner_) {
-          issue(SimIssue::PlanFailed, d.name + ": " + d.reason + "; the planning library refused the table");
-          return false;
-        }
-        // A request the world does not explain means the table lacks a witness: a Target
-        // with the table's own target configuration (no witness of the row ends there), or a
-        // Connect from joints exactly at a configuration of the table (none starts there).
-        bool at_table_config = max_norm(w_.q, t_.home) <= kExact;
-        for (const rt::GraspConfig& c : t_.grasp_configs) at_table_config = at_table_config || max_norm(w_.q, c.q) <= kExact;
-        if ((d.plan.kind == rt::PlanKind::Target && !d.plan.target.empty()) ||
-            (d.plan.kind == rt::PlanKind::Connect && at_table_config)) {
-          issue(SimIssue::NoWitness, d.name + ": the table has no witness motion for it (executive: " + d.reason + ")");
-          return false;
-        }
+        if (unplannable(d)) return false;
         const planning::PlanResult r = planner_->plan(d, observation());
         if (!r.ok()) return plan_failed(d, r);
         // Target without a table configuration: the pre-grasp at the object's observed pose

@@ -216,6 +216,11 @@ class Runner {
   double else_answer_cost(int i, std::uint32_t p, const rt::AbstractState& to);
   // Executes the decision; false ends the run.
   bool execute(const rt::Decision& d);
+  /// A NeedsPlanning decision the world does not explain: the table lacks a witness (a
+  /// Target with the table's own target configuration, or a Connect from joints exactly at a
+  /// configuration of the table). Records the issue (NoWitness, or PlanFailed without a
+  /// planning library) and returns true when the run must stop.
+  bool unplannable(const rt::Decision& d);
   // --- tick mode (tick.cpp)
   struct TickAction {  // the action the simulated controller executes
     bool on = false;

@@ -144,17 +144,7 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
       if (d.status == S::NeedsPlanning) {
         // As the step mode (execute()): what the executive asks, planned by the library,
         // from the observation the controller has (this cycle's, noisy).
-        if (!planner_) {
-          issue(SimIssue::PlanFailed, d.name + ": " + d.reason + "; the planning library refused the table");
-          return false;
-        }
-        bool at_table_config = max_norm(w_.q, t_.home) <= kExact;
-        for (const rt::GraspConfig& c : t_.grasp_configs) at_table_config = at_table_config || max_norm(w_.q, c.q) <= kExact;
-        if ((d.plan.kind == rt::PlanKind::Target && !d.plan.target.empty()) ||
-            (d.plan.kind == rt::PlanKind::Connect && at_table_config)) {
-          issue(SimIssue::NoWitness, d.name + ": the table has no witness motion for it (executive: " + d.reason + ")");
-          return false;
-        }
+        if (unplannable(d)) return false;
         const planning::PlanResult r = planner_->plan(d, obs_);
         if (!r.ok()) return plan_failed(d, r);
         ex_.set_planned_motion(r.path);  // the executive tracks it like a witness (tube, progress)

@@ -707,25 +707,32 @@ const GraspConfig* find_config(const StrategyTable& t, std::uint32_t p, std::uin
 // location; a grab's pre-grasp of the object's observed position (its location or the Else
 // sample it stands on) when the object is within grasp_position_tolerance and
 // grasp_angle_tolerance of that place (else its pre-grasp was planned at run time: none).
+// The place an object stands at: its location, or in Else the nearest sample within whose
+// tolerance its observed pose lies (nullptr: off every sample, or in the hand); p is the
+// place's position index.
+const PlaceGeom* Executive::standing_place(std::uint32_t code, const ObjPose& pose, std::uint32_t& p) const {
+  const StrategyTable& t = *t_;
+  p = code;
+  if (code < L_) return &t.location_geom[code];
+  if (code != L_) return nullptr;
+  const PlaceGeom* place = nullptr;
+  double bd = kInf;
+  for (std::uint32_t s = 0; s < t.else_samples.size(); ++s) {
+    const double di = dist3(pose.xyz, t.else_samples[s].xyz);
+    if (di <= t.else_samples[s].tolerance && di < bd) bd = di, p = L_ + s, place = &t.else_samples[s];
+  }
+  return place;
+}
+
 const GraspConfig* Executive::gripper_config(const Action& a) const {
   const StrategyTable& t = *t_;
   if (joints_.empty() || t.dof == 0) return nullptr;
   if (a.kind == ActionKind::Drop) return a.location < L_ ? find_config(t, a.location, a.grasp, a.object) : nullptr;
   if (a.kind != ActionKind::Grab || a.object >= n_ || a.object >= poses_.size() || a.object >= cur_.loc.size())
     return nullptr;
-  const std::uint32_t code = cur_.loc[a.object];
   const ObjPose& pose = poses_[a.object];
-  std::uint32_t p = code;
-  const PlaceGeom* place = nullptr;
-  if (code < L_) {
-    place = &t.location_geom[code];
-  } else if (code == L_) {
-    double bd = kInf;
-    for (std::uint32_t s = 0; s < t.else_samples.size(); ++s) {
-      const double di = dist3(pose.xyz, t.else_samples[s].xyz);
-      if (di <= t.else_samples[s].tolerance && di < bd) bd = di, p = L_ + s, place = &t.else_samples[s];
-    }
-  }
+  std::uint32_t p = 0;
+  const PlaceGeom* place = standing_place(cur_.loc[a.object], pose, p);
   if (!place || dist3(place->xyz, pose.xyz) > opt_.grasp_position_tolerance ||
       rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)
     return nullptr;
@@ -762,20 +769,10 @@ void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
   switch (a.kind) {
     case ActionKind::Transit: {
       if (a.object >= poses_.size()) break;  // poses unknown (after action_done): any witness to the row's target
-      const std::uint32_t code = cur_.loc[a.object];
       const ObjPose& pose = poses_[a.object];
-      std::uint32_t p = code;
-      const PlaceGeom* place = nullptr;
-      if (code < L_) {
-        place = &t.location_geom[code];
-      } else {  // ELSE: the Else sample it stands on
-        double bd = kInf;
-        for (std::uint32_t s = 0; s < t.else_samples.size(); ++s) {
-          const double di = dist3(pose.xyz, t.else_samples[s].xyz);
-          if (di <= t.else_samples[s].tolerance && di < bd) bd = di, p = L_ + s, place = &t.else_samples[s];
-        }
-        if (!place) return need_target(" is at an Else pose that is no sample: plan a transit to its pre-grasp there");
-      }
+      std::uint32_t p = 0;
+      const PlaceGeom* place = standing_place(cur_.loc[a.object], pose, p);
+      if (!place) return need_target(" is at an Else pose that is no sample: plan a transit to its pre-grasp there");
       if (dist3(place->xyz, pose.xyz) > opt_.grasp_position_tolerance)
         return need_target(" is off its place's position by more than grasp_position_tolerance: plan a transit to its pre-grasp at its pose");
       if (rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)

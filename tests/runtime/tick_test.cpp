@@ -332,7 +332,7 @@ TEST(Tick, AGrabOrDropDecidedMidMotionFirstBringsTheArmToItsPreGrasp) {
         for (double at : {0.25, 0.5, 0.75}) {
         tick::Cell c(t);
         Executive ex(t);
-        Controller ctl{c, ex};
+        Controller ctl{c, ex, {}, false};
         int motions = 0;
         double time = 0;
         bool moved = false;
@@ -386,7 +386,7 @@ TEST(Tick, AGrabDecidedAwayFromItsPreGraspFirstBringsTheArmThere) {
   for (bool report : {true, false}) {
     tick::Cell c(t);
     Executive ex(t);
-    Controller ctl{c, ex};
+    Controller ctl{c, ex, {}, false};
     c.q = {0.4, 0.5};  // far from every configuration
     const Decision d = ex.tick(c.obs(), Ee::at(0, 0), 0.0);
     ASSERT_EQ(d.action, Action::grab(0, 0)) << d.name << ": " << d.reason;
@@ -476,7 +476,9 @@ double planned_detour(bool report, bool stop_halfway, std::map<DecisionStatus, i
   // A long way round (16 rad), never near a configuration of the table.
   std::vector<std::vector<double>> path{c.q, {0.3, -2.5}, {2.5, -2.5}, {2.5, 2.5}, {-0.5, 2.5}, {-0.5, 0.0}};
   path.insert(path.end(), d.motion.begin(), d.motion.end());
-  if (report) EXPECT_TRUE(ex.set_planned_motion(path));
+  if (report) {
+    EXPECT_TRUE(ex.set_planned_motion(path));
+  }
   c.act = d.action;
   c.path = path;
   c.seg = 0;
@@ -494,7 +496,9 @@ double planned_detour(bool report, bool stop_halfway, std::map<DecisionStatus, i
     }
     if (e.confirmed || e.status == DecisionStatus::Stalled || e.status == DecisionStatus::Diverged) {
       if (why) *why = e.reason;
-      if (e.confirmed) EXPECT_EQ(e.action.kind, ActionKind::Grab);
+      if (e.confirmed) {
+        EXPECT_EQ(e.action.kind, ActionKind::Grab);
+      }
       return e.confirmed ? time : -time;
     }
   }

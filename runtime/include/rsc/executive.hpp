@@ -373,6 +373,10 @@ class Executive {
   /// The pre-grasp (grab) / pre-place (drop) configuration of the table the action needs
   /// where the object is observed, or nullptr (e.g. a pre-grasp planned at run time).
   [[nodiscard]] const GraspConfig* gripper_config(const Action& a) const;
+  /// The place an object with loc code `code` stands at where observed at `pose` (its
+  /// location, or the Else sample it is within the tolerance of), its position index in p;
+  /// nullptr off every sample or in the hand.
+  [[nodiscard]] const PlaceGeom* standing_place(std::uint32_t code, const ObjPose& pose, std::uint32_t& p) const;
   void set_reason_not_guaranteed(Decision& d, long h_left) const;
 
   std::shared_ptr<const StrategyTable> t_;
