@@ -1228,13 +1228,18 @@ bool Executive::set_planned_motion(const double* waypoints, std::size_t n, std::
     if (!std::isfinite(waypoints[k])) return false;
   if (planned_.size() < n) planned_.resize(n);  // beyond kPlannedReserve: allocates (once)
   for (std::size_t k = 0; k < n; ++k) planned_[k].assign(waypoints + k * dof, waypoints + (k + 1) * dof);
+  track_planned(n);
+  return true;
+}
+
+// The first n entries of planned_ are the reported path: track it from its start.
+void Executive::track_planned(std::size_t n) {
   planned_n_ = n;
   active_.reported = true;
   active_.segment = 0;
   active_.best_progress = 0;
   active_.t_progress = std::max(active_.t_progress, last_t_);
   measure(tracked_motion());
-  return true;
 }
 
 bool Executive::set_planned_motion(std::span<const std::vector<double>> path) {
@@ -1243,12 +1248,7 @@ bool Executive::set_planned_motion(std::span<const std::vector<double>> path) {
     if (w.size() != t_->dof || !all_finite(w)) return false;
   if (planned_.size() < path.size()) planned_.resize(path.size());
   for (std::size_t k = 0; k < path.size(); ++k) planned_[k].assign(path[k].begin(), path[k].end());
-  planned_n_ = path.size();
-  active_.reported = true;
-  active_.segment = 0;
-  active_.best_progress = 0;
-  active_.t_progress = std::max(active_.t_progress, last_t_);
-  measure(tracked_motion());
+  track_planned(path.size());
   return true;
 }
 

@@ -850,35 +850,14 @@ async function continueRunSteps() {
         break;
       }
       if (c) {
-        setConfig(c.q);
-        runState.total += e.cost;
-        showCollision(e, c);
-        runState.status = 'collision';
-        document.body.dataset.run = 'collision';
-        busy = false;
-        $('run-continue').disabled = false;
-        render();
+        stopAtCollision(e, c);
         return;
       }
-      if (e.primitive === 'grab') {
-        runState.held = e.object;
-        runState.grasp = e.grasp;
-      } else if (e.primitive === 'drop') {
-        runState.held = -1;
-        runState.grasp = -1;
-        runState.frames[e.object] = e.pose;
-      }
+      applyPrimitive(runState, e);
       placeFrames(runState);
       runState.total += e.cost;
     } else if (e.kind === 'robot' && e.primitive) {
-      if (e.primitive === 'grab') {
-        runState.held = e.object;
-        runState.grasp = e.grasp;
-      } else {
-        runState.held = -1;
-        runState.grasp = -1;
-        runState.frames[e.object] = e.pose;
-      }
+      applyPrimitive(runState, e);
       placeFrames(runState);
       runState.total += e.cost;
       await sleep(250);
@@ -889,14 +868,7 @@ async function continueRunSteps() {
       const c = e.collision;
       if (c) {
         await animate([...e.path.slice(0, c.segment + 1), c.q]);
-        setConfig(c.q);
-        runState.total += e.cost;
-        showCollision(e, c);
-        runState.status = 'collision';
-        document.body.dataset.run = 'collision';
-        busy = false;
-        $('run-continue').disabled = false;
-        render();
+        stopAtCollision(e, c);
         return;
       }
       await animate(e.path);
@@ -1117,14 +1089,36 @@ function stepTicks(dt) {
     done();
   }
 }
+// A grab puts the object in the hand; a drop sets it down at the event's pose.
+function applyPrimitive(rs, e) {
+  if (e.primitive === 'grab') {
+    rs.held = e.object;
+    rs.grasp = e.grasp;
+  } else if (e.primitive === 'drop') {
+    rs.held = -1;
+    rs.grasp = -1;
+    rs.frames[e.object] = e.pose;
+  }
+}
+// The replay ends at a recorded collision: the arm at the colliding configuration, the
+// colliding link or held object in red.
+function stopAtCollision(e, c) {
+  setConfig(c.q);
+  runState.total += e.cost;
+  showCollision(e, c);
+  runState.status = 'collision';
+  document.body.dataset.run = 'collision';
+  busy = false;
+  $('run-continue').disabled = false;
+  render();
+}
 // The world before event `upTo` of the run (objects, held object, cost so far).
 function applyEvents(run, upTo) {
   const rs = { frames: run.start.objects.slice(), held: -1, grasp: -1, total: 0 };
   for (let ev = 0; ev < upTo; ++ev) {
     const e = run.events[ev];
     if (e.kind === 'human' && e.object !== undefined) rs.frames[e.object] = e.to;
-    else if (e.kind === 'robot' && e.primitive === 'grab') { rs.held = e.object; rs.grasp = e.grasp; }
-    else if (e.kind === 'robot' && e.primitive === 'drop') { rs.held = -1; rs.grasp = -1; rs.frames[e.object] = e.pose; }
+    else if (e.kind === 'robot' && (e.primitive === 'grab' || e.primitive === 'drop')) applyPrimitive(rs, e);
     else if (e.kind === 'robot' && e.path) { rs.held = e.held; rs.grasp = e.grasp; }
     if (e.kind === 'robot' && typeof e.cost === 'number') rs.total += e.cost;
   }

@@ -370,6 +370,7 @@ class Executive {
   /// decision's witness (not for a NeedsPlanning decision), or none.
   [[nodiscard]] std::span<const std::vector<double>> tracked_motion() const;
   void measure(std::span<const std::vector<double>> m);  ///< cum_len_ of m
+  void track_planned(std::size_t n);  ///< set_planned_motion: track planned_[0, n) from its start
   /// The pre-grasp (grab) / pre-place (drop) configuration of the table the action needs
   /// where the object is observed, or nullptr (e.g. a pre-grasp planned at run time).
   [[nodiscard]] const GraspConfig* gripper_config(const Action& a) const;
