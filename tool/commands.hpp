@@ -25,6 +25,7 @@ struct SimulateArgs {
   std::string scene;        ///< the scene of a .rstrat, for geometry and collision checking
   std::string human = "random";  ///< random | adversarial | scripted:FILE
   int runs = 100;
+  int first_run = 1;
   std::uint64_t seed = 1;
   std::string out;          ///< directory for the SVG/PNG figures (default: out/NAME/sim)
   int threads = -1;

@@ -41,6 +41,10 @@ void add_simulate_options(CLI::App& cmd, SimulateArgs& args) {
         return "use random, adversarial or scripted:FILE";
       });
   cmd.add_option("--runs", args.runs, "Number of runs")->check(CLI::Range(1, 10000000));
+  cmd.add_option("--first-run", args.first_run,
+                 "Number of the first run (default 1): with the same seed, --first-run 73 --runs 1 replays run 73 of a "
+                 "campaign alone")
+      ->check(CLI::Range(1, 10000000));
   cmd.add_option("--seed", args.seed, "Seed of the human model (run i uses a seed derived from it and i)");
   cmd.add_option("-o,--output", args.out, "Directory for the figures and the report (default out/NAME/sim)");
   cmd.add_option("-j,--threads", args.threads, "Worker threads (results do not depend on it; default 1)")
@@ -79,6 +83,7 @@ int cmd_simulate(const SimulateArgs& args) {
   SourceMap sources;
   SimOptions so;
   so.runs = args.runs;
+  so.first_run = args.first_run - 1;
   so.seed = args.seed;
   so.threads = args.threads <= 0 ? 1 : args.threads;
   so.online_milestones = args.online_milestones;

@@ -237,7 +237,7 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
     const SimRun& run = rep.runs[static_cast<std::size_t>(i)];
     const RunRecord& rec = *run.record;
     Json r;
-    r["run"] = i + 1;
+    r["run"] = opts.first_run + i + 1;
     r["violation"] = violating(run);
     r["completed"] = run.completed;
     r["guarantee_lost"] = run.guarantee_lost;

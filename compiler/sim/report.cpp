@@ -63,7 +63,10 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   r << "strategy: E_p = " << fmt(t.value) << ", E = " << fmt(t.budget) << ", k = " << t.human_moves << ", algorithm "
     << t.algorithm << ", " << t.rows.size() << " rows\n";
   r << "human: " << human_text(o, t.human_moves) << "\n";
-  r << "runs: " << n << " (seed " << o.seed << ", at most " << o.max_steps << " robot actions each)\n";
+  r << "runs: " << n;
+  if (o.first_run > 0 && n == 1) r << " (run " << o.first_run + 1 << ")";
+  else if (o.first_run > 0) r << " (runs " << o.first_run + 1 << " to " << o.first_run + n << ")";
+  r << " (seed " << o.seed << ", at most " << o.max_steps << " robot actions each)\n";
   r << "completed: " << completed << " / " << n << "\n";
   if (plain) {
     r << "cost per completed run without run-time planned motions: mean " << fmt(cmean) << ", worst " << fmt(cworst)
@@ -139,27 +142,27 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
     for (const SimIssueRecord& is : run.issues) viol = viol || is_violation(is.kind);
     if (!viol) continue;
     if (shown++ >= o.max_violations_shown) continue;
-    r << "violation in run " << (i + 1) << ":\n";
+    r << "violation in run " << (o.first_run + i + 1) << ":\n";
     for (const SimIssueRecord& is : run.issues)
       if (is_violation(is.kind)) r << "    " << to_string(is.kind) << ": " << is.detail << "\n";
     r << "    play:\n" << play_text(run);
   }
   if (shown > o.max_violations_shown)
     r << "(" << (shown - o.max_violations_shown) << " more runs with violations not shown)\n";
-  if (!rep.runs.empty()) r << "play of run 1:\n" << play_text(rep.runs.front());
+  if (!rep.runs.empty()) r << "play of run " << (o.first_run + 1) << ":\n" << play_text(rep.runs.front());
   for (SimIssue k : {SimIssue::UnreachableElse, SimIssue::PlanFailed, SimIssue::PlannedOverBound}) {
     int shown_k = 0;
     for (std::size_t i = 0; i < n && shown_k < 3; ++i)
       for (const SimIssueRecord& is : rep.runs[i].issues)
         if (is.kind == k) {
           if (shown_k++ == 0) r << to_string(k) << " (examples):\n";
-          r << "  run " << (i + 1) << ": " << is.detail << "\n";
+          r << "  run " << (o.first_run + i + 1) << ": " << is.detail << "\n";
           break;
         }
   }
   for (std::size_t i = 0; i < n; ++i)
     if (!rep.runs[i].planned.empty()) {
-      r << "first run with run-time planned motions: run " << (i + 1) << "\n";
+      r << "first run with run-time planned motions: run " << (o.first_run + i + 1) << "\n";
       for (const PlannedMotion& pm : rep.runs[i].planned)
         r << "  " << pm.action << ": " << pm.reason << ", " << pm.path.size() << " waypoints, cost " << fmt(pm.cost) << "\n";
       r << "    play:\n" << play_text(rep.runs[i]);

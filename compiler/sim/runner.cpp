@@ -176,8 +176,9 @@ bool Runner::execute(const rt::Decision& d) {
       if (p < 0) {
         // At an off-sample Else pose: the hand must be at the run-time pre-grasp of it (or at
         // the canonical pre-grasp of the Else sample it stands near, within the executive's
-        // grasp_position_tolerance), and the primitive feasible from there at the object's
-        // actual pose (another object may have been put next to it).
+        // grasp_position_tolerance plus the perception error: else_capture()), and the
+        // primitive feasible from there at the object's actual pose (another object may
+        // have been put next to it).
         const bool at_runtime = rt_target_ && rt_target_->object == i && rt_target_->grasp == static_cast<int>(a.grasp) &&
                                 same_pose(rt_target_->frame, w_.frame[a.object]) && max_norm(rt_target_->q, w_.q) <= kExact;
         bool at_sample = false;
@@ -185,7 +186,7 @@ bool Runner::execute(const rt::Decision& d) {
           const std::vector<double>* cfg = grasp_config(pp, a.grasp, a.object);
           at_sample = cfg && max_norm(*cfg, w_.q) <= kExact &&
                       (world_.position_pose(pp).translation() - w_.frame[a.object].translation()).norm() <=
-                          ex_.options().grasp_position_tolerance;
+                          else_capture();
         }
         if (!at_runtime && !at_sample) {
           issue(SimIssue::NoWitness, d.name + ": the hand is not at the pre-grasp of " + name + " at " + where(i));

@@ -106,6 +106,15 @@ class Runner {
     return world_.fk(q) * to_iso(scene_.grasps[static_cast<std::size_t>(g)].frame).inverse() *
            to_iso(scene_.objects[static_cast<std::size_t>(i)].shape_pose).inverse();
   }
+  // How far from an Else sample an object may truly stand for a grab with the sample's
+  // canonical pre-grasp to succeed: the executive's grasp_position_tolerance, which it
+  // applies to the observed pose, plus the largest perception error (tick mode's uniform
+  // noise on each coordinate: sqrt(3) times it). The gripper is modelled as capturing
+  // that offset: a controller must choose the tolerance as its gripper's capture range
+  // minus its perception error (docs/runtime.md "Else").
+  [[nodiscard]] double else_capture() const {
+    return ex_.options().grasp_position_tolerance + std::sqrt(3.0) * opts_.tick.noise;
+  }
   // Exact position of L+ an object frame stands at, or -1.
   [[nodiscard]] int position_of(const Eigen::Isometry3d& f) const {
     for (std::uint32_t p = 0; p < P_; ++p)

@@ -82,8 +82,8 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
       return std::nullopt;
     }
   }
-  if (opts.runs < 0) {
-    diags.error(where, "the number of runs must be >= 0");
+  if (opts.runs < 0 || opts.first_run < 0) {
+    diags.error(where, "the number of runs and the first run's index must be >= 0");
     return std::nullopt;
   }
   if (const TickOptions& to = opts.tick; to.rate != 0) {
@@ -104,7 +104,7 @@ std::optional<SimReport> simulate(const Scene& scene, const World& world,
     sim::Runner runner(scene, world, table, solution, opts);
     for (int i = w; i < opts.runs; i += threads) {
       SimRun& run = rep.runs[static_cast<std::size_t>(i)];
-      run = runner.run(i, i == 0);
+      run = runner.run(opts.first_run + i, i == 0);
       if (!may_be_recorded(run, i)) run.record.reset();
     }
   };

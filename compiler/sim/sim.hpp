@@ -98,6 +98,9 @@ struct TickOptions {
 struct SimOptions {
   HumanModel human;
   int runs = 100;
+  /// Index of the first run (0-based; `--first-run N` is N - 1): run i plays as run
+  /// first_run + i of a longer campaign with the same seed, to reproduce one run alone.
+  int first_run = 0;
   std::uint64_t seed = 1;
   int max_steps = 200;          ///< robot actions per run at most
   int threads = 1;              ///< worker threads (results do not depend on it)

@@ -155,10 +155,12 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
         note_planned(r, d.name, reason, runtime_target ? i : -1, runtime_target ? static_cast<int>(a.grasp) : -1);
         ta_.planned = reason;
         path = r.path;
+        // The run-time pre-grasp is kept while its object stays where it was planned for
+        // (a human move of it clears it): a motion elsewhere can be replaced before its end
+        // is confirmed, and the executive, for which the hand still hovers over the object,
+        // then decides the grab with a Connect back to that pre-grasp.
         if (runtime_target) rt_target_ = RuntimeTarget{i, static_cast<int>(a.grasp), w_.frame[a.object], r.target};
-        else rt_target_.reset();
       } else {
-        rt_target_.reset();
         if (d.motion.empty()) {
           // A motion to where the arm already is (within joint_tolerance; e.g. HOVER over an
           // object a human put back under the hand, which the executive still counts): the
@@ -219,22 +221,22 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
         ++run_.tick.gripper_connects;
         connect.assign(r.path.begin(), r.path.end());
         rest_of_motion_.clear();
-        rt_target_.reset();
       }
       if (a.kind == rt::ActionKind::Drop) {
         cfg = w_.held == i ? grasp_config(a.location, a.grasp, a.object) : nullptr;
       } else if (const int p = position_of(w_.frame[a.object]); p >= 0) {
         cfg = grasp_config(static_cast<std::uint32_t>(p), a.grasp, a.object);
-      } else if (rt_target_ && rt_target_->object == i && rt_target_->grasp == static_cast<int>(a.grasp) &&
-                 same_pose(rt_target_->frame, w_.frame[a.object])) {
-        cfg = &rt_target_->q;
       } else {
+        // The run-time pre-grasp planned for the object where it stands, or the canonical
+        // pre-grasp of an Else sample it is near: the one the arm is brought to.
         const Config& from = !connect.empty() ? connect.back() : rest_of_motion_.empty() ? w_.q : rest_of_motion_.back();
+        if (rt_target_ && rt_target_->object == i && rt_target_->grasp == static_cast<int>(a.grasp) &&
+            same_pose(rt_target_->frame, w_.frame[a.object]) && max_norm(rt_target_->q, from) <= tol)
+          cfg = &rt_target_->q;
         for (std::uint32_t pp = L_; pp < P_ && !cfg; ++pp) {
           const std::vector<double>* c = grasp_config(pp, a.grasp, a.object);
           if (c && max_norm(*c, from) <= tol &&
-              (world_.position_pose(pp).translation() - w_.frame[a.object].translation()).norm() <=
-                  ex_.options().grasp_position_tolerance + std::sqrt(3.0) * opts_.tick.noise)  // it decided from a noisy pose
+              (world_.position_pose(pp).translation() - w_.frame[a.object].translation()).norm() <= else_capture())
             cfg = c;
         }
       }

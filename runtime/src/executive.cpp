@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -229,6 +228,7 @@ void Executive::init() {
   owner_d_.resize(L_);
   joints_.reserve(t_->dof);
   rest_joints_.reserve(t_->dof);
+  runtime_pre_.reserve(t_->dof);
   start_joints_.reserve(t_->dof);
   anchor_.reserve(t_->dof);
   planned_.assign(kPlannedReserve, {});
@@ -255,6 +255,9 @@ void Executive::reset() {
   pending_.reset();
   pending_motion_ = {};
   pending_pre_ = nullptr;
+  pending_pre_q_ = {};
+  runtime_pre_.clear();
+  runtime_pre_object_ = ~0u;
   planned_n_ = 0;
   joints_.clear();
   poses_.clear();
@@ -739,6 +742,18 @@ const GraspConfig* Executive::gripper_config(const Action& a) const {
   return find_config(t, p, a.grasp, a.object);
 }
 
+std::span<const double> Executive::runtime_pre_for(const Action& a) const {
+  if (a.kind != ActionKind::Grab || a.object != runtime_pre_object_ || a.grasp != runtime_pre_grasp_ ||
+      a.object >= poses_.size() || a.object >= cur_.loc.size() || cur_.loc[a.object] != L_ ||
+      runtime_pre_.size() != joints_.size())
+    return {};
+  const ObjPose& pose = poses_[a.object];
+  if (dist3(pose.xyz, runtime_pre_pose_.xyz) > opt_.grasp_position_tolerance ||
+      rotation_angle(pose.quat, runtime_pre_pose_.quat) > opt_.grasp_angle_tolerance)
+    return {};  // the object was moved since: that pre-grasp is no longer its
+  return runtime_pre_;
+}
+
 // The witness of row r for this situation (docs/runtime.md "Motions"): it must end at the
 // configuration the action's target asks for (transit: the pre-grasp of the object's
 // observed position; transfer: the pre-place of the location) and start at the joints.
@@ -748,6 +763,7 @@ void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
   d.motion = {};
   d.plan = PlanRequest{};
   pending_pre_ = nullptr;
+  pending_pre_q_ = {};
   if (joints_.empty() || t.dof == 0) {  // symbolic observations: the first witness
     if (!r.paths.empty()) {
       d.path = static_cast<int>(r.paths.front());
@@ -786,14 +802,21 @@ void Executive::choose_motion(const Row& r, const Action& a, Decision& d) {
     case ActionKind::Drop: {
       // No witness: the grab / drop is executed from its pre-grasp (pre-place). An arm that is
       // not there (a motion replaced part-way, docs/runtime.md "The tick model") is first
-      // brought there: a Connect to that configuration.
-      const GraspConfig* pre = gripper_config(a);
+      // brought there: a Connect to that configuration. For an object at an off-sample
+      // Else pose that is the pre-grasp the confirmed transit to it was planned to, if the
+      // object has stayed there; without one the caller's arm is trusted to be at it.
+      // The run-time pre-grasp comes first: near an Else sample's tolerance the noisy pose
+      // may be in it on one tick and out of it on the next, and the arm is already there.
+      const std::span<const double> runtime_q = runtime_pre_for(a);
+      const GraspConfig* pre = runtime_q.empty() ? gripper_config(a) : nullptr;
       pending_pre_ = pre;
-      if (!pre) return;
-      const double gap = jdist(joints_, pre->q);
+      const std::span<const double> pre_q = pre ? std::span<const double>(pre->q) : runtime_q;
+      pending_pre_q_ = pre_q;
+      if (pre_q.empty()) return;
+      const double gap = jdist(std::span<const double>(joints_), pre_q);
       if (gap <= t.joint_tolerance + opt_.joint_hysteresis) return;
       plan.kind = PlanKind::Connect;
-      plan.target = pre->q;
+      plan.target = pre_q;
       plan.start_gap = gap;
       sep(d.reason);
       put(d.reason, "the arm is ");
@@ -1000,6 +1023,7 @@ const Decision& Executive::decide(bool count_repeats) {
   pending_.reset();
   pending_motion_ = {};
   pending_pre_ = nullptr;
+  pending_pre_q_ = {};
   if (refused_) {
     d.status = DecisionStatus::ObservationRefused;
     put(d.reason, "the last observation was refused (");
@@ -1148,27 +1172,48 @@ Executive::OnMotion Executive::locate(std::span<const std::vector<double>> m) {
   constexpr std::size_t kMaxDof = 64;
   std::array<double, kMaxDof> p{};
   std::size_t best_k = active_.segment;
-  auto scan = [&](std::size_t from, std::size_t to) {
-    for (std::size_t k = from; k < to && k + 1 < m.size(); ++k) {
-      const auto& a = m[k];
-      const auto& b = m[k + 1];
-      const std::size_t dof = std::min({a.size(), b.size(), joints_.size(), kMaxDof});
-      double l2 = 0, dot = 0;
-      for (std::size_t j = 0; j < dof; ++j) {
-        const double ab = b[j] - a[j];
-        l2 += ab * ab;
-        dot += (joints_[j] - a[j]) * ab;
-      }
-      const double s = l2 > 0 ? std::clamp(dot / l2, 0.0, 1.0) : 0.0;
-      for (std::size_t j = 0; j < dof; ++j) p[j] = a[j] + s * (b[j] - a[j]);
-      const double d = jdist(std::span<const double>(joints_).first(dof), std::span<const double>(p.data(), dof));
-      if (d <= best.distance) best = {d, (cum_len_[k] + s * (cum_len_[k + 1] - cum_len_[k])) / total}, best_k = k;
+  auto on_segment = [&](std::size_t k) -> OnMotion {
+    const auto& a = m[k];
+    const auto& b = m[k + 1];
+    const std::size_t dof = std::min({a.size(), b.size(), joints_.size(), kMaxDof});
+    double l2 = 0, dot = 0;
+    for (std::size_t j = 0; j < dof; ++j) {
+      const double ab = b[j] - a[j];
+      l2 += ab * ab;
+      dot += (joints_[j] - a[j]) * ab;
     }
+    const double s = l2 > 0 ? std::clamp(dot / l2, 0.0, 1.0) : 0.0;
+    for (std::size_t j = 0; j < dof; ++j) p[j] = a[j] + s * (b[j] - a[j]);
+    return {jdist(std::span<const double>(joints_).first(dof), std::span<const double>(p.data(), dof)),
+            (cum_len_[k] + s * (cum_len_[k + 1] - cum_len_[k])) / total};
+  };
+  // Among the segments within `tie` of the nearest, the one whose point is nearest along the
+  // motion to the last progress (a step back counting twice): a motion that comes back near
+  // itself (out and back, as a connecting motion to a witness that starts next to where the
+  // arm was) is not taken for its return while the arm is on its way out, nor the other way
+  // round (found in tick mode with 2 mrad joint noise: 96 % progress at the start, then
+  // Stalled for lack of progress beyond it). The distance reported is the nearest.
+  const double tie = std::max(0.005, opt_.joint_hysteresis);
+  const double prev = active_.last_progress;
+  auto scan = [&](std::size_t from, std::size_t to) {
+    to = std::min(to, m.size() - 1);
+    double nearest = kInf;
+    for (std::size_t k = from; k < to; ++k) nearest = std::min(nearest, on_segment(k).distance);
+    double pick_cost = kInf, pick_progress = 0;
+    std::size_t pick_k = best_k;
+    for (std::size_t k = from; k < to; ++k) {
+      const OnMotion o = on_segment(k);
+      if (o.distance > nearest + tie) continue;
+      const double cost = std::fabs(o.progress - prev) + std::max(0.0, prev - o.progress);
+      if (cost < pick_cost) pick_cost = cost, pick_progress = o.progress, pick_k = k;
+    }
+    if (nearest < best.distance || best.distance > opt_.tube_radius) best = {nearest, pick_progress}, best_k = pick_k;
   };
   const std::size_t from = active_.segment > 0 ? active_.segment - 1 : 0;
   scan(from, from + 8);
   if (best.distance > opt_.tube_radius) scan(0, m.size());
   active_.segment = best_k;
+  active_.last_progress = best.progress;
   return best;
 }
 
@@ -1190,12 +1235,13 @@ const Decision& Executive::begin(double t, int held) {
   // gripper acts and returns to after; without a table configuration (a pre-grasp planned
   // at run time) where it was decided.
   const bool gripper = d.action.kind == ActionKind::Grab || d.action.kind == ActionKind::Drop;
-  if (gripper && pending_pre_ && pending_pre_->q.size() == joints_.size()) rest_joints_ = pending_pre_->q;
+  if (gripper && pending_pre_q_.size() == joints_.size()) rest_joints_.assign(pending_pre_q_.begin(), pending_pre_q_.end());
   else rest_joints_ = joints_;
   planned_n_ = 0;
   active_.at_pre = gripper && jdist(joints_, rest_joints_) <= t_->joint_tolerance + opt_.joint_hysteresis;
   active_reason_ = d.reason;
   active_target_ = d.status == DecisionStatus::NeedsPlanning ? d.plan.target : std::span<const double>{};
+  active_.pose = d.plan.pose;
   measure(d.motion);
   return d;
 }
@@ -1238,6 +1284,7 @@ void Executive::track_planned(std::size_t n) {
   active_.reported = true;
   active_.segment = 0;
   active_.best_progress = 0;
+  active_.last_progress = 0;
   active_.t_progress = std::max(active_.t_progress, last_t_);
   measure(tracked_motion());
 }
@@ -1327,6 +1374,17 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
   // as the arm arrived at its pre-grasp: the robot's action happened, then the human's move,
   // which leaves the hand hovering there, docs/semantics.md): observe() counts them.
   if (at_end && (scratch_ == target_ || explain(target_, scratch_, L_, after_, moved1_) == 0)) {
+    if (a.kind == ActionKind::Transit && active_.first == DecisionStatus::NeedsPlanning && active_target_.empty() &&
+        a.object < poses_.size()) {
+      // A transit to a pre-grasp planned at run time: where it ended (the reported motion's
+      // last waypoint, else the joints) is that object's pre-grasp while it stays there.
+      const std::span<const double> end =
+          motion.empty() ? std::span<const double>(joints_) : std::span<const double>(motion.back());
+      runtime_pre_.assign(end.begin(), end.end());
+      runtime_pre_object_ = a.object;
+      runtime_pre_grasp_ = a.grasp;
+      runtime_pre_pose_ = poses_[a.object];
+    }
     observe(scratch_);
     return start_action(t, obs.held_object);
   }
@@ -1350,8 +1408,23 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
     const bool same_action = (d.status == DecisionStatus::Ok || d.status == DecisionStatus::NotGuaranteed ||
                               d.status == DecisionStatus::NeedsPlanning) &&
                              d.action == a;
-    const bool same_end = old_motion.empty() == d.motion.empty() &&
-                          (old_motion.empty() || jdist(old_motion.back(), d.motion.back()) <= jt);
+    // The same end: a grab's / drop's pre-grasp (pre-place) follows from the action; a
+    // motion ends at its witness's last waypoint, else at the requested target, else (a
+    // pre-grasp planned at run time) where the object stands, which must not have moved.
+    bool same_end = false;
+    if (gripper_action) {
+      same_end = old_motion.empty() == d.motion.empty() &&
+                 (old_motion.empty() || jdist(old_motion.back(), d.motion.back()) <= jt);
+    } else {
+      const std::span<const double> old_end =
+          !old_motion.empty() ? std::span<const double>(old_motion.back()) : active_target_;
+      const std::span<const double> new_end =
+          !d.motion.empty() ? std::span<const double>(d.motion.back()) : d.plan.target;
+      if (!old_end.empty() && !new_end.empty()) same_end = jdist(old_end, new_end) <= jt;
+      else if (old_end.empty() && new_end.empty())
+        same_end = dist3(active_.pose.xyz, d.plan.pose.xyz) <= opt_.grasp_position_tolerance &&
+                   rotation_angle(active_.pose.quat, d.plan.pose.quat) <= opt_.grasp_angle_tolerance;
+    }
     const bool at_rest = !active_.moved && from_start <= jt;
     if (at_rest || !same_action || !same_end || !apply_into(cur_, a, target_)) return begin(t, obs.held_object);
     // The same action to the same end: it goes on (its start time and progress kept).

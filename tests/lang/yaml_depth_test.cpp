@@ -79,6 +79,30 @@ TEST(YamlDepth, YamlCppQuirks) {
   expect_bound("? a\n: - b\n  - c: d\n");
   // A plain scalar at the column of its map is an entry, not text continuing a scalar.
   expect_bound("k:\nv w\n:  u:::: {x\n");
+  // Found by fuzz_scene (CI): an unclosed flow sequence whose open entry `t:` continues on
+  // the next line with an explicit `: ` value.
+  expect_bound("robot:\n  joints: [shoulder, t:\n  : l1\n");
+  expect_bound("rscene: 1\nrobot:\n  urdf: robot2.urdf\n  ee_link: tool0\n  joints: [shoulder, t:\n  : l1\n");
+  expect_bound("[t: : : : : l1]\n");
+  expect_bound("{a: : : : b}\n");
+  // A `:` line after a line that ended with an empty value nests, even at the same column.
+  expect_bound("  :\n  :\n  :\n");
+  expect_bound(":\n:\n:\n:\n:\n:\n");
+  expect_bound("x:\n  :\n  :\n  :\ny: 1\n");
+  expect_bound("  :\n  :\n  - :\n");
+  expect_bound(":\n:\n- - :\n");
+  expect_bound("a:\n- b\n- c\n");
+  // A carriage return not before a line feed is an ordinary character for yaml-cpp: what
+  // follows it is no comment.
+  expect_bound("\r# a: {b: [c]}\n");
+  expect_bound("x\r# a: {b: [c]}\n");
+  expect_bound("a:\r\n  - [b]\r\n");
+  // 0x04 is yaml-cpp's end-of-input mark: a `:` before it is an indicator.
+  expect_bound(std::string(":\x04:\n"));
+  // A tag or an anchor ends at a flow indicator.
+  expect_bound("![O\n");
+  expect_bound("!a[O\n");
+  expect_bound("!t[a, [b]]\n");
 }
 
 TEST(YamlDepth, DeepBlockNesting) {

@@ -544,6 +544,46 @@ TEST(Tick, APlannedMotionIsJudgedByItsProgressNotATimer) {
   EXPECT_FALSE(ex2.set_planned_motion(flat, 2, 3));
 }
 
+// A reported motion that comes back near where it started (a connecting motion out and back
+// to a witness that starts next to the arm): with the joints a little noisy, its return
+// is nearer than its start on the first ticks. The progress follows the arm along the
+// motion, never jumps to the return, and the arm that keeps moving is never Stalled (found
+// by `rsc simulate --tick-rate 100 --joint-noise-mrad 2`: 96 % at the start, then Stalled).
+TEST(Tick, AMotionOutAndBackIsFollowedFromItsStart) {
+  const StrategyTable t = sample::make_table();
+  tick::Cell c(t);
+  Executive ex(t);
+  c.q = {0.3, 0.0};
+  const Decision d = ex.tick(c.obs(), 0.0);
+  ASSERT_EQ(d.status, DecisionStatus::NeedsPlanning) << d.reason;
+  ASSERT_FALSE(d.motion.empty());
+  std::vector<std::vector<double>> path{c.q, {0.3, -2.0}, {0.31, 0.0}};
+  path.insert(path.end(), d.motion.begin(), d.motion.end());
+  ASSERT_TRUE(ex.set_planned_motion(path));
+  c.act = d.action;
+  c.path = path;
+  c.seg = 0;
+  c.phase = -1;
+  double best = 0;
+  for (int k = 1; k < 800; ++k) {
+    const double time = 0.01 * k;
+    c.step(0.01);
+    ContinuousObs o = c.obs();
+    o.joints[0] += 0.006;  // toward the return leg: nearer to it than to the way out
+    const Decision& e = ex.tick(o, time);
+    if (e.confirmed) break;
+    ASSERT_NE(e.status, DecisionStatus::Stalled) << "t " << time << ": " << e.reason;
+    if (e.status != DecisionStatus::Executing) continue;
+    if (time < 1.0) {  // on the way out (2 rad at 1 rad/s): before the turn
+      EXPECT_LT(e.progress, 0.5) << "t " << time;
+      EXPECT_LE(e.tube_distance, 0.006 + 1e-9) << "t " << time;  // the nearest point of the motion
+    }
+    EXPECT_GE(e.progress, best - 0.02) << "t " << time;
+    best = std::max(best, e.progress);
+  }
+  EXPECT_GT(best, 0.9);
+}
+
 TEST(Tick, ARefusedTickIsNotOkAndTheActionResumes) {
   const StrategyTable t = sample::make_table();
   tick::Cell c(t);

@@ -139,6 +139,42 @@ TEST_P(TickSim, SameSeedSameReport) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, TickSim, ::testing::Values("tiny", "arch", "line"));
 
+// Runs of 100-run campaigns on arch (random humans mid-motion, ±5 mm noise) that had a
+// violation, replayed alone (SimOptions::first_run), each for what it found:
+//  - seed 7 run 73: a grab decided after a motion elsewhere was replaced, for an object at
+//    an off-sample Else pose whose run-time pre-grasp the executive had forgotten (Ok with
+//    the arm 0.43 rad away; now a Connect back to it);
+//  - seed 1 run 52: a connecting motion planned on the noisy pose of an object just put at
+//    a location grazed its true pose (the planning library's location_snap);
+//  - seed 2 run 86: the noisy pose of an object near an Else sample flickered into the
+//    sample's tolerance: a Connect to the sample's pre-grasp, the arm at the run-time one;
+//  - seed 4 run 71: a connecting motion out and back, taken for its return at the start
+//    (96 % progress), then Stalled;
+//  - seed 8 run 97: a transit whose object a human moved to a location mid-motion was kept
+//    on its way to the old Else pose (the same end was judged by the motions only), Stalled.
+TEST(TickSimReplay, RunsThatOnceFailed) {
+  const CompiledScene c = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene");
+  ASSERT_TRUE(c.table);
+  struct Case {
+    std::uint64_t seed;
+    int run;  // 1-based, as the report numbers them
+    double joint_noise;
+  };
+  for (const Case& k : {Case{7, 73, 0.0}, Case{1, 52, 0.002}, Case{2, 86, 0.002}, Case{4, 71, 0.002}, Case{8, 97, 0.002}}) {
+    SimOptions o = tick_options(HumanModel::Kind::Random, 1);
+    o.seed = k.seed;
+    o.first_run = k.run - 1;
+    o.tick.joint_noise = k.joint_noise;
+    const SimReport r = simulate_scene(c, o);
+    const std::string what = "seed " + std::to_string(k.seed) + " run " + std::to_string(k.run);
+    ASSERT_EQ(r.runs.size(), 1u);
+    EXPECT_NE(r.text.find("play of run " + std::to_string(k.run) + ":"), std::string::npos) << what;
+    EXPECT_EQ(r.violations, 0) << what << "\n" << r.text;
+    EXPECT_TRUE(r.runs[0].completed) << what << "\n" << r.text;
+    EXPECT_GT(r.runs[0].human_moves, 0) << what;
+  }
+}
+
 class TickSimTiny : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { scene_ = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/tiny.rscene"); }

@@ -335,6 +335,7 @@ class Executive {
     bool moved = false;          ///< the arm left its rest since the decision
     double t0 = 0;               ///< time of the decision
     double t_moved = 0;          ///< time the arm left its rest
+    double last_progress = 0;    ///< the progress of the last tick (locate() follows it)
     double best_progress = 0;    ///< stall detection: the progress reached ...
     double t_progress = 0;       ///< ... and when it last grew by 1 %
     int held_at_start = -1;      ///< the gripper's object at the decision
@@ -343,6 +344,7 @@ class Executive {
     bool at_pre = false;         ///< grab / drop: the arm reached its pre-grasp (pre-place)
     double t_at_pre = 0;         ///< ... at this time (action_timeout counts from there)
     double t_anchor = 0;         ///< an unreported planned motion: when the arm last moved
+    ObjPose pose;                ///< the action's object as observed at the decision (plan.pose)
   };
   void init();
   void feed(const AbstractState& v);
@@ -437,6 +439,14 @@ class Executive {
   std::vector<std::vector<double>> planned_;  ///< tick(): the reported planned motion (planned_n_ used)
   std::size_t planned_n_ = 0;
   const GraspConfig* pending_pre_ = nullptr;  ///< the last decision's grab / drop configuration
+  std::span<const double> pending_pre_q_;     ///< ... its joints (the table's, or runtime_pre_)
+  // tick(): the pre-grasp planned at run time that the last confirmed transit to an object
+  // at an off-sample Else pose ended at, for a grab decided later away from it (a motion
+  // elsewhere replaced before it was confirmed): a Connect back to it
+  std::vector<double> runtime_pre_;
+  std::uint32_t runtime_pre_object_ = ~0u, runtime_pre_grasp_ = 0;
+  ObjPose runtime_pre_pose_{};
+  [[nodiscard]] std::span<const double> runtime_pre_for(const Action& a) const;
   std::span<const double> active_target_;      ///< tick(): plan.target of the active NeedsPlanning action
   Active active_;
   double last_t_ = -std::numeric_limits<double>::infinity();

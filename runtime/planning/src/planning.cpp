@@ -174,8 +174,23 @@ struct Planner::Impl {
         return false;
       }
       out.frame.push_back(iso(p.xyz, p.quat));
-      // Resting on its support (PlannerOptions::support_snap).
       Eigen::Isometry3d& f = out.frame.back();
+      // At a location as γ sees it (PlannerOptions::location_snap): planned at its position.
+      if (opt.location_snap) {
+        const rt::StrategyTable& t = *table;
+        int at = -1;
+        double bd = std::numeric_limits<double>::infinity();
+        for (std::size_t l = 0; l < t.location_geom.size() && l < world->num_positions(); ++l) {
+          const Eigen::Vector3d c = world->position_pose(static_cast<std::uint32_t>(l)).translation();
+          const double d = (c - f.translation()).norm();
+          if (d <= t.location_geom[l].tolerance && d < bd) bd = d, at = static_cast<int>(l);
+        }
+        if (at >= 0) {
+          f.translation() = world->position_pose(static_cast<std::uint32_t>(at)).translation();
+          continue;
+        }
+      }
+      // Resting on its support (PlannerOptions::support_snap).
       double best = std::numeric_limits<double>::infinity(), z0 = 0;
       for (std::uint32_t q = 0; q < world->num_positions(); ++q) {
         const Eigen::Vector3d c = world->position_pose(q).translation();

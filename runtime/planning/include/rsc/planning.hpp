@@ -58,6 +58,12 @@ struct PlannerOptions {
   /// noise then cannot sink an object into its support and make its grasp's lift collide
   /// with it; an object cannot physically be lower. 0 turns it off.
   double support_snap = 0.01;
+  /// An object observed within a location's tolerance (the table's `location_geom`, as γ
+  /// classifies it AT that location) is planned standing exactly at the location's
+  /// position, as the table's compiled witnesses assume it: perception noise then cannot
+  /// make a run-time plan graze an object the witnesses clear (found in tick mode with
+  /// ±5 mm noise: a connecting motion that touched an object just put at a location).
+  bool location_snap = true;
 };
 
 /// The outcome of one planning request.
