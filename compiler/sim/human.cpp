@@ -39,9 +39,11 @@ bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std
   if (tick_mode_ && !human_when_.empty()) paren += (paren.empty() ? "" : ", ") + human_when_;
   event(SimEvent::Kind::Human, "human moves " + scene_.objects[static_cast<std::size_t>(i)].name + " from " + from +
                                    " to " + to + (paren.empty() ? "" : " (" + paren + ")"));
-  rec_.human(i, from_frame, f, from, to);
+  rec_.human(i, from_frame, f, from, to, human_t_, human_during_);
   if (tick_mode_) {  // the next tick observes it (tick.cpp)
-    if (ta_.on && !ta_.primitive && !ta_.arrived) ++run_.tick.human_mid_motion;
+    if (ta_.on && !ta_.arrived) ++run_.tick.human_mid_motion;
+    else if (ta_.on && ta_.primitive && !ta_.gripper_done) ++run_.tick.human_at_gripper;
+    else ++run_.tick.human_between;
     if (rt_target_ && rt_target_->object == i) rt_target_.reset();
     return true;
   }

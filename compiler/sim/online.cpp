@@ -21,6 +21,9 @@ std::unique_ptr<planning::Planner> Runner::make_planner(const Scene& scene, cons
   planning::PlannerOptions po;
   po.milestones = opts.online_milestones;
   po.seed = opts.seed;  // the roadmaps depend on the simulation seed and the attachment only
+  // As a controller with this perception error would: a pre-grasp planned at run time
+  // clears its object wherever it may stand (the largest horizontal error of the noise).
+  po.pose_uncertainty = std::sqrt(2.0) * opts.tick.noise;
   return planning_core::Access::over(scene, world, std::move(table), po);
 }
 

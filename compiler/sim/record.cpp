@@ -77,7 +77,7 @@ void RunRecorder::event(RecordedEvent::Kind kind, const std::string& text) {
 }
 
 void RunRecorder::human(int i, const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, const std::string& from_name,
-                        const std::string& to_name) {
+                        const std::string& to_name, double t, const std::string& during) {
   if (!rec_ || rec_->events.empty()) return;
   RecordedEvent& e = rec_->events.back();
   e.object = i;
@@ -85,6 +85,8 @@ void RunRecorder::human(int i, const Eigen::Isometry3d& from, const Eigen::Isome
   e.to = to;
   e.from_name = from_name;
   e.to_name = to_name;
+  e.t = t;
+  e.during = during;
 }
 
 void RunRecorder::motion(const std::string& action, const std::vector<std::vector<double>>& path, int held, int grasp,
@@ -268,6 +270,10 @@ std::string runs_json(const Scene& scene, const World& world, const rt::Strategy
         ej["to"] = pose_json(e.to);
         ej["from_name"] = e.from_name;
         ej["to_name"] = e.to_name;
+        if (e.t >= 0) {  // tick mode
+          ej["t"] = e.t;
+          if (!e.during.empty()) ej["during"] = e.during;
+        }
       }
       if (e.kind == RecordedEvent::Kind::Robot && !e.action.empty()) {
         ej["action"] = e.action;

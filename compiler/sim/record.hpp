@@ -57,6 +57,8 @@ struct RecordedEvent {
   int object = -1;
   Eigen::Isometry3d from = Eigen::Isometry3d::Identity(), to = Eigen::Isometry3d::Identity();
   std::string from_name, to_name;
+  double t = -1;       ///< tick mode: the simulated time of the move (s), else -1
+  std::string during;  ///< tick mode: the robot action in progress then ("" at rest)
   // Robot: the action; motions carry their waypoints, primitives the object and grasp.
   std::string action;
   std::vector<std::vector<double>> path;  ///< transit/transfer: joint waypoints followed
@@ -85,7 +87,7 @@ class RunRecorder {
   void event(RecordedEvent::Kind kind, const std::string& text);
   /// The last event is the human move of object i from frame `from` to `to`.
   void human(int i, const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, const std::string& from_name,
-             const std::string& to_name);
+             const std::string& to_name, double t = -1, const std::string& during = {});
   /// The next motion was planned at run time for `reason`.
   void planned(const std::string& reason) { planned_ = reason; }
   /// The last event is the motion `action` along `path` (held object and grasp, or -1).

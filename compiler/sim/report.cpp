@@ -87,7 +87,7 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
   if (o.tick.rate > 0) {  // tick mode (docs/simulate.md "Tick mode"); the tick times are SimReport::timing_text
     const TickOptions& to = o.tick;
     long ticks = 0, ticks_max = 0, stalled = 0, diverged = 0, no_progress = 0;
-    int mid = 0, replaced = 0;
+    int mid = 0, replaced = 0, at_gripper = 0, between = 0, replaced_gripper = 0;
     double secs_max = 0;
     std::array<long, 11> by{};
     for (const SimRun& run : rep.runs) {
@@ -96,6 +96,8 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
       secs_max = std::max(secs_max, run.tick.seconds);
       stalled += run.tick.stalled, diverged += run.tick.diverged, no_progress += run.tick.no_progress;
       mid += run.tick.human_mid_motion, replaced += run.tick.replaced;
+      at_gripper += run.tick.human_at_gripper, between += run.tick.human_between;
+      replaced_gripper += run.tick.replaced_at_gripper;
       for (std::size_t s = 0; s < by.size(); ++s) by[s] += run.tick.by_status[s];
     }
     r << "tick mode: " << fmt(to.rate, 1) << " Hz, joint speed " << fmt(to.joint_speed, 2) << " rad/s (max-norm), grab / drop "
@@ -116,7 +118,11 @@ std::string report_text(const Scene& scene, const rt::StrategyTable& t, const Si
       << no_progress << "\n";
     long connects = 0, zero = 0;
     for (const SimRun& run : rep.runs) connects += run.tick.gripper_connects, zero += run.tick.zero_motions;
-    r << "human moves made while the arm was moving: " << mid << "; actions replaced before confirmation: " << replaced
+    r << "human moves: " << mid + at_gripper + between << " (" << mid << " while the arm was on its way, " << at_gripper
+      << " with a grab / drop at its pre-grasp before the gripper acted, " << between
+      << " with no action under way)\n";
+    r << "actions replaced before confirmation: " << replaced << " (" << replaced - replaced_gripper
+      << " motions part-way, " << replaced_gripper << " grabs / drops before the gripper acted)"
       << "; grabs / drops decided away from their pre-grasp (a planned Connect there first): " << connects
       << "; one-waypoint motions to where the arm was: " << zero << "\n";
   }

@@ -278,6 +278,8 @@ class Runner {
   rt::ContinuousObs obs_;     // the observation of the current cycle (noisy), reused
   Rng noise_rng_;
   std::string human_when_;    // tick mode: "during ACTION at t = X s", appended to human moves
+  double human_t_ = -1;       // tick mode: the time of the human turn (run record), else -1
+  std::string human_during_;  // tick mode: the action in progress then, else ""
   bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
   std::string culprit(const double* a, const double* b);
   // --- run-time motion planning (paper Sec. V-B), through the planning library (online.cpp)

@@ -169,8 +169,11 @@ struct TickStats {
   /// Stalled / Diverged / NoProgress answers while the simulated arm followed its motion
   /// (without an injected fault): each is a failure of the tick model.
   long stalled = 0, diverged = 0, no_progress = 0;
-  int human_mid_motion = 0;       ///< human moves made while the arm was on its way
-  int replaced = 0;               ///< actions the executive replaced before they were confirmed
+  int human_mid_motion = 0;       ///< human moves made while the arm was on its way (a transit / transfer, or to a grab's pre-grasp)
+  int human_at_gripper = 0;       ///< human moves made while a grab / drop was at its pre-grasp, before the gripper acted
+  int human_between = 0;          ///< human moves made with no action under way, or after arrival
+  int replaced = 0;               ///< actions the executive replaced before they were confirmed (all of them)
+  int replaced_at_gripper = 0;    ///< ... of which grabs / drops whose gripper had not acted
   int gripper_connects = 0;       ///< grabs / drops decided away from their pre-grasp: a Connect there first
   int zero_motions = 0;           ///< transits / transfers of one waypoint, to where the arm already was
   double seconds = 0;             ///< simulated time of the run

@@ -360,8 +360,12 @@ SimRun Runner::run_tick() {
   auto human_now = [&](double t) {
     tick_flush();  // the piece so far, in the world before the move
     human_when_ = ta_.on ? "during " + ta_.d.name + " at t = " + secs(t) : "at t = " + secs(t);
+    human_t_ = t;
+    human_during_ = ta_.on ? ta_.d.name : std::string();
     human_turn(human_step);
     human_when_.clear();
+    human_t_ = -1;
+    human_during_.clear();
     human_at = -1;
   };
   auto is_new = [&](const rt::Decision& d) {
@@ -449,6 +453,7 @@ SimRun Runner::run_tick() {
         if (!is_new(d)) break;
         const bool replaced = ta_.on && !d.confirmed;
         st.replaced += replaced ? 1 : 0;
+        st.replaced_at_gripper += replaced && ta_.primitive && ta_.arrived && !ta_.gripper_done ? 1 : 0;
         tick_finish(k, t, replaced ? "replaced by a new decision" : "");
         // The turn of the action that ended, not made yet: after the new action started (the
         // controller acts on the decision of this cycle's observation; the next tick sees it).

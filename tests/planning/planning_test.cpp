@@ -424,6 +424,46 @@ TEST_F(PlanningTest, AnObjectSeenBelowItsSupportIsPlannedResting) {
   EXPECT_FALSE(planner_->plan(*d, sunk).ok());
 }
 
+// With a perception error (PlannerOptions::pose_uncertainty) a pre-grasp planned at run time
+// must be reached clear of its object displaced that much: a top pre-grasp high above the
+// object is, and the plan is the one without it; an uncertainty as large as the object's
+// distance from the hand's way in is not, and the refusal says so.
+TEST_F(PlanningTest, APoseUncertaintyIsClearedOrRefusedWithItsReason) {
+  const int black = object("black");
+  rt::Executive ex(table_);
+  rt::ContinuousObs o = start();
+  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  std::optional<rt::Decision> d = drive(ex, o);
+  ASSERT_TRUE(d);
+  ASSERT_EQ(d->plan.kind, rt::PlanKind::Target) << d->reason;
+  const PlanResult plain = planner_->plan(*d, o);
+  ASSERT_TRUE(plain.ok()) << plain.reason;
+  std::string diag;
+  planning::PlannerOptions po;
+  po.pose_uncertainty = 0.007;
+  std::unique_ptr<Planner> careful = Planner::load(kArch, table_, &diag, po);
+  ASSERT_TRUE(careful) << diag;
+  const PlanResult r = careful->plan(*d, o);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(r.path, plain.path);
+  int refused = 0;
+  for (double u : {0.05, 0.1, 0.2, 0.4}) {
+    po.pose_uncertainty = u;
+    std::unique_ptr<Planner> p = Planner::load(kArch, table_, &diag, po);
+    ASSERT_TRUE(p) << diag;
+    const PlanResult q = p->plan(*d, o);
+    if (q.ok()) {
+      EXPECT_EQ(q.path, plain.path) << u;
+      continue;
+    }
+    ++refused;
+    EXPECT_EQ(q.status, PlanStatus::ApproachCollides) << u << ": " << q.reason;
+    EXPECT_NE(q.reason.find("pose_uncertainty"), std::string::npos) << q.reason;
+    EXPECT_FALSE(q.blocked_by.empty());
+  }
+  EXPECT_GT(refused, 0) << "an object 40 cm off its seen pose lies in the hand's way";
+}
+
 TEST_F(PlanningTest, InfeasibleTargetsSayWhy) {
   const int black = object("black"), w1 = object("w1");
   rt::Executive ex(table_);

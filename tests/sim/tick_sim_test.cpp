@@ -8,6 +8,8 @@
 // limit is not completed.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -151,16 +153,24 @@ INSTANTIATE_TEST_SUITE_P(Scenes, TickSim, ::testing::Values("tiny", "arch", "lin
 //  - seed 4 run 71: a connecting motion out and back, taken for its return at the start
 //    (96 % progress), then Stalled;
 //  - seed 8 run 97: a transit whose object a human moved to a location mid-motion was kept
-//    on its way to the old Else pose (the same end was judged by the motions only), Stalled.
+//    on its way to the old Else pose (the same end was judged by the motions only), Stalled;
+//  - line, seed 4 run 69: a side pre-grasp planned at run time on the noisy pose of an
+//    object in Else touched its true pose (now planned clear of the perception error,
+//    PlannerOptions::pose_uncertainty, or refused: an unreachable Else pose, no violation).
 TEST(TickSimReplay, RunsThatOnceFailed) {
-  const CompiledScene c = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene");
-  ASSERT_TRUE(c.table);
+  const CompiledScene arch = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene");
+  const CompiledScene line = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/line.rscene");
+  ASSERT_TRUE(arch.table);
+  ASSERT_TRUE(line.table);
   struct Case {
+    const CompiledScene* scene;
     std::uint64_t seed;
     int run;  // 1-based, as the report numbers them
     double joint_noise;
   };
-  for (const Case& k : {Case{7, 73, 0.0}, Case{1, 52, 0.002}, Case{2, 86, 0.002}, Case{4, 71, 0.002}, Case{8, 97, 0.002}}) {
+  for (const Case& k : {Case{&arch, 7, 73, 0.0}, Case{&arch, 1, 52, 0.002}, Case{&arch, 2, 86, 0.002},
+                        Case{&arch, 4, 71, 0.002}, Case{&arch, 8, 97, 0.002}, Case{&line, 4, 69, 0.0}}) {
+    const CompiledScene& c = *k.scene;
     SimOptions o = tick_options(HumanModel::Kind::Random, 1);
     o.seed = k.seed;
     o.first_run = k.run - 1;
@@ -170,7 +180,7 @@ TEST(TickSimReplay, RunsThatOnceFailed) {
     ASSERT_EQ(r.runs.size(), 1u);
     EXPECT_NE(r.text.find("play of run " + std::to_string(k.run) + ":"), std::string::npos) << what;
     EXPECT_EQ(r.violations, 0) << what << "\n" << r.text;
-    EXPECT_TRUE(r.runs[0].completed) << what << "\n" << r.text;
+    EXPECT_TRUE(r.runs[0].completed || r.unreachable == 1) << what << "\n" << r.text;
     EXPECT_GT(r.runs[0].human_moves, 0) << what;
   }
 }
@@ -234,6 +244,30 @@ TEST_F(TickSimTiny, HumanMovesComeMidMotion) {
     EXPECT_LE(run.human_moves, static_cast<int>(scene_.table->human_moves));
   }
   EXPECT_GT(mid, 0);
+  // The run record gives each human move its time and the action it interrupted, in the
+  // order of the play: the times never decrease, and match the play's text.
+  o.record_runs = static_cast<int>(o.runs);
+  const SimReport rec = simulate_scene(scene_, o);
+  const nlohmann::json j = nlohmann::json::parse(rec.runs_json);
+  int timed = 0, during = 0;
+  for (const nlohmann::json& run : j["runs"]) {
+    double last = 0;
+    for (const nlohmann::json& e : run["events"]) {
+      if (e["kind"] != "human") continue;
+      ASSERT_TRUE(e.contains("t")) << e.dump();
+      const double t = e["t"].get<double>();
+      EXPECT_GE(t, last);
+      last = t;
+      ++timed;
+      if (e.contains("during")) {
+        ++during;
+        EXPECT_NE(e["text"].get<std::string>().find("during " + e["during"].get<std::string>()), std::string::npos)
+            << e.dump();
+      }
+    }
+  }
+  EXPECT_GT(timed, 0);
+  EXPECT_GT(during, 0);
 }
 
 TEST_F(TickSimTiny, BadOptionsAreRefused) {

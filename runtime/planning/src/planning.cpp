@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <cstdio>
 #include <fstream>
@@ -628,6 +629,31 @@ PlanResult Planner::plan_impl(const rt::Decision& d, const WorldState& observed)
         target = std::move(*pre);
       }
       PlanResult r = m.plan_to(target, observed.joints, obs, name);
+      if (r.ok() && m.opt.pose_uncertainty > 0 && r.path.size() >= 2) {
+        // The object may stand up to pose_uncertainty from where it is seen: the hand at the
+        // pre-grasp and on its way into it must clear it wherever it is (eight horizontal
+        // displacements: the hand comes close to its sides).
+        const std::vector<double>& a0 = r.path[r.path.size() - 2];
+        const std::vector<double>& b0 = r.path.back();
+        for (int k = 0; k < 8; ++k) {
+          const double ang = k * std::numbers::pi / 4;
+          motion::ObservedObjects moved = obs;
+          moved.frame[static_cast<std::size_t>(i)].translation() +=
+              m.opt.pose_uncertainty * Eigen::Vector3d(std::cos(ang), std::sin(ang), 0);
+          const std::string hit = motion::culprit(w, *m.checker, moved, a0.data(), b0.data(), m.resolution / 4);
+          if (hit.empty()) continue;
+          motion::set_observed_objects(w, *m.checker, obs);
+          PlanResult bad;
+          bad.status = PlanStatus::ApproachCollides;
+          bad.target = target;
+          bad.blocked_by = hit;
+          bad.reason = name + ": " + t.grasps[a.grasp] + " grasp of " + at + " is infeasible: the hand at the pre-grasp " +
+                       "(or on its way into it) would touch " + hit + " if it stood " + fmt(m.opt.pose_uncertainty) +
+                       " m from where it is seen (pose_uncertainty)";
+          return bad;
+        }
+        motion::set_observed_objects(w, *m.checker, obs);
+      }
       if (r.ok()) r.reason += " (the " + t.grasps[a.grasp] + " pre-grasp of " + at + ")";
       return r;
     }

@@ -64,6 +64,11 @@ struct PlannerOptions {
   /// make a run-time plan graze an object the witnesses clear (found in tick mode with
   /// ±5 mm noise: a connecting motion that touched an object just put at a location).
   bool location_snap = true;
+  /// m: how far an object may stand from its observed pose (the perception error). A
+  /// pre-grasp planned at run time (a Target at an off-sample pose) must be reached
+  /// without touching its object displaced by this much in any horizontal direction (the
+  /// last segment of the path, checked at eight), else ApproachCollides. 0: off.
+  double pose_uncertainty = 0;
 };
 
 /// The outcome of one planning request.
