@@ -218,7 +218,7 @@ void Executive::init() {
   obs_result_.error.reserve(256);
   refused_why_.reserve(256);
   void_reason_.reserve(256);
-  for (AbstractState* v : {&scratch_, &scratch2_, &expected_, &after_, &target_, &mid_, &near_state_, &last_state_,
+  for (AbstractState* v : {&scratch_, &scratch2_, &expected_, &after_, &target_, &mid_, &deferred_, &near_state_, &last_state_,
                            &obs_result_.state})
     v->loc.reserve(n_);
   moved_.reserve(n_ + 1);
@@ -740,6 +740,12 @@ const GraspConfig* Executive::gripper_config(const Action& a) const {
       rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)
     return nullptr;
   return find_config(t, p, a.grasp, a.object);
+}
+
+int Executive::table_index(const AbstractState& v) {
+  if (!sym_.symmetric()) return lookup(v);
+  sym_.canonical(v, canon_, perm_);  // decide()'s scratch: it recomputes them
+  return lookup(canon_);
 }
 
 std::span<const double> Executive::runtime_pre_for(const Action& a) const {
@@ -1399,7 +1405,19 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
   if (a.kind == ActionKind::Drop && mid_.loc[a.object] <= L_) mid_.loc[a.object] = cur_.loc[a.object];
   Decision& d = decision_;
   bool decided = false;
-  if (mid_ != cur_) {
+  // A change the game allows only after the action — e.g. an object put where the arm has
+  // just left, where the hand still counts: no node of the game has the hand there with
+  // it — that the game has after it (the action's successor with the same changes) waits
+  // for the arrival, which counts it (above). Deciding on it now would ask the nearest
+  // row, not guaranteed (found by `rsc simulate --tick-rate` on a generated shelf scene).
+  bool after_the_action = false;
+  if (mid_ != cur_ && !gripper_action && table_index(mid_) < 0) {
+    deferred_ = target_;
+    for (std::uint32_t i = 0; i < n_; ++i)
+      if (i != a.object && scratch_.loc[i] != cur_.loc[i]) deferred_.loc[i] = scratch_.loc[i];
+    after_the_action = deferred_ != target_ && table_index(deferred_) >= 0;
+  }
+  if (mid_ != cur_ && !after_the_action) {
     const std::span<const std::vector<double>> old_motion = pending_motion_;
     const int old_path = d.path;
     observe(mid_);

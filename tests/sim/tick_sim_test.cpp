@@ -156,12 +156,18 @@ INSTANTIATE_TEST_SUITE_P(Scenes, TickSim, ::testing::Values("tiny", "arch", "lin
 //    on its way to the old Else pose (the same end was judged by the motions only), Stalled;
 //  - line, seed 4 run 69: a side pre-grasp planned at run time on the noisy pose of an
 //    object in Else touched its true pose (now planned clear of the perception error,
-//    PlannerOptions::pose_uncertainty, or refused: an unreachable Else pose, no violation).
+//    PlannerOptions::pose_uncertainty, or refused: an unreachable Else pose, no violation);
+//  - a generated shelf scene (tests/sim/shelves_301.rscene), seed 1 run 10: a human put an
+//    object where the arm had just left with the held one; the hand still counted there,
+//    no node of the game has that, and the executive asked the nearest row (not
+//    guaranteed, a violation) instead of counting the move at the transfer's arrival.
 TEST(TickSimReplay, RunsThatOnceFailed) {
   const CompiledScene arch = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/arch.rscene");
   const CompiledScene line = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/../../examples/line.rscene");
+  const CompiledScene shelves = compile_scene(std::string(RSC_SIM_TEST_DIR) + "/shelves_301.rscene");
   ASSERT_TRUE(arch.table);
   ASSERT_TRUE(line.table);
+  ASSERT_TRUE(shelves.table);
   struct Case {
     const CompiledScene* scene;
     std::uint64_t seed;
@@ -169,7 +175,8 @@ TEST(TickSimReplay, RunsThatOnceFailed) {
     double joint_noise;
   };
   for (const Case& k : {Case{&arch, 7, 73, 0.0}, Case{&arch, 1, 52, 0.002}, Case{&arch, 2, 86, 0.002},
-                        Case{&arch, 4, 71, 0.002}, Case{&arch, 8, 97, 0.002}, Case{&line, 4, 69, 0.0}}) {
+                        Case{&arch, 4, 71, 0.002}, Case{&arch, 8, 97, 0.002}, Case{&line, 4, 69, 0.0},
+                        Case{&shelves, 1, 10, 0.002}}) {
     const CompiledScene& c = *k.scene;
     SimOptions o = tick_options(HumanModel::Kind::Random, 1);
     o.seed = k.seed;

@@ -386,7 +386,7 @@ class Executive {
   ExecutiveOptions opt_;
   ObserveResult obs_result_;
   Decision decision_;
-  AbstractState scratch_, scratch2_, expected_, after_, target_, mid_;
+  AbstractState scratch_, scratch2_, expected_, after_, target_, mid_, deferred_;
   std::string active_reason_;                ///< tick(): the reason of the active action's decision
   std::vector<double> cum_len_;              ///< tick(): cumulative lengths along the active motion
   std::vector<std::uint32_t> moved_, moved1_, todo_;  ///< observe scratch (object indices)
@@ -447,6 +447,8 @@ class Executive {
   std::uint32_t runtime_pre_object_ = ~0u, runtime_pre_grasp_ = 0;
   ObjPose runtime_pre_pose_{};
   [[nodiscard]] std::span<const double> runtime_pre_for(const Action& a) const;
+  /// The table's state index of v (of its canonical form for a table with orbits), -1 if none.
+  int table_index(const AbstractState& v);
   std::span<const double> active_target_;      ///< tick(): plan.target of the active NeedsPlanning action
   Active active_;
   double last_t_ = -std::numeric_limits<double>::infinity();
