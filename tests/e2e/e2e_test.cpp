@@ -334,6 +334,32 @@ TEST(Compile, LineWinsOnItsFirstElseDraw) {
   fs::remove_all(dir);
 }
 
+// `--first-run M --runs 1` replays run M of a campaign alone: the same play as run M of the
+// campaign (its record is kept: --record), numbered M in the report and the run record.
+TEST(Simulate, FirstRunReplaysOneRunOfACampaign) {
+  const fs::path dir = temp_dir("firstrun");
+  const std::string base = "simulate " + kTiny + " --human random --seed 5 --record 10 -q -o ";
+  CmdResult all = run_rsc(base + (dir / "all").string() + " --runs 4");
+  ASSERT_EQ(all.code, 0) << all.out;
+  CmdResult one = run_rsc(base + (dir / "one").string() + " --runs 1 --first-run 3");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const std::string report = slurp(dir / "one" / "tiny.sim.report.txt");
+  EXPECT_NE(report.find("runs: 1 (run 3)"), std::string::npos) << report;
+  const std::string play = report.substr(report.find("play of run 3:"));
+  ASSERT_NE(report.find("play of run 3:"), std::string::npos) << report;
+  // The campaign's run 3, printed by a campaign that starts there, is the same play.
+  CmdResult from3 = run_rsc(base + (dir / "from3").string() + " --runs 2 --first-run 3");
+  ASSERT_EQ(from3.code, 0) << from3.out;
+  const std::string r3 = slurp(dir / "from3" / "tiny.sim.report.txt");
+  ASSERT_NE(r3.find("play of run 3:"), std::string::npos) << r3;
+  EXPECT_EQ(r3.substr(r3.find("play of run 3:")), play);
+  const std::string json = slurp(dir / "one" / "tiny.runs.json");
+  EXPECT_NE(json.find("\"run\":3"), std::string::npos) << json.substr(0, 400);
+  CmdResult bad = run_rsc(base + (dir / "bad").string() + " --runs 1 --first-run 0");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  fs::remove_all(dir);
+}
+
 // A variant of a regression scene next to it (its file references stay valid), removed after.
 struct SceneVariant {
   fs::path path;
