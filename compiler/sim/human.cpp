@@ -36,7 +36,9 @@ bool Runner::human_move(int i, int target, const Eigen::Isometry3d& f, const std
   ++run_.human_moves;
   std::string to = target >= 0 ? scene_.locations[static_cast<std::size_t>(target)].name : where(i);
   std::string paren = how;
-  if (tick_mode_ && !human_when_.empty()) paren += (paren.empty() ? "" : ", ") + human_when_;
+  if (tick_mode_ && human_t_ >= 0)
+    paren += (paren.empty() ? "" : ", ") + (human_during_.empty() ? "" : "during " + human_during_ + " ") + "at t = " +
+             fmt(human_t_, 2) + " s";
   event(SimEvent::Kind::Human, "human moves " + scene_.objects[static_cast<std::size_t>(i)].name + " from " + from +
                                    " to " + to + (paren.empty() ? "" : " (" + paren + ")"));
   rec_.human(i, from_frame, f, from, to, human_t_, human_during_);

@@ -179,8 +179,8 @@ bool Runner::execute(const rt::Decision& d) {
         // grasp_position_tolerance plus the perception error: else_capture()), and the
         // primitive feasible from there at the object's actual pose (another object may
         // have been put next to it).
-        const bool at_runtime = rt_target_ && rt_target_->object == i && rt_target_->grasp == static_cast<int>(a.grasp) &&
-                                same_pose(rt_target_->frame, w_.frame[a.object]) && max_norm(rt_target_->q, w_.q) <= kExact;
+        const RuntimeTarget* rtt = runtime_target(i, static_cast<int>(a.grasp));
+        const bool at_runtime = rtt && max_norm(rtt->q, w_.q) <= kExact;
         bool at_sample = false;
         for (std::uint32_t pp = L_; pp < P_ && !at_runtime && !at_sample; ++pp) {
           const std::vector<double>* cfg = grasp_config(pp, a.grasp, a.object);

@@ -115,6 +115,14 @@ class Runner {
   [[nodiscard]] double else_capture() const {
     return ex_.options().grasp_position_tolerance + std::sqrt(3.0) * opts_.tick.noise;
   }
+  // The run-time pre-grasp planned for object i with grasp g, while i stands where it was
+  // planned for; nullptr otherwise.
+  [[nodiscard]] const RuntimeTarget* runtime_target(int i, int g) const {
+    return rt_target_ && rt_target_->object == i && rt_target_->grasp == g &&
+                   same_pose(rt_target_->frame, w_.frame[static_cast<std::size_t>(i)])
+               ? &*rt_target_
+               : nullptr;
+  }
   // Exact position of L+ an object frame stands at, or -1.
   [[nodiscard]] int position_of(const Eigen::Isometry3d& f) const {
     for (std::uint32_t p = 0; p < P_; ++p)
@@ -277,9 +285,10 @@ class Runner {
   std::vector<Config> rest_of_motion_;  // tick mode: the part of a confirmed motion not yet executed
   rt::ContinuousObs obs_;     // the observation of the current cycle (noisy), reused
   Rng noise_rng_;
-  std::string human_when_;    // tick mode: "during ACTION at t = X s", appended to human moves
-  double human_t_ = -1;       // tick mode: the time of the human turn (run record), else -1
-  std::string human_during_;  // tick mode: the action in progress then, else ""
+  // tick mode: the time of the human turn and the action in progress then (the play's
+  // "during ACTION at t = X s" and the run record's `t`, `during`); -1 outside a turn
+  double human_t_ = -1;
+  std::string human_during_;
   bool follow(const std::vector<std::vector<double>>& path, const std::string& what);
   std::string culprit(const double* a, const double* b);
   // --- run-time motion planning (paper Sec. V-B), through the planning library (online.cpp)

@@ -230,9 +230,8 @@ bool Runner::tick_start(const rt::Decision& d, long k, double t) {
         // The run-time pre-grasp planned for the object where it stands, or the canonical
         // pre-grasp of an Else sample it is near: the one the arm is brought to.
         const Config& from = !connect.empty() ? connect.back() : rest_of_motion_.empty() ? w_.q : rest_of_motion_.back();
-        if (rt_target_ && rt_target_->object == i && rt_target_->grasp == static_cast<int>(a.grasp) &&
-            same_pose(rt_target_->frame, w_.frame[a.object]) && max_norm(rt_target_->q, from) <= tol)
-          cfg = &rt_target_->q;
+        if (const RuntimeTarget* rtt = runtime_target(i, static_cast<int>(a.grasp)); rtt && max_norm(rtt->q, from) <= tol)
+          cfg = &rtt->q;
         for (std::uint32_t pp = L_; pp < P_ && !cfg; ++pp) {
           const std::vector<double>* c = grasp_config(pp, a.grasp, a.object);
           if (c && max_norm(*c, from) <= tol &&
@@ -359,11 +358,9 @@ SimRun Runner::run_tick() {
   bool stopped = false;
   auto human_now = [&](double t) {
     tick_flush();  // the piece so far, in the world before the move
-    human_when_ = ta_.on ? "during " + ta_.d.name + " at t = " + secs(t) : "at t = " + secs(t);
     human_t_ = t;
     human_during_ = ta_.on ? ta_.d.name : std::string();
     human_turn(human_step);
-    human_when_.clear();
     human_t_ = -1;
     human_during_.clear();
     human_at = -1;

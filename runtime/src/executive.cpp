@@ -736,10 +736,14 @@ const GraspConfig* Executive::gripper_config(const Action& a) const {
   const ObjPose& pose = poses_[a.object];
   std::uint32_t p = 0;
   const PlaceGeom* place = standing_place(cur_.loc[a.object], pose, p);
-  if (!place || dist3(place->xyz, pose.xyz) > opt_.grasp_position_tolerance ||
-      rotation_angle(place->quat, pose.quat) > opt_.grasp_angle_tolerance)
-    return nullptr;
+  if (!place || !within_grasp_tolerances(place->xyz, place->quat, pose)) return nullptr;
   return find_config(t, p, a.grasp, a.object);
+}
+
+bool Executive::within_grasp_tolerances(const std::array<double, 3>& xyz, const std::array<double, 4>& quat,
+                                        const ObjPose& pose) const {
+  return dist3(xyz, pose.xyz) <= opt_.grasp_position_tolerance &&
+         rotation_angle(quat, pose.quat) <= opt_.grasp_angle_tolerance;
 }
 
 int Executive::table_index(const AbstractState& v) {
@@ -753,9 +757,7 @@ std::span<const double> Executive::runtime_pre_for(const Action& a) const {
       a.object >= poses_.size() || a.object >= cur_.loc.size() || cur_.loc[a.object] != L_ ||
       runtime_pre_.size() != joints_.size())
     return {};
-  const ObjPose& pose = poses_[a.object];
-  if (dist3(pose.xyz, runtime_pre_pose_.xyz) > opt_.grasp_position_tolerance ||
-      rotation_angle(pose.quat, runtime_pre_pose_.quat) > opt_.grasp_angle_tolerance)
+  if (!within_grasp_tolerances(runtime_pre_pose_.xyz, runtime_pre_pose_.quat, poses_[a.object]))
     return {};  // the object was moved since: that pre-grasp is no longer its
   return runtime_pre_;
 }
@@ -1429,19 +1431,15 @@ const Decision& Executive::tick_impl(const ContinuousObs& obs, const EeObs* ee, 
     // The same end: a grab's / drop's pre-grasp (pre-place) follows from the action; a
     // motion ends at its witness's last waypoint, else at the requested target, else (a
     // pre-grasp planned at run time) where the object stands, which must not have moved.
-    bool same_end = false;
-    if (gripper_action) {
-      same_end = old_motion.empty() == d.motion.empty() &&
-                 (old_motion.empty() || jdist(old_motion.back(), d.motion.back()) <= jt);
-    } else {
+    bool same_end = gripper_action;  // (no motion: the pre-grasp / pre-place is the action's)
+    if (!gripper_action) {
       const std::span<const double> old_end =
           !old_motion.empty() ? std::span<const double>(old_motion.back()) : active_target_;
       const std::span<const double> new_end =
           !d.motion.empty() ? std::span<const double>(d.motion.back()) : d.plan.target;
       if (!old_end.empty() && !new_end.empty()) same_end = jdist(old_end, new_end) <= jt;
       else if (old_end.empty() && new_end.empty())
-        same_end = dist3(active_.pose.xyz, d.plan.pose.xyz) <= opt_.grasp_position_tolerance &&
-                   rotation_angle(active_.pose.quat, d.plan.pose.quat) <= opt_.grasp_angle_tolerance;
+        same_end = within_grasp_tolerances(active_.pose.xyz, active_.pose.quat, d.plan.pose);
     }
     const bool at_rest = !active_.moved && from_start <= jt;
     if (at_rest || !same_action || !same_end || !apply_into(cur_, a, target_)) return begin(t, obs.held_object);

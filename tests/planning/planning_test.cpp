@@ -125,6 +125,20 @@ class PlanningTest : public ::testing::Test {
     EXPECT_GT(best_d, 0.06);
     return *best;
   }
+  // The start with black moved to off_sample(): a transit to it is a Target request.
+  static rt::ContinuousObs black_off_sample() {
+    rt::ContinuousObs o = start();
+    o.objects[static_cast<std::size_t>(object("black"))] = off_sample();
+    return o;
+  }
+  // A planner of the arch with other options (nullptr, with the reason in a failure, if
+  // it cannot load).
+  static std::unique_ptr<Planner> planner_with(const planning::PlannerOptions& po) {
+    std::string diag;
+    std::unique_ptr<Planner> p = Planner::load(kArch, table_, &diag, po);
+    EXPECT_TRUE(p) << diag;
+    return p;
+  }
 
   // Executes Ok decisions as a perfect robot would (motion end, grab, drop) and observes,
   // until the executive asks for planning; the decision is copied out.
@@ -213,8 +227,7 @@ TEST_F(PlanningTest, TargetAtAnElsePoseThatIsNoSample) {
   const int black = object("black");
   ASSERT_GE(black, 0);
   rt::Executive ex(table_);
-  rt::ContinuousObs o = start();
-  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  rt::ContinuousObs o = black_off_sample();
   std::optional<rt::Decision> d = drive(ex, o);
   ASSERT_TRUE(d);
   ASSERT_EQ(d->plan.kind, rt::PlanKind::Target) << d->reason;
@@ -244,8 +257,7 @@ TEST_F(PlanningTest, TargetAroundAnObjectTheTableDoesNotKnow) {
   // straight motion collides with it (checked independently), the planned path goes around.
   const int black = object("black"), w2 = object("w2");
   rt::Executive ex(table_);
-  rt::ContinuousObs o = start();
-  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  rt::ContinuousObs o = black_off_sample();
   std::optional<rt::Decision> d = drive(ex, o);
   ASSERT_TRUE(d);
   const PlanResult direct = planner_->plan(*d, o);
@@ -399,8 +411,7 @@ TEST_F(PlanningTest, Deterministic) {
 TEST_F(PlanningTest, AnObjectSeenBelowItsSupportIsPlannedResting) {
   const int black = object("black");
   rt::Executive ex(table_);
-  rt::ContinuousObs o = start();
-  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  rt::ContinuousObs o = black_off_sample();
   std::optional<rt::Decision> d = drive(ex, o);
   ASSERT_TRUE(d);
   ASSERT_EQ(static_cast<int>(d->plan.object), black) << d->name;
@@ -410,11 +421,10 @@ TEST_F(PlanningTest, AnObjectSeenBelowItsSupportIsPlannedResting) {
   const PlanResult r = planner_->plan(*d, low);
   ASSERT_TRUE(r.ok()) << planning::to_string(r.status) << ": " << r.reason;
   check_pregrasp(r, resting, static_cast<int>(d->plan.grasp));
-  std::string diag;
   planning::PlannerOptions off;
   off.support_snap = 0;
-  std::unique_ptr<Planner> literal = Planner::load(kArch, table_, &diag, off);
-  ASSERT_TRUE(literal) << diag;
+  std::unique_ptr<Planner> literal = planner_with(off);
+  ASSERT_TRUE(literal);
   EXPECT_TRUE(literal->plan(*d, o).ok()) << "resting exactly: no snap needed";
   const PlanResult r0 = literal->plan(*d, low);
   EXPECT_EQ(r0.status, PlanStatus::ApproachCollides) << r0.reason;
@@ -431,26 +441,25 @@ TEST_F(PlanningTest, AnObjectSeenBelowItsSupportIsPlannedResting) {
 TEST_F(PlanningTest, APoseUncertaintyIsClearedOrRefusedWithItsReason) {
   const int black = object("black");
   rt::Executive ex(table_);
-  rt::ContinuousObs o = start();
-  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  rt::ContinuousObs o = black_off_sample();
   std::optional<rt::Decision> d = drive(ex, o);
   ASSERT_TRUE(d);
   ASSERT_EQ(d->plan.kind, rt::PlanKind::Target) << d->reason;
+  ASSERT_EQ(static_cast<int>(d->plan.object), black) << d->name;
   const PlanResult plain = planner_->plan(*d, o);
   ASSERT_TRUE(plain.ok()) << plain.reason;
-  std::string diag;
   planning::PlannerOptions po;
   po.pose_uncertainty = 0.007;
-  std::unique_ptr<Planner> careful = Planner::load(kArch, table_, &diag, po);
-  ASSERT_TRUE(careful) << diag;
+  std::unique_ptr<Planner> careful = planner_with(po);
+  ASSERT_TRUE(careful);
   const PlanResult r = careful->plan(*d, o);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_EQ(r.path, plain.path);
   int refused = 0;
   for (double u : {0.05, 0.1, 0.2, 0.4}) {
     po.pose_uncertainty = u;
-    std::unique_ptr<Planner> p = Planner::load(kArch, table_, &diag, po);
-    ASSERT_TRUE(p) << diag;
+    std::unique_ptr<Planner> p = planner_with(po);
+    ASSERT_TRUE(p);
     const PlanResult q = p->plan(*d, o);
     if (q.ok()) {
       EXPECT_EQ(q.path, plain.path) << u;
@@ -467,8 +476,7 @@ TEST_F(PlanningTest, APoseUncertaintyIsClearedOrRefusedWithItsReason) {
 TEST_F(PlanningTest, InfeasibleTargetsSayWhy) {
   const int black = object("black"), w1 = object("w1");
   rt::Executive ex(table_);
-  rt::ContinuousObs o = start();
-  o.objects[static_cast<std::size_t>(black)] = off_sample();
+  rt::ContinuousObs o = black_off_sample();
   std::optional<rt::Decision> d = drive(ex, o);
   ASSERT_TRUE(d);
   ASSERT_EQ(static_cast<int>(d->plan.object), black) << d->name;

@@ -447,6 +447,9 @@ class Executive {
   std::uint32_t runtime_pre_object_ = ~0u, runtime_pre_grasp_ = 0;
   ObjPose runtime_pre_pose_{};
   [[nodiscard]] std::span<const double> runtime_pre_for(const Action& a) const;
+  /// `pose` within grasp_position_tolerance and grasp_angle_tolerance of (xyz, quat).
+  [[nodiscard]] bool within_grasp_tolerances(const std::array<double, 3>& xyz, const std::array<double, 4>& quat,
+                                             const ObjPose& pose) const;
   /// The table's state index of v (of its canonical form for a table with orbits), -1 if none.
   int table_index(const AbstractState& v);
   std::span<const double> active_target_;      ///< tick(): plan.target of the active NeedsPlanning action
